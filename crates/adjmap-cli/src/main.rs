@@ -1,0 +1,4 @@
+//! `adjmap`: placeholder CLI.
+fn main() {
+    println!("adjmap: not yet implemented");
+}

@@ -1,0 +1,1 @@
+//! `adjoint`: placeholder, filled in by its issue.

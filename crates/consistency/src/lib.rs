@@ -1,0 +1,1 @@
+//! `consistency`: placeholder, filled in by its issue.

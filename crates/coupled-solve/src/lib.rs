@@ -1,0 +1,1 @@
+//! `coupled-solve`: placeholder, filled in by its issue.

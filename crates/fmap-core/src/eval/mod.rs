@@ -1,0 +1,1 @@
+//! Evaluation of pointwise maps: geodesic errors, accuracy curves, coverage, bijectivity.

@@ -1,0 +1,1 @@
+//! `pointwise`: placeholder, filled in by its issue.

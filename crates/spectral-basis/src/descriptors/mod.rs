@@ -1,0 +1,1 @@
+//! Spectral shape descriptors on an `LbBasis`: HKS, WKS, landmark kernels.

@@ -1,0 +1,65 @@
+//! `cargo xtask`: project automation (fixtures, validation, benchmark protocols).
+//!
+//! Each subcommand lives in its own module and parses its own arguments.
+//! Run `cargo xtask help` for the list.
+
+use std::process::ExitCode;
+
+mod bench_eigs;
+mod fixtures;
+mod validate;
+
+type Cmd = fn(Vec<String>) -> anyhow::Result<ExitCode>;
+
+const COMMANDS: &[(&str, &str, Cmd)] = &[
+    (
+        "validate",
+        "load and validate every mesh under the given paths",
+        validate::run,
+    ),
+    (
+        "bench-eigs",
+        "time the Laplace-Beltrami eigensolver, print JSON",
+        bench_eigs::run,
+    ),
+    (
+        "fixtures",
+        "regenerate the synthetic fixtures in fixtures/",
+        fixtures::run,
+    ),
+];
+
+fn main() -> ExitCode {
+    let mut args: Vec<String> = std::env::args().skip(1).collect();
+    let Some(cmd) = (!args.is_empty()).then(|| args.remove(0)) else {
+        usage();
+        return ExitCode::from(2);
+    };
+    match COMMANDS.iter().find(|(name, _, _)| *name == cmd) {
+        Some((name, _, run)) => {
+            // clap-style: argv[0] is the subcommand name.
+            args.insert(0, format!("xtask {name}"));
+            match run(args) {
+                Ok(code) => code,
+                Err(e) => {
+                    eprintln!("error: {e:#}");
+                    ExitCode::FAILURE
+                }
+            }
+        }
+        None => {
+            if cmd != "help" && cmd != "--help" {
+                eprintln!("unknown command `{cmd}`");
+            }
+            usage();
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn usage() {
+    eprintln!("usage: cargo xtask <command> [args]\n\ncommands:");
+    for (name, help, _) in COMMANDS {
+        eprintln!("  {name:<14} {help}");
+    }
+}
