@@ -5,8 +5,12 @@
 
 use std::process::ExitCode;
 
+mod bench_consistency;
 mod bench_eigs;
+mod bench_match;
 mod fixtures;
+mod merge_reports;
+mod protocol;
 mod validate;
 
 type Cmd = fn(Vec<String>) -> anyhow::Result<ExitCode>;
@@ -26,6 +30,31 @@ const COMMANDS: &[(&str, &str, Cmd)] = &[
         "fixtures",
         "regenerate the synthetic fixtures in fixtures/",
         fixtures::run,
+    ),
+    (
+        "bench-consistency",
+        "Algorithm 1 highlight functions, pictures and cycle errors (Figures 4, 6, 7)",
+        bench_consistency::run,
+    ),
+    (
+        "bench-faust",
+        "map estimation protocol on FAUST-style data (Figures 1, 3, 10)",
+        bench_match::faust,
+    ),
+    (
+        "bench-scape",
+        "map estimation protocol on SCAPE-style data (Figure 11)",
+        bench_match::scape,
+    ),
+    (
+        "bench-tosca",
+        "map estimation protocol on TOSCA-style data (Figure 12)",
+        bench_match::tosca,
+    ),
+    (
+        "merge-reports",
+        "combine --shard reports into one",
+        merge_reports::run,
     ),
 ];
 

@@ -4,11 +4,12 @@ use faer::sparse::{SparseColMat, Triplet};
 use mesh_io::mesh::{cross, dot, norm, sub};
 use mesh_io::TriMesh;
 
-/// Cotangent weights of one triangle: `cot` of the angle opposite each edge.
+/// Cotangent weights of one triangle: `cot` of the angle at each corner.
 ///
-/// Returns `[cot_0, cot_1, cot_2]` where `cot_i` is the cotangent of the
-/// angle at corner `i`, i.e. the weight of the edge `(i+1, i+2)` opposite it.
-/// A degenerate (zero-area) triangle yields zeros.
+/// Returns `[cot_0, cot_1, cot_2]` where `cot_i = (p_{i+1}−p_i)·(p_{i+2}−p_i)
+/// / ‖(p_{i+1}−p_i)×(p_{i+2}−p_i)‖` is the cotangent of the angle at corner
+/// `i`, i.e. the weight of the edge `(i+1, i+2)` opposite it. A degenerate
+/// (zero-area or non-finite) triangle yields zeros.
 pub fn triangle_cotangents(p: [[f64; 3]; 3]) -> [f64; 3] {
     let mut out = [0.0; 3];
     let twice_area = norm(cross(sub(p[1], p[0]), sub(p[2], p[0])));
@@ -27,13 +28,31 @@ pub fn triangle_cotangents(p: [[f64; 3]; 3]) -> [f64; 3] {
 /// Cotangent stiffness matrix `W` (`n_vertices × n_vertices`, symmetric
 /// positive semi-definite, `W·1 = 0`).
 ///
-/// Off-diagonal `W_ij = -½(cot α_ij + cot β_ij)` for each interior edge, one
-/// cotangent for a boundary edge (natural / Neumann boundary); `W_ii = -Σ_j W_ij`.
-/// This is the sign convention of pyFM and of the paper (`W φ = λ A φ`, λ ≥ 0);
-/// libigl's `cotmatrix` is `-W`.
+/// ```text
+/// W_ij = −½ (cot α_ij + cot β_ij)   (i ≠ j adjacent; one cotangent on a boundary edge)
+/// W_ii = −Σ_{j≠i} W_ij
+/// ```
+///
+/// where `α_ij`, `β_ij` are the angles opposite edge `ij`. Boundary edges get
+/// a single cotangent: the natural (Neumann) boundary condition; see
+/// [`dirichlet_laplacian`](crate::dirichlet_laplacian) for Dirichlet. `W` is
+/// the Galerkin stiffness matrix `∫ ∇φ_i·∇φ_j` of piecewise-linear hat
+/// functions, i.e. the H¹ (conformal) Gram matrix of Definition 3.1
+/// ([`h1_inner_product`](crate::h1_inner_product)), and
+/// `W = Gᵀ diag(|f|⊗3) G` with the [`gradient`](fn@crate::gradient) `G`.
+///
+/// Sign: this is the convention of pyFM and of the paper (`W φ = λ A φ`,
+/// `λ ≥ 0`); libigl's `cotmatrix` is `−W`. Off-diagonals can be positive on
+/// obtuse meshes; see
+/// [`intrinsic_delaunay_laplacian`](crate::intrinsic_delaunay_laplacian).
+/// Degenerate triangles contribute nothing.
+///
+/// # Panics
+/// If a face index is out of range (check with
+/// [`validate_mesh`](crate::validate_mesh)).
 ///
 /// # Performance
-/// O(n_faces) time, 9 triplets per face before summation.
+/// O(n_faces) time, 12 triplets per face before summation.
 pub fn cotan_laplacian(mesh: &TriMesh) -> SparseColMat<usize, f64> {
     let n = mesh.n_vertices();
     let mut trip = Vec::with_capacity(mesh.n_faces() * 12);
@@ -50,5 +69,5 @@ pub fn cotan_laplacian(mesh: &TriMesh) -> SparseColMat<usize, f64> {
             trip.push(Triplet::new(j, j, w));
         }
     }
-    SparseColMat::try_new_from_triplets(n, n, &trip).expect("valid triplet indices")
+    crate::assembly::csc_from_triplets(n, n, &trip)
 }

@@ -1,28 +1,25 @@
 //! Lumped (barycentric) mass matrix.
 
-use mesh_io::mesh::{cross, norm, sub};
 use mesh_io::TriMesh;
 
-/// Area of every triangle, `n_faces` entries. Cost O(n_faces).
-pub fn face_areas(mesh: &TriMesh) -> Vec<f64> {
-    mesh.faces
-        .iter()
-        .map(|f| {
-            let [a, b, c] = f.map(|i| mesh.positions[i as usize]);
-            0.5 * norm(cross(sub(b, a), sub(c, a)))
-        })
-        .collect()
-}
+pub use crate::areas::face_areas;
 
-/// Lumped barycentric mass: vertex `i` gets ⅓ of the area of each incident
-/// triangle. Returns the diagonal of `A` (`n_vertices` entries, sums to the
-/// surface area). This is the paper's and pyFM's choice.
+/// Lumped barycentric mass matrix `A` (diagonal), returned as its diagonal
+/// (`n_vertices` entries): `A_ii = Σ_{f ∋ i} |f| / 3`.
+///
+/// Sums to the surface area; equals the row sums of the Galerkin mass
+/// ([`fem_mass`](fn@crate::fem_mass)`·1`). This is the paper's and pyFM's
+/// choice for the L² inner product `⟨f, g⟩_A = fᵀ A g`. Degenerate triangles
+/// contribute 0; unreferenced vertices get 0 (then `A` is singular).
+///
+/// # Panics
+/// If a face index is out of range (see [`validate_mesh`](crate::validate_mesh)).
+///
+/// # Performance
+/// O(n_vertices + n_faces).
+///
+/// # See also
+/// [`voronoi_mass`](fn@crate::voronoi_mass), [`fem_mass`](fn@crate::fem_mass).
 pub fn lumped_mass(mesh: &TriMesh) -> Vec<f64> {
-    let mut m = vec![0.0; mesh.n_vertices()];
-    for (f, a) in mesh.faces.iter().zip(face_areas(mesh)) {
-        for &v in f {
-            m[v as usize] += a / 3.0;
-        }
-    }
-    m
+    crate::areas::vertex_areas(mesh)
 }

@@ -1,45 +1,97 @@
 //! Dense reference eigensolver for small meshes and test oracles.
 
 use crate::basis::LbBasis;
-use faer::{Mat, Side};
+use crate::error::SpectralError;
+use crate::mass::MassRef;
+use crate::sign_rule::apply_sign_rule;
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
+use faer::sparse::SparseColMat;
+use faer::{Mat, Par, Side};
 
 /// Solves `W φ = λ A φ` densely for a diagonal `A` and returns the smallest
 /// `k` eigenpairs, A-orthonormal. Cost O(n³) time, O(n²) memory: use only for
 /// `n` up to a few thousand (tests, oracles).
 ///
-/// Sign rule: each eigenvector is flipped so that its entry of largest
-/// absolute value... (provisional; see crate docs for the final rule).
+/// Reduction: `T = A^{-1/2} W A^{-1/2}`, `φ = A^{-1/2} u`. Signs follow the
+/// crate's rule ([`crate::sign_rule`]: third moment `Σ a_i φ_i³ > 0`, else
+/// largest entry positive), the same as [`crate::eigsh`].
 ///
 /// # Panics
-/// If sizes mismatch or `k > n`.
+/// If sizes mismatch, `k > n`, or the dense EVD fails (non-finite input).
 pub fn eigs_dense(w: &Mat<f64>, mass: &[f64], k: usize) -> LbBasis {
     let n = mass.len();
     assert_eq!(w.nrows(), n);
     assert!(k <= n);
     let s: Vec<f64> = mass.iter().map(|m| 1.0 / m.sqrt()).collect();
-    let t = Mat::<f64>::from_fn(n, n, |i, j| s[i] * w[(i, j)] * s[j]);
+    let t = Mat::<f64>::from_fn(n, n, |i, j| s[i] * 0.5 * (w[(i, j)] + w[(j, i)]) * s[j]);
     let evd = t
         .self_adjoint_eigen(Side::Lower)
         .expect("dense EVD converges");
     let vals = evd.S().column_vector();
     let u = evd.U();
     let mut vectors = Mat::<f64>::from_fn(n, k, |i, j| s[i] * u[(i, j)]);
-    for j in 0..k {
-        let mut best = 0.0f64;
-        for i in 0..n {
-            if vectors[(i, j)].abs() > best.abs() + 1e-12 {
-                best = vectors[(i, j)];
-            }
-        }
-        if best < 0.0 {
-            for i in 0..n {
-                vectors[(i, j)] = -vectors[(i, j)];
-            }
-        }
-    }
+    apply_sign_rule(&mut vectors, mass);
     LbBasis {
         eigenvalues: (0..k).map(|j| vals[j]).collect(),
         vectors,
         mass: mass.to_vec(),
+    }
+}
+
+/// Dense generalised solve for sparse `W` and diagonal or sparse `A`
+/// (`n × n`): returns the `k` smallest eigenvalues and `A`-orthonormal
+/// vectors (`n × k`, signs not yet fixed). Reduction by Cholesky
+/// `A = LLᵀ`, `C = L⁻¹WL⁻ᵀ`, `φ = L⁻ᵀu`. Cost O(n³).
+///
+/// # Errors
+/// [`SpectralError::SingularMass`] if `A` is not positive definite,
+/// [`SpectralError::DenseEvd`] if the EVD fails.
+pub fn eigs_dense_general(
+    w: &SparseColMat<usize, f64>,
+    a: MassRef<'_>,
+    k: usize,
+) -> Result<(Vec<f64>, Mat<f64>), SpectralError> {
+    let n = w.nrows();
+    let wd = w.to_dense();
+    let wd = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (wd[(i, j)] + wd[(j, i)]));
+    match a {
+        MassRef::Diagonal(d) => {
+            let s: Vec<f64> = d.iter().map(|m| 1.0 / m.sqrt()).collect();
+            let t = Mat::<f64>::from_fn(n, n, |i, j| s[i] * wd[(i, j)] * s[j]);
+            let evd = t
+                .self_adjoint_eigen(Side::Lower)
+                .map_err(|_| SpectralError::DenseEvd)?;
+            let vals = evd.S().column_vector();
+            let u = evd.U();
+            Ok((
+                (0..k).map(|j| vals[j]).collect(),
+                Mat::from_fn(n, k, |i, j| s[i] * u[(i, j)]),
+            ))
+        }
+        MassRef::Sparse(am) => {
+            let ad = am.to_dense();
+            let ad = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (ad[(i, j)] + ad[(j, i)]));
+            let llt = ad
+                .llt(Side::Lower)
+                .map_err(|_| SpectralError::SingularMass {
+                    vertex: 0,
+                    mass: f64::NAN,
+                })?;
+            let l = llt.L();
+            let mut x = wd.clone();
+            solve_lower_triangular_in_place(l, x.as_mut(), Par::Seq);
+            let mut c = x.transpose().to_owned();
+            solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);
+            let c = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+            let evd = c
+                .self_adjoint_eigen(Side::Lower)
+                .map_err(|_| SpectralError::DenseEvd)?;
+            let vals = evd.S().column_vector();
+            let mut phi = evd.U().subcols(0, k).to_owned();
+            solve_upper_triangular_in_place(l.transpose(), phi.as_mut(), Par::Seq);
+            Ok(((0..k).map(|j| vals[j]).collect(), phi))
+        }
     }
 }

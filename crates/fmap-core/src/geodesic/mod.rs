@@ -1,1 +1,29 @@
 //! Geodesic distances on triangle meshes (exact, heat method, Dijkstra) and farthest-point sampling.
+//!
+//! Every solver takes a multi-source list `sources: &[u32]` and returns the
+//! distance from the *nearest* source to every vertex (`Vec<f64>`, `n`
+//! entries, in the mesh's length unit — not normalised by area).
+//!
+//! | method | accuracy | cost per source (n vertices) |
+//! |---|---|---|
+//! | [`ExactGeodesic`] (window propagation, improved Chen–Han) | exact polyhedral distance (≤ 1e-11 rel.) | ~O(n^1.5) |
+//! | [`HeatSolver`] (Crane et al. 2013) | O(h) approximation, smooth | two sparse solves after one factorisation |
+//! | [`EdgeGraph`] (Dijkstra) | upper bound, metrication error (≈ 2–8 %) | O(n log n) |
+//!
+//! [`distance_rows`] computes many rows in parallel over sources (never an
+//! `n × n` matrix unless asked via [`distance_matrix`]); [`fps`] is
+//! farthest-point sampling in any of these metrics or Euclidean distance.
+
+mod dijkstra;
+mod exact;
+mod fps;
+mod heat;
+mod radix_heap;
+pub(crate) mod rows;
+mod topology;
+
+pub use dijkstra::{dijkstra_distances, EdgeGraph};
+pub use exact::{exact_geodesic_distances, ExactGeodesic, ExactInfo};
+pub use fps::{fps, Metric};
+pub use heat::{heat_geodesic_distances, HeatSolver};
+pub use rows::{distance_matrix, distance_rows, DistanceSolver};

@@ -1,0 +1,263 @@
+//! Command-line arguments (clap derive). Every subcommand has an example in
+//! its `after_help`.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Shape correspondence with functional maps and their adjoints.
+#[derive(Parser, Debug)]
+#[command(name = "adjmap", version, about, long_about = None,
+    after_help = "Exit codes: 0 ok, 1 bad input (the message names the file and the fix), 2 usage error.\n\
+Example:\n  adjmap match a.off b.off -o out --gt-vts a.vts b.vts\n\
+See docs/CLI.md for file formats.")]
+pub struct Cli {
+    /// Print one machine-readable JSON object on stdout instead of text.
+    #[arg(long, global = true)]
+    pub json: bool,
+    /// Worker threads (rayon) for nearest-neighbour searches and products; 1 = sequential.
+    #[arg(long, global = true, default_value_t = 1)]
+    pub threads: usize,
+    /// Basis cache directory (default `$ADJMAP_CACHE`, else `~/.cache/adjmap`).
+    #[arg(long, global = true)]
+    pub cache: Option<PathBuf>,
+    /// Do not read or write the basis cache.
+    #[arg(long, global = true)]
+    pub no_cache: bool,
+    /// No progress output on stderr.
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Compute a pointwise map SRC → TGT (and the functional maps).
+    #[command(after_help = "Example:\n  adjmap match tr_reg_000.off tr_reg_001.off -o out \\\n      --gt-vts tr_reg_000.vts tr_reg_001.vts --json\n\
+Writes out/map.map (adjmap-map header format, SRC → TGT), out/map.vts (1-based),\n\
+out/map.txt (0-based), out/C_tgt_to_src.txt, out/C_src_to_tgt.txt, out/summary.json.")]
+    Match(MatchArgs),
+    /// Evaluate any pointwise map SRC → TGT against a ground truth.
+    #[command(after_help = "Example:\n  adjmap eval out/map.map --src a.off --tgt b.off --gt-vts a.vts b.vts --plot curve.svg")]
+    Eval(EvalArgs),
+    /// Carry a per-vertex function or the vertex colours from SRC to TGT.
+    #[command(after_help = "Example:\n  adjmap transfer out/map.map --src a.ply --tgt b.off --function f.txt -o b_colored.ply")]
+    Transfer(TransferArgs),
+    /// Render a mesh (optionally coloured by a per-vertex field) to PNG.
+    #[command(after_help = "Example:\n  adjmap render b.off --field f.txt --view side --up z -o b.png")]
+    Render(RenderArgs),
+    /// Algorithm 1 (highlighting deformations) on a collection manifest.
+    #[command(after_help = "Example:\n  adjmap highlight collection.json -o figures/\n\
+The manifest is JSON: {\"shapes\": [\"a.off\", ...], \"correspondence\": \"identity\"} (see docs/CLI.md).")]
+    Highlight(HighlightArgs),
+    /// Compute (and cache) a Laplace–Beltrami basis and print its spectrum.
+    #[command(after_help = "Example:\n  adjmap basis tr_reg_000.off -k 100 --json")]
+    Basis(BasisArgs),
+    /// Report mesh defects; `--fix` writes a cleaned mesh and the re-indexing.
+    #[command(after_help = "Example:\n  adjmap validate scan.off\n  adjmap validate scan.off --fix -o clean/")]
+    Validate(ValidateArgs),
+}
+
+/// Map estimator.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MethodArg {
+    /// The paper's adjoint-regularised bidirectional estimate.
+    Adjoint,
+    /// One-directional least squares [OBCS*12].
+    Standard,
+    /// Coupled functional maps (Eynard et al. 2016).
+    Ergb16,
+    /// fmap-core's default pipeline (WKS + orientation term + ZoomOut, flip check).
+    Pipeline,
+}
+
+/// Refinement.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RefineArg {
+    /// ZoomOut from k-init to k-final.
+    Zoomout,
+    /// Spectral ICP at k-init.
+    Icp,
+    /// No refinement.
+    None,
+}
+
+/// Pointwise recovery.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RecoveryArg {
+    /// Nearest neighbours in the spectral embedding [OBCS*12].
+    Nn,
+    /// The paper's Section 7 basis change (adjoint estimate + PSD fit).
+    BasisChange,
+}
+
+/// Ground truth options shared by `match` and `eval`.
+#[derive(Args, Debug, Clone)]
+pub struct GtArgs {
+    /// Ground-truth map file SRC → TGT (adjmap-map, .vts 1-based or 0-based plain).
+    #[arg(long, conflicts_with = "gt_vts")]
+    pub gt: Option<PathBuf>,
+    /// Ground truth as two `.vts` files (1-based) into a common template: SRC.vts TGT.vts.
+    #[arg(long, num_args = 2, value_names = ["SRC_VTS", "TGT_VTS"])]
+    pub gt_vts: Option<Vec<PathBuf>>,
+    /// Evaluated source vertices (farthest-point samples); 0 = every ground-truth vertex.
+    #[arg(long, default_value_t = 1000)]
+    pub samples: usize,
+}
+
+/// `adjmap match`.
+#[derive(Args, Debug)]
+pub struct MatchArgs {
+    /// Source mesh (OFF, OBJ, PLY, glTF).
+    pub src: PathBuf,
+    /// Target mesh.
+    pub tgt: PathBuf,
+    /// Output directory (created).
+    #[arg(short, long)]
+    pub out: PathBuf,
+    /// Estimator. Default `pipeline`: on FAUST_r the adjoint k = 20 initialisation
+    /// followed by ZoomOut was worse than fmap-core's pipeline on 4 of 5 pairs
+    /// (no orientation term, no flip check), see docs/CLI.md.
+    #[arg(long, value_enum, default_value = "pipeline")]
+    pub method: MethodArg,
+    /// Refinement of the `adjoint`/`standard`/`ergb16` estimate (`pipeline` always uses ZoomOut).
+    #[arg(long, value_enum, default_value = "zoomout")]
+    pub refine: RefineArg,
+    /// Pointwise recovery (used with refine icp/none; ZoomOut recovers by NN).
+    #[arg(long, value_enum, default_value = "nn")]
+    pub recovery: RecoveryArg,
+    /// Size of the initial estimate k_init × k_init.
+    #[arg(long, default_value_t = 20)]
+    pub k_init: usize,
+    /// ZoomOut target size k_final × k_final.
+    #[arg(long, default_value_t = 100)]
+    pub k_final: usize,
+    /// Farthest-point samples per shape used by ZoomOut (0 = all vertices).
+    #[arg(long, default_value_t = 1000)]
+    pub zoomout_samples: usize,
+    /// Landmark pairs: text file with lines `src_vertex tgt_vertex` (0-based).
+    #[arg(long)]
+    pub landmarks: Option<PathBuf>,
+    /// Ground truth (optional, for evaluation).
+    #[command(flatten)]
+    pub gt: GtArgs,
+}
+
+/// `adjmap eval`.
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    /// The map SRC → TGT (adjmap-map, .vts 1-based or 0-based plain text).
+    pub map: PathBuf,
+    /// Source mesh.
+    #[arg(long)]
+    pub src: PathBuf,
+    /// Target mesh.
+    #[arg(long)]
+    pub tgt: PathBuf,
+    /// Ground truth.
+    #[command(flatten)]
+    pub gt: GtArgs,
+    /// Accuracy curve output (`.svg` or `.png`).
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+/// `adjmap transfer`.
+#[derive(Args, Debug)]
+pub struct TransferArgs {
+    /// The map: SRC → TGT (as written by `adjmap match SRC TGT`), or TGT → SRC.
+    pub map: PathBuf,
+    /// Source mesh (carries the function or colours).
+    #[arg(long)]
+    pub src: PathBuf,
+    /// Target mesh.
+    #[arg(long)]
+    pub tgt: PathBuf,
+    /// Per-vertex function on SRC (text, one value per line); without it the SRC vertex colours are carried.
+    #[arg(long)]
+    pub function: Option<PathBuf>,
+    /// The map file is TGT → SRC (needed only when both meshes have the same vertex count).
+    #[arg(long)]
+    pub map_is_tgt_to_src: bool,
+    /// Output mesh with vertex colours (`.ply`, `.gltf`, `.glb`); with `--function` the values are also written to `<out>.values.txt`.
+    #[arg(short, long)]
+    pub out: PathBuf,
+}
+
+/// Camera preset.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum ViewArg {
+    /// Looking along −z.
+    Front,
+    /// Looking along +z.
+    Back,
+    /// From +x.
+    Side,
+}
+
+/// Up axis.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum UpArg {
+    /// +y.
+    Y,
+    /// +z.
+    Z,
+}
+
+/// `adjmap render`.
+#[derive(Args, Debug)]
+pub struct RenderArgs {
+    /// Mesh.
+    pub mesh: PathBuf,
+    /// Per-vertex scalar field (text, one value per line).
+    #[arg(long)]
+    pub field: Option<PathBuf>,
+    /// Output PNG.
+    #[arg(short, long)]
+    pub out: PathBuf,
+    /// Camera preset.
+    #[arg(long, value_enum, default_value = "front")]
+    pub view: ViewArg,
+    /// Up axis.
+    #[arg(long, value_enum, default_value = "y")]
+    pub up: UpArg,
+    /// Image size in pixels (square).
+    #[arg(long, default_value_t = 512)]
+    pub size: u32,
+}
+
+/// `adjmap highlight`.
+#[derive(Args, Debug)]
+pub struct HighlightArgs {
+    /// Collection manifest (JSON).
+    pub manifest: PathBuf,
+    /// Output directory.
+    #[arg(short, long)]
+    pub out: PathBuf,
+}
+
+/// `adjmap basis`.
+#[derive(Args, Debug)]
+pub struct BasisArgs {
+    /// Mesh.
+    pub mesh: PathBuf,
+    /// Number of eigenpairs.
+    #[arg(short, long, default_value_t = 100)]
+    pub k: usize,
+}
+
+/// `adjmap validate`.
+#[derive(Args, Debug)]
+pub struct ValidateArgs {
+    /// Meshes.
+    #[arg(required = true)]
+    pub meshes: Vec<PathBuf>,
+    /// Write a cleaned mesh (`<name>.clean.<ext>`) and its re-indexing (`<name>.reindex.txt`).
+    #[arg(long)]
+    pub fix: bool,
+    /// Output directory for `--fix` (default: next to the input).
+    #[arg(short, long)]
+    pub out: Option<PathBuf>,
+}

@@ -1,0 +1,36 @@
+//! `adjmap basis MESH -k K`: compute (or load from the cache) the first `k`
+//! Laplace–Beltrami eigenpairs and print the spectrum report.
+
+use anyhow::Result;
+use serde_json::json;
+use std::process::ExitCode;
+
+use crate::args::{BasisArgs, Cli};
+use crate::common;
+
+/// Runs `adjmap basis`.
+pub fn run(cli: &Cli, a: &BasisArgs) -> Result<ExitCode> {
+    let clock = std::time::Instant::now();
+    let mesh = common::load_mesh(&a.mesh)?;
+    let pb = common::spinner(cli, format!("eigenbasis of {} (k = {})", a.mesh.display(), a.k));
+    let (b, rep) = common::basis(cli, &mesh, &a.mesh, a.k)?;
+    pb.finish_and_clear();
+    let seconds = clock.elapsed().as_secs_f64();
+    if cli.json {
+        println!(
+            "{}",
+            json!({ "mesh": a.mesh.display().to_string(), "n_vertices": mesh.n_vertices(), "k": b.k(),
+                "eigenvalues": b.eigenvalues, "report": rep, "seconds": seconds,
+                "cache_dir": (!cli.no_cache).then(|| common::cache_dir(cli).display().to_string()) })
+        );
+    } else {
+        println!("{}: {} vertices, k = {} ({}{})", a.mesh.display(), mesh.n_vertices(), b.k(), rep.method,
+            if rep.from_cache { ", from cache" } else { "" });
+        println!("max residual {:.2e}, near-zero eigenvalues {}", rep.max_residual, rep.near_zero_eigenvalues);
+        for (i, l) in b.eigenvalues.iter().enumerate() {
+            println!("lambda_{i:<3} {l:.6e}");
+        }
+        println!("{seconds:.2} s");
+    }
+    Ok(ExitCode::SUCCESS)
+}

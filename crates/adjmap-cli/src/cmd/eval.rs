@@ -1,0 +1,45 @@
+//! `adjmap eval MAP --src SRC --tgt TGT --gt… [--plot curve.svg]`: the
+//! evaluation protocol (mean geodesic error in units of √area(TGT), accuracy
+//! curve, coverage, bijectivity) on any map `SRC → TGT`.
+
+use anyhow::{bail, Result};
+use fmap_core::eval::{self, EvalInput};
+use serde_json::json;
+use std::process::ExitCode;
+
+use crate::args::{Cli, EvalArgs};
+use crate::{cmd::matching::eval_params, common, output};
+
+/// Runs `adjmap eval`.
+pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
+    let clock = std::time::Instant::now();
+    let src = common::load_mesh(&a.src)?;
+    let tgt = common::load_mesh(&a.tgt)?;
+    let (n_src, n_tgt) = (src.n_vertices(), tgt.n_vertices());
+    let map = common::read_point_map(&a.map, n_src, n_tgt)?;
+    let Some(gt) = common::ground_truth(&a.gt, n_src, n_tgt)? else {
+        bail!("no ground truth: pass --gt MAPFILE or --gt-vts SRC.vts TGT.vts");
+    };
+    let pb = common::spinner(cli, "evaluating (exact geodesics on TGT)");
+    let input = EvalInput { mesh_x: &tgt, mesh_y: &src, map: &map, gt: &gt, sym_gt: None, back_map: None };
+    let r = eval::evaluate(&input, &eval_params(a.gt.samples, n_src, common::par(cli)))?;
+    pb.finish_and_clear();
+    if let Some(p) = &a.plot {
+        let label = a.map.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        output::write_curve(p, &r.curve, &label)?;
+    }
+    let seconds = clock.elapsed().as_secs_f64();
+    if cli.json {
+        let mut v = serde_json::to_value(&r)?;
+        v["seconds"] = json!(seconds);
+        println!("{v}");
+    } else {
+        println!("evaluated {} ground-truth pairs", r.n_evaluated);
+        println!("mean geodesic error {:.4} (units of sqrt(area) of TGT)", r.mean_geodesic_error);
+        println!("AUC {:.4}, coverage {:.4}, bijectivity {:.4}, smoothness {:.4}", r.auc, r.coverage, r.bijectivity, r.smoothness);
+        if let Some(p) = &a.plot {
+            println!("accuracy curve: {}", p.display());
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

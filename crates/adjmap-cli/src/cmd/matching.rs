@@ -1,0 +1,263 @@
+//! `adjmap match SRC TGT -o OUT`.
+//!
+//! Direction: we compute `T : SRC → TGT`, so in fmap-core terms `X = TGT`,
+//! `Y = SRC`, `C_{X,Y}` (`k_SRC × k_TGT`, `L²(TGT) → L²(SRC)`) is the
+//! functional map induced by `T` (pull-back).
+//!
+//! Default (`--method pipeline`): fmap-core's `match_shapes` (WKS, orientation
+//! term, `k_init = 20` fit, flip check, ZoomOut to `k_final = 100` on 1000
+//! farthest-point samples per shape). `--method adjoint` runs the paper's
+//! adjoint-regularised estimate at `k_init` followed by `--refine` (ZoomOut by
+//! default); on FAUST_r that initialisation was worse on 4 of 5 pairs, so it
+//! is not the default (numbers in docs/CLI.md). After either, the reverse map
+//! `T' : TGT → SRC` is recovered from the area adjoint `C_{X,Y}ᵀ` and
+//! `C_{Y,X}` is its pull-back; the adjoint-vs-inverse gaps compare the two.
+
+use anyhow::{Context, Result};
+use coupled_solve::{Method, Params};
+use fmap_core::convert::{fmap_to_pointwise, pointwise_to_fmap, Recovery};
+use fmap_core::eval::{self, EvalInput, EvalParams, EvalSampling};
+use fmap_core::geodesic::{fps, Metric};
+use fmap_core::pipeline::{compute_descriptors, match_shapes, DescriptorOptions, PipelineOptions};
+use fmap_core::refine::{icp_refine, zoomout_refine, IcpOptions, ZoomOutOptions};
+use fmap_core::{FunctionalMap, PointMap};
+use serde_json::json;
+use std::process::ExitCode;
+use std::time::Instant;
+
+use crate::args::{Cli, MatchArgs, MethodArg, RecoveryArg, RefineArg};
+use crate::common;
+use crate::output;
+
+/// Runs `adjmap match`.
+pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
+    let clock = Instant::now();
+    let par = common::par(cli);
+    let mut stages = serde_json::Map::new();
+    let mut stage = |name: &str, t: Instant| {
+        stages.insert(name.into(), json!(t.elapsed().as_secs_f64()));
+    };
+
+    let t = Instant::now();
+    let pb = common::spinner(cli, "loading meshes");
+    let src = common::load_mesh(&a.src)?;
+    let tgt = common::load_mesh(&a.tgt)?;
+    let (n_src, n_tgt) = (src.n_vertices(), tgt.n_vertices());
+    let gt = common::ground_truth(&a.gt, n_src, n_tgt)?;
+    let landmarks = match &a.landmarks {
+        Some(p) => common::read_landmarks(p, n_src, n_tgt)?,
+        None => Vec::new(),
+    };
+    if a.k_init == 0 || a.k_final < a.k_init {
+        anyhow::bail!("need 0 < --k-init ≤ --k-final (got {} and {})", a.k_init, a.k_final);
+    }
+    stage("load", t);
+
+    let uses_final = a.method == MethodArg::Pipeline || a.refine == RefineArg::Zoomout;
+    let k_basis = if uses_final { a.k_final } else { a.k_init }.max(a.k_init);
+    let k_basis = k_basis.min(n_src).min(n_tgt);
+    let t = Instant::now();
+    pb.set_message(format!("eigenbases (k = {k_basis})"));
+    let (bx, rep_x) = common::basis(cli, &tgt, &a.tgt, k_basis)?;
+    let (by, rep_y) = common::basis(cli, &src, &a.src, k_basis)?;
+    stage("basis", t);
+    let k_init = a.k_init.min(k_basis);
+    let k_final = a.k_final.min(k_basis);
+
+    // Landmarks as (x, y) = (tgt, src).
+    let lm_xy: Vec<(u32, u32)> = landmarks.iter().map(|&(s, t)| (t, s)).collect();
+    let mut dopts = DescriptorOptions::default();
+    dopts.k_descr = dopts.k_descr.min(k_basis);
+    dopts.landmarks = lm_xy;
+
+    let mut init_report = serde_json::Value::Null;
+    let (c_xy, t_yx): (FunctionalMap, PointMap) = if a.method == MethodArg::Pipeline {
+        let t = Instant::now();
+        pb.set_message("fmap-core pipeline (WKS + orientation + ZoomOut)");
+        let mut o = PipelineOptions::default();
+        o.descriptors = dopts;
+        o.k_init = k_init;
+        o.k_final = k_final;
+        o.zoomout_samples = (a.zoomout_samples > 0).then_some(a.zoomout_samples);
+        o.par = par;
+        let r = match_shapes(&tgt, &bx, &src, &by, &o).context("matching pipeline")?;
+        stage("pipeline", t);
+        (r.fmap, r.point_map)
+    } else {
+        let t = Instant::now();
+        pb.set_message("descriptors");
+        let (dx, dy) = compute_descriptors(&bx, &by, &dopts)?;
+        let f = bx.project(dx.as_ref(), k_init);
+        let g = by.project(dy.as_ref(), k_init);
+        stage("descriptors", t);
+        let t = Instant::now();
+        pb.set_message(format!("estimate ({:?}, k = {k_init})", a.method));
+        let mut p = Params::default();
+        p.method = match a.method {
+            MethodArg::Adjoint => Method::Adjoint,
+            MethodArg::Standard => Method::Standard,
+            MethodArg::Ergb16 => Method::Ergb16,
+            MethodArg::Pipeline => unreachable!("handled above"),
+        };
+        let (c12, c21, rep) = coupled_solve::estimate_pair(
+            f.as_ref(),
+            g.as_ref(),
+            &bx.eigenvalues[..k_init],
+            &by.eigenvalues[..k_init],
+            &p,
+        )
+        .context("map estimation")?;
+        let d = adjoint::adjoint_diagnostics(&c12, &c21, &bx.eigenvalues[..k_init], &by.eigenvalues[..k_init])?;
+        init_report = json!({ "solver": rep, "adjoint_diagnostics": d });
+        stage("estimate", t);
+        let t = Instant::now();
+        pb.set_message(format!("refine ({:?})", a.refine));
+        let (c, tm) = match a.refine {
+            RefineArg::Zoomout => {
+                let mut zo = ZoomOutOptions::to_size(k_final, 1);
+                if a.zoomout_samples > 0 {
+                    let s = a.zoomout_samples.max(k_final);
+                    if s < n_tgt {
+                        zo.samples_x = Some(fps(&tgt, s, 0, Metric::Euclidean)?);
+                    }
+                    if s < n_src {
+                        zo.samples_y = Some(fps(&src, s, 0, Metric::Euclidean)?);
+                    }
+                }
+                zo.par = par;
+                let z = zoomout_refine(&c12, &bx, &by, &zo)?;
+                (z.map, Some(z.point_map))
+            }
+            RefineArg::Icp => {
+                let mut o = IcpOptions::default();
+                o.par = par;
+                let r = icp_refine(&c12, &bx, &by, &o)?;
+                (r.map, Some(r.point_map))
+            }
+            RefineArg::None => (c12, None),
+        };
+        stage("refine", t);
+        let t = Instant::now();
+        pb.set_message(format!("pointwise recovery ({:?})", a.recovery));
+        let tm = match (a.recovery, a.refine) {
+            (RecoveryArg::BasisChange, r) if r != RefineArg::Zoomout => {
+                let mut cp = pointwise::ChangeOfBasisParams::default();
+                cp.par = par;
+                pointwise::recover_from_fmap(&c, &bx, &by, &cp).context("basis-change recovery")?.map
+            }
+            (_, _) => match tm {
+                Some(tm) => tm,
+                None => fmap_to_pointwise(&c, &bx, &by, Recovery::Spectral, par)?,
+            },
+        };
+        stage("pointwise", t);
+        (c, tm)
+    };
+
+    // The other direction: T' : TGT → SRC from the area adjoint C_{X,Y}ᵀ
+    // (≈ C_{X,Y}⁻¹ for near-isometries, paper §4), then C_{Y,X} = pull-back of T'.
+    let t = Instant::now();
+    pb.set_message("reverse map and diagnostics");
+    let (ky, kx) = (c_xy.k_to(), c_xy.k_from());
+    let c_adj = FunctionalMap::new(c_xy.c.transpose().to_owned());
+    let t_xy = fmap_to_pointwise(&c_adj, &by, &bx, Recovery::Spectral, par)?;
+    let c_yx = pointwise_to_fmap(&t_xy, &by, ky, &bx, kx, par)?;
+    let diag = adjoint::adjoint_diagnostics(&c_xy, &c_yx, &bx.eigenvalues[..kx], &by.eigenvalues[..ky])?;
+    let coverage = eval::coverage(&t_yx, &bx.mass)?;
+    let surjectivity = eval::surjectivity(&t_yx);
+    let round_trip = eval::round_trip_fraction(&t_yx, &t_xy)?;
+    stage("diagnostics", t);
+
+    let t = Instant::now();
+    pb.set_message("writing outputs");
+    std::fs::create_dir_all(&a.out).with_context(|| format!("{}: cannot create output directory", a.out.display()))?;
+    output::write_maps(&a.out, &t_yx)?;
+    output::write_matrix(
+        &a.out.join("C_tgt_to_src.txt"),
+        &c_xy.c,
+        "C_{X,Y}: L2(TGT) -> L2(SRC), k_SRC x k_TGT, induced by T: SRC -> TGT",
+    )?;
+    output::write_matrix(
+        &a.out.join("C_src_to_tgt.txt"),
+        &c_yx.c,
+        "C_{Y,X}: L2(SRC) -> L2(TGT), k_TGT x k_SRC, induced by T': TGT -> SRC",
+    )?;
+    output::write_vertex_map_reverse(&a.out, &t_xy)?;
+    stage("write", t);
+
+    let mut eval_json = serde_json::Value::Null;
+    if let Some(gt) = &gt {
+        let t = Instant::now();
+        pb.set_message("evaluating against the ground truth");
+        let input = EvalInput { mesh_x: &tgt, mesh_y: &src, map: &t_yx, gt, sym_gt: None, back_map: Some(&t_xy) };
+        let r = eval::evaluate(&input, &eval_params(a.gt.samples, n_src, par))?;
+        output::write_curve(&a.out.join("accuracy.svg"), &r.curve, "adjmap")?;
+        eval_json = serde_json::to_value(&r)?;
+        stage("eval", t);
+    }
+    pb.finish_and_clear();
+    let seconds = clock.elapsed().as_secs_f64();
+    let summary = json!({
+        "src": a.src.display().to_string(),
+        "tgt": a.tgt.display().to_string(),
+        "direction": "T: SRC -> TGT (map.map line i = T(i)); X = TGT, Y = SRC",
+        "n_src": n_src, "n_tgt": n_tgt,
+        "settings": {
+            "method": format!("{:?}", a.method).to_lowercase(),
+            "refine": format!("{:?}", a.refine).to_lowercase(),
+            "recovery": format!("{:?}", a.recovery).to_lowercase(),
+            "k_init": k_init, "k_final": k_final, "k_basis": k_basis,
+            "zoomout_samples": a.zoomout_samples, "landmarks": landmarks.len(),
+            "threads": cli.threads,
+        },
+        "basis": {
+            "tgt": { "from_cache": rep_x.from_cache, "method": rep_x.method },
+            "src": { "from_cache": rep_y.from_cache, "method": rep_y.method },
+        },
+        "init": init_report,
+        "diagnostics": {
+            "adjoint_vs_inverse": diag,
+            "coverage": coverage,
+            "surjectivity": surjectivity,
+            "round_trip": round_trip,
+        },
+        "evaluation": eval_json,
+        "stage_seconds": stages,
+        "seconds": seconds,
+    });
+    output::write_json(&a.out.join("summary.json"), &summary)?;
+    let mut line = json!({ "coverage": coverage, "seconds": seconds, "out": a.out.display().to_string(),
+        "bijectivity": surjectivity, "round_trip": round_trip,
+        "area_preservation_gap": diag.area_preservation, "conformality_gap": diag.conformality });
+    if !eval_json.is_null() {
+        line["mean_geodesic_error"] = eval_json["mean_geodesic_error"].clone();
+        line["auc"] = eval_json["auc"].clone();
+    }
+    if cli.json {
+        println!("{line}");
+    } else {
+        println!("wrote {} (map.map, map.vts, map.txt, C_*.txt, summary.json)", a.out.display());
+        println!("coverage {coverage:.3}, round trip {round_trip:.3}, adjoint-vs-inverse gap {:.3}", diag.area_preservation);
+        if !eval_json.is_null() {
+            println!(
+                "mean geodesic error {:.4} (units of sqrt(area) of TGT), AUC {:.3}",
+                eval_json["mean_geodesic_error"].as_f64().unwrap_or(f64::NAN),
+                eval_json["auc"].as_f64().unwrap_or(f64::NAN)
+            );
+        }
+        println!("{seconds:.2} s");
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Evaluation parameters: `samples` farthest-point samples of SRC (0 or
+/// ≥ n_src: all).
+pub fn eval_params(samples: usize, n_src: usize, par: faer::Par) -> EvalParams {
+    let p = EvalParams::default().with_par(par);
+    if samples == 0 || samples >= n_src {
+        p
+    } else {
+        p.with_sampling(EvalSampling::Fps { n_samples: samples, metric: Metric::Euclidean })
+    }
+}
+

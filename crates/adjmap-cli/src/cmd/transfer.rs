@@ -1,0 +1,107 @@
+//! `adjmap transfer MAP --src SRC --tgt TGT [--function F] -o OUT.ply`:
+//! carries a per-vertex function (or SRC's vertex colours) to TGT.
+//!
+//! With a map `T: TGT → SRC` the transfer is the pull-back `g = f ∘ T`.
+//! With `T: SRC → TGT` (what `adjmap match SRC TGT` writes) it is the
+//! push-forward: `g(x)` is the mean of `f(y)` over `T(y) = x`; target
+//! vertices hit by no `y` take the value of the nearest hit vertex along mesh
+//! edges (breadth-first, in hops). Cost O(n_SRC + n_TGT + edges).
+
+use anyhow::{bail, Context, Result};
+use mesh_io::TriMesh;
+use std::collections::VecDeque;
+use std::process::ExitCode;
+
+use crate::args::{Cli, TransferArgs};
+use crate::common;
+
+/// Push-forward of per-vertex values `f` (length `n_src`, `dim` values each)
+/// through `t: SRC → TGT`, filling unhit TGT vertices by BFS over `tgt`'s edges.
+fn push_forward(f: &[Vec<f64>], t: &[u32], tgt: &TriMesh) -> Vec<Vec<f64>> {
+    let n = tgt.n_vertices();
+    let dim = f.first().map_or(0, Vec::len);
+    let mut sum = vec![vec![0.0; dim]; n];
+    let mut cnt = vec![0usize; n];
+    for (y, &x) in t.iter().enumerate() {
+        for (s, v) in sum[x as usize].iter_mut().zip(&f[y]) {
+            *s += v;
+        }
+        cnt[x as usize] += 1;
+    }
+    let mut adj = vec![Vec::new(); n];
+    for fc in &tgt.faces {
+        for (a, b) in [(fc[0], fc[1]), (fc[1], fc[2]), (fc[2], fc[0])] {
+            adj[a as usize].push(b);
+            adj[b as usize].push(a);
+        }
+    }
+    let mut val: Vec<Option<Vec<f64>>> = (0..n)
+        .map(|x| (cnt[x] > 0).then(|| sum[x].iter().map(|s| s / cnt[x] as f64).collect()))
+        .collect();
+    let mut q: VecDeque<usize> = (0..n).filter(|&x| val[x].is_some()).collect();
+    while let Some(x) = q.pop_front() {
+        for &nb in &adj[x] {
+            if val[nb as usize].is_none() {
+                val[nb as usize] = val[x].clone();
+                q.push_back(nb as usize);
+            }
+        }
+    }
+    val.into_iter().map(|v| v.unwrap_or_else(|| vec![0.0; dim])).collect()
+}
+
+/// Runs `adjmap transfer`.
+pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
+    let src = common::load_mesh(&a.src)?;
+    let mut tgt = common::load_mesh(&a.tgt)?;
+    let (n_src, n_tgt) = (src.n_vertices(), tgt.n_vertices());
+    let (t, n_to) = common::read_any_map(&a.map, None)?;
+    // Direction: explicit flag, else by sizes (SRC → TGT when ambiguous).
+    let tgt_to_src = if a.map_is_tgt_to_src {
+        true
+    } else if t.len() == n_src && n_to.is_none_or(|n| n == n_tgt) && t.iter().all(|&x| (x as usize) < n_tgt) {
+        false
+    } else if t.len() == n_tgt && n_to.is_none_or(|n| n == n_src) && t.iter().all(|&x| (x as usize) < n_src) {
+        true
+    } else {
+        bail!(
+            "{}: {} entries does not fit SRC ({n_src} vertices) → TGT ({n_tgt} vertices) or the reverse; pass the meshes the map was computed for",
+            a.map.display(),
+            t.len()
+        );
+    };
+    let (values, dim): (Vec<Vec<f64>>, usize) = match &a.function {
+        Some(p) => (common::read_field(p, n_src)?.into_iter().map(|v| vec![v]).collect(), 1),
+        None => match &src.colors {
+            Some(c) => (c.iter().map(|c| c.iter().map(|&u| u as f64).collect()).collect(), 3),
+            None => bail!(
+                "{}: has no vertex colours; pass --function FILE (one value per SRC vertex) or a coloured PLY/glTF source",
+                a.src.display()
+            ),
+        },
+    };
+    let out: Vec<Vec<f64>> = if tgt_to_src {
+        if t.len() != n_tgt || t.iter().any(|&y| y as usize >= n_src) {
+            bail!("{}: not a map TGT ({n_tgt} vertices) → SRC ({n_src} vertices)", a.map.display());
+        }
+        t.iter().map(|&y| values[y as usize].clone()).collect()
+    } else {
+        push_forward(&values, &t, &tgt)
+    };
+    if dim == 1 {
+        let f: Vec<f64> = out.iter().map(|v| v[0]).collect();
+        tgt.colors = Some(viz::colorize(&f, viz::Colormap::Viridis, Some(viz::colormap::field_range(&values.iter().map(|v| v[0]).collect::<Vec<_>>()))));
+        let vp = a.out.with_extension("values.txt");
+        let text: String = f.iter().map(|v| format!("{v:e}\n")).collect();
+        std::fs::write(&vp, text).with_context(|| format!("{}: cannot write", vp.display()))?;
+    } else {
+        tgt.colors = Some(out.iter().map(|v| [v[0], v[1], v[2]].map(|c| c.round().clamp(0.0, 255.0) as u8)).collect());
+    }
+    mesh_io::write_mesh(&a.out, &tgt).with_context(|| format!("{}: cannot write coloured mesh (use .ply, .gltf or .glb)", a.out.display()))?;
+    if cli.json {
+        println!("{}", serde_json::json!({ "out": a.out.display().to_string(), "direction": if tgt_to_src { "pull-back (map TGT -> SRC)" } else { "push-forward (map SRC -> TGT)" } }));
+    } else {
+        println!("wrote {}", a.out.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,244 @@
+//! Shared helpers: threads, the basis cache, mesh loading with validation,
+//! map/function/ground-truth readers and progress spinners.
+
+use anyhow::{bail, Context, Result};
+use faer::Par;
+use fmap_core::eval::GroundTruth;
+use fmap_core::PointMap;
+use indicatif::{ProgressBar, ProgressStyle};
+use mesh_io::TriMesh;
+use spectral_basis::{BasisCache, BasisOptions, ConvergenceReport, LbBasis};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+use crate::args::{Cli, GtArgs};
+
+/// Sets up the global rayon pool with `n` threads (`n ≥ 1`).
+pub fn init_threads(n: usize) -> Result<()> {
+    if n == 0 {
+        bail!("--threads must be at least 1");
+    }
+    // Ignore "already initialised" (only happens in tests calling twice).
+    let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
+    Ok(())
+}
+
+/// The parallelism passed to the kernels: sequential for one thread.
+pub fn par(cli: &Cli) -> Par {
+    if cli.threads <= 1 {
+        Par::Seq
+    } else {
+        Par::rayon(cli.threads)
+    }
+}
+
+/// The cache directory: `--cache`, else `$ADJMAP_CACHE`, else `~/.cache/adjmap`.
+pub fn cache_dir(cli: &Cli) -> PathBuf {
+    if let Some(c) = &cli.cache {
+        return c.clone();
+    }
+    if let Some(c) = std::env::var_os("ADJMAP_CACHE") {
+        return PathBuf::from(c);
+    }
+    match std::env::var_os("HOME") {
+        Some(h) => PathBuf::from(h).join(".cache").join("adjmap"),
+        None => PathBuf::from(".adjmap-cache"),
+    }
+}
+
+/// A spinner on stderr (hidden with `--quiet`, `--json`, or when stderr is not a terminal).
+pub fn spinner(cli: &Cli, msg: impl Into<String>) -> ProgressBar {
+    let pb = if cli.quiet || cli.json {
+        ProgressBar::hidden()
+    } else {
+        let pb = ProgressBar::new_spinner();
+        pb.set_style(ProgressStyle::with_template("{spinner} {msg} [{elapsed}]").expect("static template"));
+        pb.enable_steady_tick(Duration::from_millis(100));
+        pb
+    };
+    pb.set_message(msg.into());
+    pb
+}
+
+/// Reads a mesh and rejects what the numerics cannot handle, naming the file
+/// and the fix: non-finite coordinates, non-manifold edges/vertices, meshes
+/// without faces.
+pub fn load_mesh(path: &Path) -> Result<TriMesh> {
+    let mesh = mesh_io::read_mesh(path).with_context(|| format!("{}: cannot read mesh", path.display()))?;
+    let r = mesh_io::validate(&mesh);
+    let fix = "run `adjmap validate --fix` to write a cleaned copy";
+    if mesh.n_faces() == 0 {
+        bail!("{}: mesh has no faces", path.display());
+    }
+    if r.non_finite_vertices > 0 {
+        let first = mesh.positions.iter().position(|p| p.iter().any(|v| !v.is_finite())).unwrap_or(0);
+        bail!(
+            "{}: {} vertices with NaN/infinite coordinates (first: vertex {first}); fix the file",
+            path.display(),
+            r.non_finite_vertices
+        );
+    }
+    if r.non_manifold_edges > 0 || r.non_manifold_vertices > 0 {
+        let first = first_non_manifold_edge(&mesh)
+            .map(|(a, b)| format!(" (first at vertices {a}, {b})"))
+            .unwrap_or_default();
+        bail!(
+            "{}: {} non-manifold edges{first}, {} non-manifold vertices; {fix}",
+            path.display(),
+            r.non_manifold_edges,
+            r.non_manifold_vertices
+        );
+    }
+    if r.degenerate_faces.repeated_index > 0 || r.degenerate_faces.zero_area > 0 {
+        bail!(
+            "{}: {} degenerate faces (repeated index or zero area); {fix}",
+            path.display(),
+            r.degenerate_faces.repeated_index + r.degenerate_faces.zero_area
+        );
+    }
+    if r.unreferenced_vertices > 0 {
+        bail!("{}: {} unreferenced vertices; {fix}", path.display(), r.unreferenced_vertices);
+    }
+    Ok(mesh)
+}
+
+/// First undirected edge with more than two incident faces, by smallest key.
+fn first_non_manifold_edge(mesh: &TriMesh) -> Option<(u32, u32)> {
+    let mut count = std::collections::BTreeMap::new();
+    for f in &mesh.faces {
+        for (a, b) in [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])] {
+            *count.entry((a.min(b), a.max(b))).or_insert(0usize) += 1;
+        }
+    }
+    count.into_iter().find(|(_, c)| *c > 2).map(|(e, _)| e)
+}
+
+/// The first `k` LB eigenpairs of `mesh` (cached unless `--no-cache`).
+pub fn basis(cli: &Cli, mesh: &TriMesh, path: &Path, k: usize) -> Result<(LbBasis, ConvergenceReport)> {
+    if k > mesh.n_vertices() {
+        bail!("{}: k = {k} eigenpairs requested but the mesh has {} vertices; lower k", path.display(), mesh.n_vertices());
+    }
+    // Default options (sequential, bitwise deterministic) so cache keys agree with xtask.
+    let opts = BasisOptions::default();
+    let r = if cli.no_cache {
+        spectral_basis::compute_basis(mesh, k, &opts)
+    } else {
+        BasisCache::new(cache_dir(cli)).get_or_compute(mesh, k, &opts)
+    };
+    r.with_context(|| format!("{}: eigenbasis (k = {k})", path.display()))
+}
+
+/// Reads a pointwise map file in any supported format: `adjmap-map` (header),
+/// `.vts` (1-based, by extension) or plain 0-based. Returns `(target, n_to
+/// if known)`; `n_target` is checked against `n_to_expected` when given.
+pub fn read_any_map(path: &Path, n_to_expected: Option<usize>) -> Result<(Vec<u32>, Option<usize>)> {
+    let head = std::fs::read(path).with_context(|| format!("{}: cannot read map file", path.display()))?;
+    if head.starts_with(b"# adjmap-map") {
+        let m = mesh_io::read_map_file(path)?;
+        if let Some(n) = n_to_expected {
+            if m.n_to != n {
+                bail!(
+                    "{}: map points into a shape with {} vertices but the target has {n}; pass the matching --tgt (or swap --src/--tgt)",
+                    path.display(),
+                    m.n_to
+                );
+            }
+        }
+        return Ok((m.target, Some(m.n_to)));
+    }
+    let is_vts = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("vts"));
+    let t = if is_vts {
+        mesh_io::read_vts(path, n_to_expected)?
+    } else {
+        mesh_io::read_vertex_map(path, n_to_expected)?
+    };
+    Ok((t, None))
+}
+
+/// Reads a map SRC → TGT as a [`PointMap`] (`target[src] = tgt`), checking sizes.
+pub fn read_point_map(path: &Path, n_src: usize, n_tgt: usize) -> Result<PointMap> {
+    let (t, _) = read_any_map(path, Some(n_tgt))?;
+    if t.len() != n_src {
+        bail!(
+            "{}: {} entries but the source mesh has {n_src} vertices; the map must have one line per source vertex",
+            path.display(),
+            t.len()
+        );
+    }
+    Ok(PointMap::new(t, n_tgt))
+}
+
+/// Reads a per-vertex scalar field (one finite value per line) of length `n`.
+pub fn read_field(path: &Path, n: usize) -> Result<Vec<f64>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read field", path.display()))?;
+    let mut v = Vec::with_capacity(n);
+    for (i, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if l.is_empty() || l.starts_with('#') {
+            continue;
+        }
+        let x: f64 = l
+            .parse()
+            .with_context(|| format!("{}:{}: expected one number, found `{l}`", path.display(), i + 1))?;
+        if !x.is_finite() {
+            bail!("{}:{}: non-finite value `{l}`", path.display(), i + 1);
+        }
+        v.push(x);
+    }
+    if v.len() != n {
+        bail!("{}: {} values but the mesh has {n} vertices (one value per vertex expected)", path.display(), v.len());
+    }
+    Ok(v)
+}
+
+/// Ground truth for the map SRC → TGT (pairs `(src, tgt)`), if requested.
+pub fn ground_truth(gt: &GtArgs, n_src: usize, n_tgt: usize) -> Result<Option<GroundTruth>> {
+    if let Some(p) = &gt.gt {
+        let (t, _) = read_any_map(p, Some(n_tgt))?;
+        if t.len() != n_src {
+            bail!(
+                "{}: ground truth has {} entries but the source mesh has {n_src} vertices; use the ground truth of this pair",
+                p.display(),
+                t.len()
+            );
+        }
+        return Ok(Some(GroundTruth::Dense(t)));
+    }
+    if let Some(v) = &gt.gt_vts {
+        let (sp, tp) = (&v[0], &v[1]);
+        let s = mesh_io::read_vts(sp, Some(n_src)).with_context(|| format!("{}: source ground truth (1-based .vts into SRC)", sp.display()))?;
+        let t = mesh_io::read_vts(tp, Some(n_tgt)).with_context(|| format!("{}: target ground truth (1-based .vts into TGT)", tp.display()))?;
+        if s.len() != t.len() {
+            bail!(
+                "{} has {} entries but {} has {}; both .vts files must list the same template vertices",
+                sp.display(),
+                s.len(),
+                tp.display(),
+                t.len()
+            );
+        }
+        return Ok(Some(GroundTruth::from_index_lists(&s, &t)?));
+    }
+    Ok(None)
+}
+
+/// Reads landmark pairs `src tgt` (0-based, whitespace separated, `#` comments).
+pub fn read_landmarks(path: &Path, n_src: usize, n_tgt: usize) -> Result<Vec<(u32, u32)>> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read landmarks", path.display()))?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if l.is_empty() || l.starts_with('#') {
+            continue;
+        }
+        let mut it = l.split_whitespace().map(str::parse::<u32>);
+        let (Some(Ok(a)), Some(Ok(b)), None) = (it.next(), it.next(), it.next()) else {
+            bail!("{}:{}: expected `src_vertex tgt_vertex` (two 0-based integers), found `{l}`", path.display(), i + 1);
+        };
+        if a as usize >= n_src || b as usize >= n_tgt {
+            bail!("{}:{}: landmark ({a}, {b}) out of range (SRC has {n_src}, TGT {n_tgt} vertices)", path.display(), i + 1);
+        }
+        out.push((a, b));
+    }
+    Ok(out)
+}

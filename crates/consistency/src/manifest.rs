@@ -1,0 +1,222 @@
+//! Loading a shape collection from a small JSON manifest.
+//!
+//! ```json
+//! {
+//!   "name": "faust-subject-0",
+//!   "shapes": ["tr_reg_000.off", "tr_reg_001.off", "tr_reg_002.off"],
+//!   "correspondence": "identity",
+//!   "m": 60,
+//!   "inner_product": "area",
+//!   "epsilon": { "largest_gap": { "min_k": 10 } },
+//!   "n_functions": 5,
+//!   "up": "y"
+//! }
+//! ```
+//!
+//! Paths are relative to the manifest's folder. `correspondence` is either
+//! `"identity"` (shared connectivity: vertex `i` ↔ vertex `i`) or
+//! `{ "vts": ["a.vts", "b.vts", …] }`, one 1-based `.vts` per shape into a
+//! common index space (`A.vts[k] ↔ B.vts[k]`, TOSCA_r / SCAPE_a style).
+//! With `.vts` ground truth, vertices not listed in a shape's `.vts` take the
+//! correspondence of the nearest listed vertex of the same shape (Euclidean),
+//! so that every `T_ji` is a full pointwise map.
+
+use crate::collection::{CollectionShape, ShapeCollection};
+use crate::highlight::{EpsilonRule, HighlightOptions};
+use crate::quadratic::InnerProduct;
+use crate::ConsistencyError;
+use serde::Deserialize;
+use spectral_basis::{BasisCache, BasisOptions};
+use std::path::{Path, PathBuf};
+
+/// Ground truth of a manifest.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Correspondence {
+    /// Shared connectivity.
+    Identity,
+    /// One `.vts` per shape into a common index space.
+    Vts(Vec<PathBuf>),
+}
+
+/// Which axis is up in the pictures.
+#[derive(Clone, Copy, Debug, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Up {
+    /// +y (default).
+    #[default]
+    Y,
+    /// +z.
+    Z,
+}
+
+/// The manifest file's content.
+#[derive(Clone, Debug, Deserialize)]
+pub struct CollectionManifest {
+    /// Display name of the collection.
+    #[serde(default)]
+    pub name: String,
+    /// Mesh files, relative to the manifest.
+    pub shapes: Vec<PathBuf>,
+    /// Ground truth between the shapes.
+    pub correspondence: Correspondence,
+    /// Reduced basis size `m` (default 60).
+    #[serde(default = "default_m")]
+    pub m: usize,
+    /// Adjoint inner product (default area).
+    #[serde(default)]
+    pub inner_product: InnerProduct,
+    /// ε rule (default largest gap).
+    #[serde(default)]
+    pub epsilon: EpsilonRule,
+    /// Number of highlight functions (default 5).
+    #[serde(default = "default_nf")]
+    pub n_functions: usize,
+    /// Up axis for pictures (default y).
+    #[serde(default)]
+    pub up: Up,
+}
+
+fn default_m() -> usize {
+    60
+}
+fn default_nf() -> usize {
+    5
+}
+
+impl CollectionManifest {
+    /// Algorithm 1 options from the manifest.
+    pub fn highlight_options(&self) -> HighlightOptions {
+        HighlightOptions {
+            inner_product: self.inner_product,
+            epsilon: self.epsilon,
+            n_functions: self.n_functions,
+        }
+    }
+}
+
+fn io_err(path: &Path, e: impl std::fmt::Display) -> ConsistencyError {
+    ConsistencyError::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+/// Reads and parses a manifest.
+///
+/// # Errors
+/// [`ConsistencyError::Io`] naming the file for unreadable or malformed JSON.
+pub fn read_manifest(path: &Path) -> Result<CollectionManifest, ConsistencyError> {
+    let text = std::fs::read_to_string(path).map_err(|e| io_err(path, e))?;
+    let m: CollectionManifest = serde_json::from_str(&text).map_err(|e| io_err(path, e))?;
+    if let Correspondence::Vts(v) = &m.correspondence {
+        if v.len() != m.shapes.len() {
+            return Err(io_err(
+                path,
+                format!("{} shapes but {} .vts files", m.shapes.len(), v.len()),
+            ));
+        }
+    }
+    Ok(m)
+}
+
+/// Loads the meshes, computes (or reads from `cache`) their bases with `m`
+/// eigenpairs, and builds the collection's maps from the ground truth.
+///
+/// # Errors
+/// Mesh and `.vts` reading errors (naming the file), eigensolver errors,
+/// and size mismatches.
+pub fn load_collection(
+    manifest_path: &Path,
+    manifest: &CollectionManifest,
+    cache: Option<&BasisCache>,
+) -> Result<ShapeCollection, ConsistencyError> {
+    let dir = manifest_path.parent().unwrap_or(Path::new("."));
+    let opts = BasisOptions::default();
+    let mut shapes = Vec::new();
+    for p in &manifest.shapes {
+        let path = dir.join(p);
+        let mesh = mesh_io::read_mesh(&path).map_err(|e| io_err(&path, e))?;
+        let (basis, _report) = match cache {
+            Some(c) => c.get_or_compute(&mesh, manifest.m, &opts),
+            None => spectral_basis::compute_basis(&mesh, manifest.m, &opts),
+        }
+        .map_err(|e| io_err(&path, e))?;
+        let name = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        shapes.push(CollectionShape {
+            name,
+            basis,
+            mesh: Some(mesh),
+        });
+    }
+    match &manifest.correspondence {
+        Correspondence::Identity => {
+            let n0 = shapes[0].basis.n_vertices();
+            if let Some(bad) = shapes.iter().find(|s| s.basis.n_vertices() != n0) {
+                return Err(io_err(
+                    &dir.join(&bad.name),
+                    format!(
+                        "identity correspondence needs equal vertex counts ({} vs {n0})",
+                        bad.basis.n_vertices()
+                    ),
+                ));
+            }
+            let id: Vec<u32> = (0..n0 as u32).collect();
+            ShapeCollection::from_pointwise(shapes, manifest.m, |_, _| id.clone())
+        }
+        Correspondence::Vts(files) => {
+            let mut vts = Vec::new();
+            for (f, s) in files.iter().zip(&shapes) {
+                let path = dir.join(f);
+                let n = s.basis.n_vertices();
+                vts.push(mesh_io::read_vts(&path, Some(n)).map_err(|e| io_err(&path, e))?);
+            }
+            let meshes: Vec<mesh_io::TriMesh> = shapes
+                .iter()
+                .map(|s| s.mesh.clone().expect("loaded above"))
+                .collect();
+            ShapeCollection::from_pointwise(shapes, manifest.m, |i, j| {
+                dense_map_from_vts(&meshes[j], &vts[j], &vts[i])
+            })
+        }
+    }
+}
+
+/// The full pointwise map `T : B → A` (`target[y] = x`, one entry per vertex
+/// of `b_mesh`) from `.vts` lists into a common index space
+/// (`a_vts[k] ↔ b_vts[k]`, 0-based vertex ids after reading). Vertices of B
+/// that no `k` lists take the target of their nearest listed vertex
+/// (Euclidean, in B). Cost O(n_B · n_listed) worst case.
+pub fn dense_map_from_vts(b_mesh: &mesh_io::TriMesh, b_vts: &[u32], a_vts: &[u32]) -> Vec<u32> {
+    let n_b = b_mesh.n_vertices();
+    let mut target: Vec<Option<u32>> = vec![None; n_b];
+    for (&b, &a) in b_vts.iter().zip(a_vts) {
+        target[b as usize].get_or_insert(a);
+    }
+    let listed: Vec<usize> = (0..n_b).filter(|&y| target[y].is_some()).collect();
+    (0..n_b)
+        .map(|y| match target[y] {
+            Some(x) => x,
+            None => {
+                let p = b_mesh.positions[y];
+                let best = listed
+                    .iter()
+                    .min_by(|&&u, &&v| {
+                        let du = dist2(b_mesh.positions[u], p);
+                        let dv = dist2(b_mesh.positions[v], p);
+                        du.total_cmp(&dv)
+                    })
+                    .copied()
+                    .unwrap_or(0);
+                target[best].unwrap_or(0)
+            }
+        })
+        .collect()
+}
+
+fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
+}

@@ -1,0 +1,191 @@
+//! Weights, their normalisation and the presets.
+
+use crate::problem::PairData;
+use crate::CoupledError;
+use serde::Serialize;
+
+/// Which estimator [`crate::estimate_pair`] runs. All three share the same
+/// descriptor and commutativity terms `E₁ + E₂` and differ only in how the
+/// two directions are coupled.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Method {
+    /// Two independent one-directional solves (OBCS*12), no coupling.
+    Standard,
+    /// Coupled Functional Maps (Eynard et al. 3DV 2016): orthogonal `C₁₂`,
+    /// `C₂₁` with `μ‖C₁₂C₂₁ − I‖²` coupling (non-convex, iterative).
+    Ergb16,
+    /// Adjoint regularisation (paper §5): convex quadratic, solved exactly.
+    Adjoint,
+}
+
+/// How the weights in [`Weights`] are applied.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Weighting {
+    /// Use the weights literally on the raw `F`, `G`, `λ` (paper parity).
+    Raw,
+    /// Scale-free: eigenvalues of each shape are divided by that shape's
+    /// largest used eigenvalue `λ_{k−1}` (by Weyl's law `λ_i ≈ 4πi/area`, so
+    /// this is an area normalisation, `λ̂ ≈ λ·area/(4π(k−1))`, making both
+    /// spectra ≈ `[0, 1]`), and every weight is multiplied by the descriptor
+    /// scale `s = (‖F‖²/k₁ + ‖G‖²/k₂)/2` ([`PairData::descriptor_scale`]).
+    /// The result is invariant to rescaling the shapes and the descriptors.
+    ScaleFree,
+}
+
+/// Weights of the energy (see crate docs for the exact terms).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Weights {
+    /// `α`: commutativity `‖Δ₂C₁₂ − C₁₂Δ₁‖² + ‖Δ₁C₂₁ − C₂₁Δ₂‖²` (all methods).
+    pub alpha: f64,
+    /// `β`: area-adjoint coupling `‖C₁₂ − C₂₁ᵀ‖²` (Adjoint).
+    pub beta: f64,
+    /// `γ`: conformal-adjoint coupling `‖Δ₂C₁₂ − C₂₁ᵀΔ₁‖²` (Adjoint).
+    pub gamma: f64,
+    /// `μ`: ERGB16 invertibility coupling `‖C₁₂C₂₁ − I‖²` (Ergb16).
+    pub mu: f64,
+}
+
+/// Parameters of [`crate::estimate_pair`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[non_exhaustive]
+pub struct Params {
+    /// Estimator. Default [`Method::Adjoint`].
+    pub method: Method,
+    /// Weights. Default: scale-free `α = 1e-3, β = 1, γ = 1e-1, μ = 1`
+    /// (provisional, not yet tuned: a first FAUST check in the
+    /// `faust_fig1` example already beats the standard pipeline with them).
+    pub weights: Weights,
+    /// Weight normalisation. Default [`Weighting::ScaleFree`].
+    pub weighting: Weighting,
+    /// Guaranteed relative optimality residual `‖∇E‖/‖∇E(0)‖` of the convex
+    /// solves (Standard, Adjoint). Default `1e-10`.
+    pub tol: f64,
+    /// Iteration cap of the preconditioned CG (Adjoint). Default 20000.
+    pub max_iter: usize,
+    /// ERGB16: include the diagonality (commutativity, `α`) term.
+    /// Default `true`.
+    pub ergb16_diagonality: bool,
+    /// ERGB16: iteration cap of the alternating Procrustes–MM scheme.
+    /// Default 2000.
+    pub ergb16_max_iter: usize,
+    /// ERGB16: stop when the relative energy decrease of one sweep is below
+    /// this. Default `1e-9`.
+    pub ergb16_tol: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            method: Method::Adjoint,
+            weights: Weights {
+                alpha: 1e-3,
+                beta: 1.0,
+                gamma: 1e-1,
+                mu: 1.0,
+            },
+            weighting: Weighting::ScaleFree,
+            tol: 1e-10,
+            max_iter: 20_000,
+            ergb16_diagonality: true,
+            ergb16_max_iter: 2000,
+            ergb16_tol: 1e-9,
+        }
+    }
+}
+
+impl Params {
+    /// Scale-free defaults with another method.
+    pub fn with_method(method: Method) -> Self {
+        Self {
+            method,
+            ..Self::default()
+        }
+    }
+
+    /// Paper parity: `(α, β, γ) = (0.01, 5000, 1.13)` used literally
+    /// ([`Weighting::Raw`]) on unnormalised descriptors and eigenvalues.
+    pub fn paper() -> Self {
+        Self {
+            weights: Weights {
+                alpha: 0.01,
+                beta: 5000.0,
+                gamma: 1.13,
+                mu: 1.0,
+            },
+            weighting: Weighting::Raw,
+            ..Self::default()
+        }
+    }
+
+    /// Parity with the values reported for the authors' code:
+    /// `β = 500`, `γ = 4.54e-7`, `α = 0.01`, raw. The authors' code's own
+    /// normalisation of descriptors/eigenvalues is not available to us (no
+    /// public code in our corpora), so these are applied literally; see the
+    /// crate docs.
+    pub fn authors_code() -> Self {
+        Self {
+            weights: Weights {
+                alpha: 0.01,
+                beta: 500.0,
+                gamma: 4.54e-7,
+                mu: 1.0,
+            },
+            weighting: Weighting::Raw,
+            ..Self::default()
+        }
+    }
+
+    /// The weights and eigenvalues actually used on `data`.
+    ///
+    /// # Errors
+    /// [`CoupledError::InvalidWeight`] for negative or non-finite weights.
+    pub fn effective(&self, data: &PairData<'_>) -> Result<Effective, CoupledError> {
+        let w = self.weights;
+        for (name, value) in [
+            ("alpha", w.alpha),
+            ("beta", w.beta),
+            ("gamma", w.gamma),
+            ("mu", w.mu),
+        ] {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(CoupledError::InvalidWeight { name, value });
+            }
+        }
+        match self.weighting {
+            Weighting::Raw => Ok(Effective {
+                weights: w,
+                lambda_1: data.lambda_1.to_vec(),
+                lambda_2: data.lambda_2.to_vec(),
+            }),
+            Weighting::ScaleFree => {
+                let s = data.descriptor_scale();
+                let norm = |l: &[f64]| {
+                    let top = l.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                    let top = if top > 0.0 { top } else { 1.0 };
+                    l.iter().map(|x| x / top).collect::<Vec<_>>()
+                };
+                Ok(Effective {
+                    weights: Weights {
+                        alpha: w.alpha * s,
+                        beta: w.beta * s,
+                        gamma: w.gamma * s,
+                        mu: w.mu * s,
+                    },
+                    lambda_1: norm(data.lambda_1),
+                    lambda_2: norm(data.lambda_2),
+                })
+            }
+        }
+    }
+}
+
+/// Weights and eigenvalues after normalisation (what the solvers see).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Effective {
+    /// Weights multiplying the raw-descriptor energy terms.
+    pub weights: Weights,
+    /// Diagonal of `Δ₁` as used (`k₁`).
+    pub lambda_1: Vec<f64>,
+    /// Diagonal of `Δ₂` as used (`k₂`).
+    pub lambda_2: Vec<f64>,
+}

@@ -1,0 +1,87 @@
+//! The matrix-free PCG solve of the adjoint-coupled problem against a dense
+//! direct solve of the full (2k₁k₂)² normal equations, and its optimality.
+
+mod common;
+use common::*;
+use coupled_solve::*;
+use proptest::prelude::*;
+
+fn raw(alpha: f64, beta: f64, gamma: f64) -> Params {
+    let mut p = Params::paper();
+    p.weights = Weights {
+        alpha,
+        beta,
+        gamma,
+        mu: 1.0,
+    };
+    p
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, .. ProptestConfig::default() })]
+
+    #[test]
+    fn pcg_matches_dense_direct_solve(
+        seed in 0u64..1_000_000, k1 in 2usize..9, k2 in 2usize..9, d in 1usize..12,
+        la in -4.0f64..1.0, lb in -3.0f64..4.0, lg in -3.0f64..3.0,
+    ) {
+        let s = synthetic(k1, k2, d, 0.3, seed);
+        let params = raw(10f64.powf(la), 10f64.powf(lb), 10f64.powf(lg));
+        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+        let eff = params.effective(&data).unwrap();
+        let (c12, c21, info) = solve_adjoint_coupled(&data, &eff, 1e-10, 20_000).unwrap();
+        let (d12, d21) = solve_adjoint_dense(&data, &eff).unwrap();
+        prop_assert!(info.relative_residual <= 1e-10);
+        prop_assert!(rel(&c12, &d12) < 1e-7, "C12 {}", rel(&c12, &d12));
+        prop_assert!(rel(&c21, &d21) < 1e-7, "C21 {}", rel(&c21, &d21));
+        // energy at the dense optimum equals the reported one
+        let e_dense = adjoint_energy(&data, &eff, d12.as_ref(), d21.as_ref());
+        prop_assert!((info.energy - e_dense).abs() <= 1e-8 * e_dense.abs().max(1e-12));
+    }
+
+    #[test]
+    fn operator_is_half_the_energy_gradient(seed in 0u64..1_000_000, k in 2usize..7) {
+        // central differences of the energy vs 2(𝒜z − b): the operator
+        // really is the normal equation of the stated energy
+        let s = synthetic(k, k + 1, 4, 0.5, seed);
+        let params = raw(0.3, 2.0, 0.7);
+        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+        let eff = params.effective(&data).unwrap();
+        let sys = AdjointSystem::new(&data, &eff).unwrap();
+        let p = faer::Mat::from_fn(k + 1, k, |i, j| ((i * 3 + j * 5) % 7) as f64 / 7.0 - 0.4);
+        let q = faer::Mat::from_fn(k + 1, k, |i, j| ((i * 2 + j) % 5) as f64 / 5.0 - 0.3);
+        let (ap, aq) = sys.apply(p.as_ref(), q.as_ref());
+        let h = 1e-5;
+        for (i, j) in [(0, 0), (k, k - 1), (1, 0)] {
+            for which in 0..2 {
+                let mut pp = p.clone();
+                let mut qq = q.clone();
+                let mut pm = p.clone();
+                let mut qm = q.clone();
+                if which == 0 { pp[(i, j)] += h; pm[(i, j)] -= h; } else { qq[(i, j)] += h; qm[(i, j)] -= h; }
+                let ep = adjoint_energy(&data, &eff, pp.as_ref(), qq.transpose().to_owned().as_ref());
+                let em = adjoint_energy(&data, &eff, pm.as_ref(), qm.transpose().to_owned().as_ref());
+                let fd = (ep - em) / (2.0 * h);
+                let an = 2.0 * (if which == 0 { ap[(i, j)] } else { aq[(i, j)] } - sys.rhs()[(i, j)]);
+                prop_assert!((fd - an).abs() < 1e-5 * (1.0 + an.abs()), "{fd} vs {an}");
+            }
+        }
+    }
+}
+
+#[test]
+fn huge_beta_forces_adjoint_consistency_and_still_converges() {
+    let s = synthetic(12, 12, 5, 0.5, 3);
+    let params = raw(1e-3, 1e6, 10.0);
+    let (c12, c21, rep) = estimate_pair(
+        s.f.as_ref(),
+        s.g.as_ref(),
+        &s.lambda_1,
+        &s.lambda_2,
+        &params,
+    )
+    .unwrap();
+    assert!(rep.relative_residual <= 1e-10);
+    let gap = rel(&c12.c, &c21.c.transpose().to_owned());
+    assert!(gap < 1e-4, "C12 vs C21ᵀ: {gap}");
+}

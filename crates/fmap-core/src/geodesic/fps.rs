@@ -1,0 +1,117 @@
+//! Farthest-point sampling.
+
+use super::{EdgeGraph, ExactGeodesic, HeatSolver};
+use crate::error::FmapError;
+use mesh_io::TriMesh;
+
+/// Distance used by [`fps`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Metric {
+    /// Straight-line distance in R³.
+    Euclidean,
+    /// Shortest paths along edges ([`EdgeGraph`]).
+    Dijkstra,
+    /// Heat-method geodesics ([`HeatSolver`]).
+    Heat,
+    /// Exact polyhedral geodesics ([`ExactGeodesic`]); each new sample only
+    /// propagates up to the current covering radius.
+    Exact,
+}
+
+/// Farthest-point sampling: `samples[0] = seed_vertex`, then repeatedly the
+/// vertex farthest (in `metric`) from all chosen samples. Deterministic; ties
+/// go to the smallest vertex index. Returns `n_samples` distinct vertices
+/// (vertices of components without a sample count as infinitely far).
+///
+/// # Errors
+/// `seed_vertex ≥ n`, `n_samples > n` ([`FmapError::SizeMismatch`]) or a
+/// mesh the chosen solver rejects.
+///
+/// # Performance
+/// `n_samples` distance queries; with [`Metric::Exact`] and
+/// [`Metric::Dijkstra`] each is truncated at the current covering radius.
+pub fn fps(
+    mesh: &TriMesh,
+    n_samples: usize,
+    seed_vertex: u32,
+    metric: Metric,
+) -> Result<Vec<u32>, FmapError> {
+    let n = mesh.n_vertices();
+    if seed_vertex as usize >= n {
+        return Err(FmapError::IndexOutOfRange {
+            what: "fps seed vertex",
+            index: seed_vertex as usize,
+            bound: n,
+        });
+    }
+    if n_samples > n {
+        return Err(FmapError::SizeMismatch {
+            what: "fps samples (at most n vertices)",
+            expected: n,
+            got: n_samples,
+        });
+    }
+    if n_samples == 0 {
+        return Ok(Vec::new());
+    }
+    let row: Box<dyn Fn(u32, f64) -> Result<Vec<f64>, FmapError>> = match metric {
+        Metric::Euclidean => {
+            let pos = mesh.positions.clone();
+            Box::new(move |s, _| {
+                let p = pos[s as usize];
+                Ok(pos
+                    .iter()
+                    .map(|q| {
+                        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2))
+                            .sqrt()
+                    })
+                    .collect())
+            })
+        }
+        Metric::Dijkstra => {
+            let g = EdgeGraph::new(mesh)?;
+            Box::new(move |s, r| g.distances_within(&[s], r))
+        }
+        Metric::Heat => {
+            let h = HeatSolver::new(mesh)?;
+            Box::new(move |s, _| h.distance(&[s]))
+        }
+        Metric::Exact => {
+            let e = ExactGeodesic::new(mesh)?;
+            Box::new(move |s, r| e.distances_within(&[s], r))
+        }
+    };
+    let mut samples = Vec::with_capacity(n_samples);
+    let mut mind = vec![f64::INFINITY; n];
+    let mut next = seed_vertex;
+    loop {
+        samples.push(next);
+        mind[next as usize] = 0.0;
+        if samples.len() == n_samples {
+            break;
+        }
+        let radius = mind.iter().copied().fold(0.0f64, f64::max);
+        let d = row(next, radius)?;
+        for (m, &x) in mind.iter_mut().zip(&d) {
+            if x < *m {
+                *m = x;
+            }
+        }
+        mind[next as usize] = 0.0;
+        // farthest vertex, smallest index on ties; chosen samples have 0
+        let mut best = 0usize;
+        for v in 1..n {
+            if mind[v] > mind[best] {
+                best = v;
+            }
+        }
+        if mind[best] <= 0.0 {
+            // all remaining vertices coincide with samples: take the first unused
+            let used: std::collections::HashSet<u32> = samples.iter().copied().collect();
+            best = (0..n as u32).find(|v| !used.contains(v)).unwrap_or(0) as usize;
+        }
+        next = best as u32;
+    }
+    Ok(samples)
+}

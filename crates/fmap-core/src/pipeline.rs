@@ -1,0 +1,446 @@
+//! Descriptor pipeline and the default shape-matching pipeline.
+//!
+//! [`match_shapes`]: descriptors (WKS/HKS, subsampled, normalised, optional
+//! landmark kernels) → coefficients → [`crate::estimate`] fit at `k_init`
+//! (Laplacian + descriptor commutativity + orientation terms) → ZoomOut to
+//! `k_final` → pointwise map `T : Y → X`.
+//!
+//! # Symmetry flips
+//! Intrinsic descriptors cannot tell left from right. The default pipeline
+//! therefore fits two candidates, one with the orientation-preserving
+//! operators of Ren et al. 2018 and one with the orientation-reversing ones
+//! (target operator negated), refines both with ZoomOut, and keeps the one
+//! whose refined map commutes better with the orientation operators:
+//! score `s(C) = E₊/(E₊ + E₋)`, `E_± = Σ_q ‖C O_q ∓ P_q C‖²` on the leading
+//! `k_init × k_init` block (`s < ½` ⇔ orientation-preserving), after a short
+//! ZoomOut to `k_check = min(2·k_init, k_final)`; only the winner is refined
+//! further (ZoomOut is sequential, so this equals refining it from scratch).
+//! This needs
+//! consistently oriented faces on both meshes.
+
+use crate::error::FmapError;
+use crate::estimate::{EstimateOptions, FmapProblem, FmapSolver};
+use crate::geodesic::{fps, Metric};
+use crate::operators::orientation_operator;
+use crate::refine::{zoomout_refine, ZoomOutOptions};
+use crate::types::{FunctionalMap, PointMap};
+use faer::{Mat, MatRef, Par};
+use mesh_io::TriMesh;
+use spectral_basis::descriptors::{
+    hks, hks_default_times, wave_kernel_map, wks, wks_energies, WksOptions,
+};
+use spectral_basis::LbBasis;
+use std::time::Instant;
+
+/// Which spectral descriptor.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DescriptorKind {
+    /// Wave kernel signature with `n` automatic energies.
+    Wks {
+        /// Number of energies.
+        n: usize,
+    },
+    /// Heat kernel signature with `n` default (Sun et al.) times.
+    Hks {
+        /// Number of times.
+        n: usize,
+    },
+}
+
+/// How descriptor columns are normalised before projection.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum DescriptorNormalization {
+    /// Each shape's column divided by its own `L²(A)` norm (pyFM).
+    #[default]
+    OwnNorm,
+    /// Both shapes' columns divided by the source (X) norms (the paper's
+    /// MATLAB `build_funmap`).
+    SourceNorm,
+    /// No normalisation.
+    None,
+}
+
+/// Options of [`compute_descriptors`].
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct DescriptorOptions {
+    /// Descriptor family. Default WKS with 100 energies.
+    pub kind: DescriptorKind,
+    /// Eigenpairs used to compute descriptors (`≤ basis.k()`). Default 50.
+    pub k_descr: usize,
+    /// Keep every `subsample`-th column. Default 5.
+    pub subsample: usize,
+    /// Column normalisation. Default [`DescriptorNormalization::OwnNorm`].
+    pub normalization: DescriptorNormalization,
+    /// Landmark pairs `(x, y)`: appends the wave kernel maps at each pair
+    /// (same subsampling). Default none.
+    pub landmarks: Vec<(u32, u32)>,
+}
+
+impl Default for DescriptorOptions {
+    fn default() -> Self {
+        Self {
+            kind: DescriptorKind::Wks { n: 100 },
+            k_descr: 50,
+            subsample: 5,
+            normalization: DescriptorNormalization::OwnNorm,
+            landmarks: Vec::new(),
+        }
+    }
+}
+
+fn truncated_basis(b: &LbBasis, k: usize) -> LbBasis {
+    LbBasis {
+        eigenvalues: b.eigenvalues[..k].to_vec(),
+        vectors: b.truncated(k).to_owned(),
+        mass: b.mass.clone(),
+    }
+}
+
+fn every(m: Mat<f64>, s: usize) -> Mat<f64> {
+    let cols: Vec<usize> = (0..m.ncols()).step_by(s.max(1)).collect();
+    Mat::from_fn(m.nrows(), cols.len(), |i, j| m[(i, cols[j])])
+}
+
+fn l2_norms(m: MatRef<'_, f64>, mass: &[f64]) -> Vec<f64> {
+    (0..m.ncols())
+        .map(|j| {
+            (0..m.nrows())
+                .map(|i| mass[i] * m[(i, j)].powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .collect()
+}
+
+fn scale_cols(m: &mut Mat<f64>, norms: &[f64]) {
+    for (j, &n) in norms.iter().enumerate() {
+        if n > 0.0 {
+            for i in 0..m.nrows() {
+                m[(i, j)] /= n;
+            }
+        }
+    }
+}
+
+/// Per-vertex descriptors on both shapes (`n_X × m`, `n_Y × m`).
+///
+/// # Errors
+/// [`FmapError::IndexOutOfRange`] for a bad landmark,
+/// [`FmapError::SizeMismatch`] if `k_descr` exceeds a basis.
+///
+/// # Performance
+/// `O(n·k_descr·n_descr)` per shape.
+pub fn compute_descriptors(
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
+    opts: &DescriptorOptions,
+) -> Result<(Mat<f64>, Mat<f64>), FmapError> {
+    for b in [basis_x, basis_y] {
+        if opts.k_descr > b.k() || opts.k_descr < 3 {
+            return Err(FmapError::SizeMismatch {
+                what: "descriptor eigenpairs k_descr (3 ≤ k_descr ≤ basis k)",
+                expected: b.k(),
+                got: opts.k_descr,
+            });
+        }
+    }
+    for &(lx, ly) in &opts.landmarks {
+        for (l, b, what) in [
+            (lx, basis_x, "landmark on X"),
+            (ly, basis_y, "landmark on Y"),
+        ] {
+            if l as usize >= b.n_vertices() {
+                return Err(FmapError::IndexOutOfRange {
+                    what,
+                    index: l as usize,
+                    bound: b.n_vertices(),
+                });
+            }
+        }
+    }
+    let per_shape = |b: &LbBasis, lms: Vec<u32>| -> Mat<f64> {
+        let tb = truncated_basis(b, opts.k_descr);
+        let wopts = WksOptions::default();
+        let base = match opts.kind {
+            DescriptorKind::Wks { n } => wks(&tb, n, &wopts),
+            DescriptorKind::Hks { n } => hks(&tb, &hks_default_times(&tb, n)),
+        };
+        let mut blocks = vec![every(base, opts.subsample)];
+        if !lms.is_empty() {
+            let n = match opts.kind {
+                DescriptorKind::Wks { n } | DescriptorKind::Hks { n } => n,
+            };
+            let (energies, sigma) = wks_energies(&tb, n, &wopts);
+            for l in lms {
+                blocks.push(every(
+                    wave_kernel_map(&tb, l as usize, &energies, sigma),
+                    opts.subsample,
+                ));
+            }
+        }
+        let total: usize = blocks.iter().map(|b| b.ncols()).sum();
+        let mut out = Mat::<f64>::zeros(b.n_vertices(), total);
+        let mut c = 0;
+        for blk in blocks {
+            out.as_mut().subcols_mut(c, blk.ncols()).copy_from(&blk);
+            c += blk.ncols();
+        }
+        out
+    };
+    let mut dx = per_shape(basis_x, opts.landmarks.iter().map(|p| p.0).collect());
+    let mut dy = per_shape(basis_y, opts.landmarks.iter().map(|p| p.1).collect());
+    match opts.normalization {
+        DescriptorNormalization::OwnNorm => {
+            let nx = l2_norms(dx.as_ref(), &basis_x.mass);
+            let ny = l2_norms(dy.as_ref(), &basis_y.mass);
+            scale_cols(&mut dx, &nx);
+            scale_cols(&mut dy, &ny);
+        }
+        DescriptorNormalization::SourceNorm => {
+            let nx = l2_norms(dx.as_ref(), &basis_x.mass);
+            scale_cols(&mut dx, &nx);
+            scale_cols(&mut dy, &nx);
+        }
+        DescriptorNormalization::None => {}
+    }
+    Ok((dx, dy))
+}
+
+/// Options of [`match_shapes`].
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct PipelineOptions {
+    /// Descriptor options.
+    pub descriptors: DescriptorOptions,
+    /// Size of the initial fit `k_init × k_init`. Default 20.
+    pub k_init: usize,
+    /// Estimation options (default `ScaleFree` preset).
+    pub estimate: EstimateOptions,
+    /// ZoomOut target size. Default 100.
+    pub k_final: usize,
+    /// ZoomOut step. Default 1.
+    pub zoomout_step: usize,
+    /// Euclidean farthest-point samples per shape for ZoomOut (`None` = all
+    /// vertices). Default `Some(1000)`.
+    pub zoomout_samples: Option<usize>,
+    /// Fit and refine the orientation-reversing candidate too and keep the
+    /// better-oriented one (see module docs). Default true.
+    pub flip_check: bool,
+    /// Parallelism. Default `Par::Seq`.
+    pub par: Par,
+}
+
+impl Default for PipelineOptions {
+    fn default() -> Self {
+        Self {
+            descriptors: DescriptorOptions::default(),
+            k_init: 20,
+            estimate: EstimateOptions::default(),
+            k_final: 100,
+            zoomout_step: 1,
+            zoomout_samples: Some(1000),
+            flip_check: true,
+            par: Par::Seq,
+        }
+    }
+}
+
+/// One orientation candidate of [`match_shapes`].
+#[derive(Clone, Debug)]
+pub struct Candidate {
+    /// Whether the fit used orientation-reversing operators.
+    pub reversing: bool,
+    /// Initial fit `C_{X,Y}` (`k_init × k_init`).
+    pub init: FunctionalMap,
+    /// ZoomOut result at the check size `k_check × k_check`
+    /// (`k_check = min(2·k_init, k_final)`).
+    pub checked: FunctionalMap,
+    /// Orientation score `E₊/(E₊+E₋)` of `checked` (below ½:
+    /// orientation-preserving).
+    pub orientation_score: f64,
+}
+
+/// Wall-clock seconds of the stages of [`match_shapes`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PipelineTimings {
+    /// Descriptors, projections and operators.
+    pub descriptors: f64,
+    /// Farthest-point sampling for ZoomOut.
+    pub sampling: f64,
+    /// Initial fits (all candidates).
+    pub fit: f64,
+    /// ZoomOut to the check size (all candidates).
+    pub check: f64,
+    /// ZoomOut of the winner to `k_final` incl. the final recovery.
+    pub zoomout: f64,
+}
+
+/// Output of [`match_shapes`].
+#[derive(Clone, Debug)]
+pub struct MatchResult {
+    /// The chosen `T : Y → X` (`target[y] = x`).
+    pub point_map: PointMap,
+    /// The chosen refined `C_{X,Y}` (`k_final × k_final`).
+    pub fmap: FunctionalMap,
+    /// ZoomOut fixed-point residual of the result.
+    pub zoomout_residual: f64,
+    /// All candidates (one, or two with `flip_check`), chosen one first.
+    pub candidates: Vec<Candidate>,
+    /// Stage timings.
+    pub timings: PipelineTimings,
+}
+
+fn orientation_score(c: MatRef<'_, f64>, ops: &[(Mat<f64>, Mat<f64>)]) -> f64 {
+    let k = ops.first().map(|o| o.0.nrows()).unwrap_or(0);
+    if k == 0 {
+        return 0.5;
+    }
+    let cb = c.submatrix(0, 0, k, k);
+    let (mut ep, mut em) = (0.0, 0.0);
+    for (o, p) in ops {
+        let a = cb * o;
+        let b = p * cb;
+        ep += (&a - &b).squared_norm_l2();
+        em += (&a + &b).squared_norm_l2();
+    }
+    if ep + em > 0.0 {
+        ep / (ep + em)
+    } else {
+        0.5
+    }
+}
+
+/// The default matching pipeline; returns `T : Y → X`.
+///
+/// # Errors
+/// Degenerate meshes, size mismatches between meshes and bases, bases
+/// smaller than `k_final`, and estimation failures.
+///
+/// # Performance
+/// Dominated by ZoomOut (`(k_final − k_init)/step` NN searches over the
+/// samples) and the final full-resolution NN search (`O(n_X n_Y k_final)`);
+/// doubled with `flip_check`.
+pub fn match_shapes(
+    mesh_x: &TriMesh,
+    basis_x: &LbBasis,
+    mesh_y: &TriMesh,
+    basis_y: &LbBasis,
+    opts: &PipelineOptions,
+) -> Result<MatchResult, FmapError> {
+    for (m, b, what) in [
+        (mesh_x, basis_x, "basis_x vertices"),
+        (mesh_y, basis_y, "basis_y vertices"),
+    ] {
+        if m.n_vertices() != b.n_vertices() {
+            return Err(FmapError::SizeMismatch {
+                what,
+                expected: m.n_vertices(),
+                got: b.n_vertices(),
+            });
+        }
+        if b.k() < opts.k_final || opts.k_final < opts.k_init {
+            return Err(FmapError::SizeMismatch {
+                what: "basis size vs k_final",
+                expected: opts.k_final,
+                got: b.k(),
+            });
+        }
+    }
+    let k = opts.k_init;
+    let mut timings = PipelineTimings::default();
+    let clock = Instant::now();
+    let (dx, dy) = compute_descriptors(basis_x, basis_y, &opts.descriptors)?;
+    let mut problem =
+        FmapProblem::from_descriptors(basis_x, k, dx.as_ref(), basis_y, k, dy.as_ref());
+    if opts.estimate.w_dcomm > 0.0 {
+        problem.add_multiplication_ops(basis_x, dx.as_ref(), basis_y, dy.as_ref());
+    }
+    let col = |m: &Mat<f64>, j: usize| -> Vec<f64> { m.col(j).iter().copied().collect() };
+    let need_orient = opts.estimate.w_orient > 0.0 || opts.flip_check;
+    let mut orient_x = Vec::new();
+    let mut orient_y = Vec::new();
+    if need_orient {
+        for j in 0..dx.ncols() {
+            orient_x.push(orientation_operator(
+                mesh_x,
+                basis_x,
+                k,
+                &col(&dx, j),
+                false,
+                false,
+            )?);
+            orient_y.push(orientation_operator(
+                mesh_y,
+                basis_y,
+                k,
+                &col(&dy, j),
+                false,
+                false,
+            )?);
+        }
+    }
+    let pres: Vec<(Mat<f64>, Mat<f64>)> = orient_x
+        .iter()
+        .cloned()
+        .zip(orient_y.iter().cloned())
+        .collect();
+    timings.descriptors = clock.elapsed().as_secs_f64();
+    let clock = Instant::now();
+    let samples = |m: &TriMesh| -> Result<Option<Vec<u32>>, FmapError> {
+        match opts.zoomout_samples {
+            Some(s) if s < m.n_vertices() => {
+                Ok(Some(fps(m, s.max(opts.k_final), 0, Metric::Euclidean)?))
+            }
+            _ => Ok(None),
+        }
+    };
+    let mut zo = ZoomOutOptions::to_size(opts.k_final, opts.zoomout_step);
+    zo.samples_x = samples(mesh_x)?;
+    zo.samples_y = samples(mesh_y)?;
+    zo.par = opts.par;
+    timings.sampling = clock.elapsed().as_secs_f64();
+    let k_check = (2 * k).min(opts.k_final);
+    let mut zo_check = zo.clone();
+    zo_check.k_final_x = k_check;
+    zo_check.k_final_y = k_check;
+    let reversals: &[bool] = if opts.flip_check {
+        &[false, true]
+    } else {
+        &[false]
+    };
+    let mut candidates = Vec::new();
+    for &reversing in reversals {
+        let mut p = problem.clone();
+        if opts.estimate.w_orient > 0.0 {
+            p.orient_ops = pres
+                .iter()
+                .map(|(a, b)| (a.clone(), if reversing { -b } else { b.clone() }))
+                .collect();
+        }
+        let clock = Instant::now();
+        let est = FmapSolver::new(&p, &opts.estimate)?.solve()?;
+        timings.fit += clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        let (checked, _) =
+            crate::refine::zoomout::upsample(est.map.c.clone(), basis_x, basis_y, &zo_check)?;
+        timings.check += clock.elapsed().as_secs_f64();
+        candidates.push(Candidate {
+            reversing,
+            init: est.map,
+            orientation_score: orientation_score(checked.as_ref(), &pres),
+            checked: FunctionalMap::new(checked),
+        });
+    }
+    candidates.sort_by(|a, b| a.orientation_score.total_cmp(&b.orientation_score));
+    let clock = Instant::now();
+    let z = zoomout_refine(&candidates[0].checked, basis_x, basis_y, &zo)?;
+    timings.zoomout = clock.elapsed().as_secs_f64();
+    Ok(MatchResult {
+        point_map: z.point_map,
+        fmap: z.map,
+        zoomout_residual: z.fixed_point_residual,
+        candidates,
+        timings,
+    })
+}

@@ -1,0 +1,211 @@
+//! ZoomOut (Melzi, Ren, Rodolà, Sharma, Wonka, Ovsjanikov 2019).
+//!
+//! Starting from `C_{X,Y}` of size `k_y0 × k_x0`, repeat until the target
+//! size: recover `T : Y → X` from the current `C` by nearest neighbours
+//! (rows of `Φ_Y[:, :k_y]` among rows of `Φ_X[:, :k_x] Cᵀ`), then convert
+//! `T` back at the next size (`k + step`). With sample sets `S_X`, `S_Y`
+//! (e.g. farthest-point samples) the NN search runs between the sampled rows
+//! only and the conversion is the least-squares `Φ_Y[S_Y]⁺ Φ_X[T(S_Y)]`;
+//! otherwise it is the area-weighted `Φ_Yᵀ A_Y Π Φ_X`. The last `T` is always
+//! computed on all vertices of Y.
+
+use crate::convert::{check_indices, gather_rows, lstsq, nn_rows, pointwise_to_fmap};
+use crate::error::{check_finite_mat, FmapError};
+use crate::types::{FunctionalMap, PointMap};
+use faer::Par;
+use spectral_basis::LbBasis;
+
+/// Options of [`zoomout_refine`].
+#[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
+pub struct ZoomOutOptions {
+    /// Final size `k_x1` (columns). Default 100.
+    pub k_final_x: usize,
+    /// Final size `k_y1` (rows). Default 100.
+    pub k_final_y: usize,
+    /// Basis functions added per step. Default 1.
+    pub step: usize,
+    /// Sampled vertices of X (rows of the NN index); `None` = all.
+    pub samples_x: Option<Vec<u32>>,
+    /// Sampled vertices of Y (queries and least-squares rows); `None` = all.
+    /// Needs at least `k_final_y` samples.
+    pub samples_y: Option<Vec<u32>>,
+    /// Parallelism of the NN searches and products. Default `Par::Seq`.
+    pub par: Par,
+}
+
+impl Default for ZoomOutOptions {
+    fn default() -> Self {
+        Self {
+            k_final_x: 100,
+            k_final_y: 100,
+            step: 1,
+            samples_x: None,
+            samples_y: None,
+            par: Par::Seq,
+        }
+    }
+}
+
+impl ZoomOutOptions {
+    /// Square target size `k × k` with the given step, other fields default.
+    pub fn to_size(k: usize, step: usize) -> Self {
+        Self {
+            k_final_x: k,
+            k_final_y: k,
+            step,
+            ..Self::default()
+        }
+    }
+}
+
+/// Output of [`zoomout_refine`].
+#[derive(Clone, Debug)]
+pub struct ZoomOutResult {
+    /// `C_{X,Y}` of size `k_final_y × k_final_x`.
+    pub map: FunctionalMap,
+    /// `T : Y → X` recovered (on all of Y) from the final `C`.
+    pub point_map: PointMap,
+    /// Number of upsampling steps.
+    pub steps: usize,
+    /// Fixed-point residual `‖C(T) − C‖_F / ‖C‖_F`, `C(T)` the area-weighted
+    /// pull-back of the final `T` at the final size: 0 iff one more ZoomOut
+    /// round would not change `C`. An intrinsic quality indicator.
+    pub fixed_point_residual: f64,
+}
+
+/// Runs ZoomOut from `c0` (`k_y0 × k_x0`) up to the sizes in `opts`.
+///
+/// # Panics
+/// If the final sizes exceed the bases or are smaller than `c0`, or
+/// `step == 0`.
+///
+/// # Errors
+/// Non-finite `c0`, out-of-range samples, too few samples for the
+/// least-squares conversion.
+///
+/// # Performance
+/// Per step one NN search over `|S_X|` points with `|S_Y|` queries in `k_y`
+/// dimensions (brute force GEMM `O(|S_X||S_Y|k)` above
+/// [`crate::nn_search::KD_TREE_MAX_DIM`]) and an `O(|S_Y| k²)` conversion.
+pub fn zoomout_refine(
+    c0: &FunctionalMap,
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
+    opts: &ZoomOutOptions,
+) -> Result<ZoomOutResult, FmapError> {
+    check_finite_mat("initial functional map", c0.c.as_ref())?;
+    assert!(opts.step > 0, "ZoomOut step must be positive");
+    let (kfx, kfy) = (opts.k_final_x, opts.k_final_y);
+    assert!(
+        kfx <= basis_x.k() && kfy <= basis_y.k(),
+        "ZoomOut target larger than the bases"
+    );
+    assert!(
+        kfx >= c0.k_from() && kfy >= c0.k_to(),
+        "ZoomOut target smaller than the initial map"
+    );
+    if let Some(s) = &opts.samples_x {
+        check_indices("ZoomOut samples_x", s, basis_x.n_vertices())?;
+        if s.is_empty() {
+            return Err(FmapError::Empty {
+                what: "ZoomOut samples_x",
+            });
+        }
+    }
+    if let Some(s) = &opts.samples_y {
+        check_indices("ZoomOut samples_y", s, basis_y.n_vertices())?;
+        if s.len() < kfy {
+            return Err(FmapError::TooFewSamples {
+                needed: kfy,
+                got: s.len(),
+            });
+        }
+    }
+    let (c, steps) = upsample(c0.c.clone(), basis_x, basis_y, opts)?;
+    let target = nn_rows(
+        basis_x.truncated(kfx),
+        basis_y.truncated(kfy),
+        c.as_ref(),
+        None,
+        None,
+        opts.par,
+    );
+    let point_map = PointMap {
+        target,
+        n_target: basis_x.n_vertices(),
+    };
+    let back = pointwise_to_fmap(&point_map, basis_x, kfx, basis_y, kfy, opts.par)?;
+    let cn = c.norm_l2();
+    let fixed_point_residual = if cn > 0.0 {
+        (&back.c - &c).norm_l2() / cn
+    } else {
+        0.0
+    };
+    Ok(ZoomOutResult {
+        map: FunctionalMap::new(c),
+        point_map,
+        steps,
+        fixed_point_residual,
+    })
+}
+
+/// The upsampling loop of ZoomOut without the final full-resolution
+/// recovery: returns `C` at the target size and the number of steps.
+/// Inputs must already be validated by the caller.
+pub(crate) fn upsample(
+    c0: faer::Mat<f64>,
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
+    opts: &ZoomOutOptions,
+) -> Result<(faer::Mat<f64>, usize), FmapError> {
+    let (kfx, kfy) = (opts.k_final_x, opts.k_final_y);
+    let mut c = c0;
+    let mut steps = 0;
+    // Rows of the bases restricted to the samples (all columns we will need).
+    let phi_x_s = opts
+        .samples_x
+        .as_ref()
+        .map(|s| gather_rows(basis_x.truncated(kfx), s));
+    let phi_y_s = opts
+        .samples_y
+        .as_ref()
+        .map(|s| gather_rows(basis_y.truncated(kfy), s));
+    while c.ncols() < kfx || c.nrows() < kfy {
+        let (ky, kx) = (c.nrows(), c.ncols());
+        let px = match &phi_x_s {
+            Some(m) => m.as_ref().subcols(0, kx),
+            None => basis_x.truncated(kx),
+        };
+        let py = match &phi_y_s {
+            Some(m) => m.as_ref().subcols(0, ky),
+            None => basis_y.truncated(ky),
+        };
+        let nn = nn_rows(px, py, c.as_ref(), None, None, opts.par);
+        let (kx1, ky1) = ((kx + opts.step).min(kfx), (ky + opts.step).min(kfy));
+        c = match (&opts.samples_y, &phi_y_s) {
+            (Some(_), Some(pys)) => {
+                // Targets as vertices of X.
+                let tx: Vec<u32> = match &opts.samples_x {
+                    Some(sx) => nn.iter().map(|&i| sx[i as usize]).collect(),
+                    None => nn,
+                };
+                let b = gather_rows(basis_x.truncated(kx1), &tx);
+                lstsq(pys.as_ref().subcols(0, ky1), b.as_ref())?
+            }
+            _ => {
+                let target: Vec<u32> = match &opts.samples_x {
+                    Some(sx) => nn.iter().map(|&i| sx[i as usize]).collect(),
+                    None => nn,
+                };
+                let t = PointMap {
+                    target,
+                    n_target: basis_x.n_vertices(),
+                };
+                pointwise_to_fmap(&t, basis_x, kx1, basis_y, ky1, opts.par)?.c
+            }
+        };
+        steps += 1;
+    }
+    Ok((c, steps))
+}

@@ -1,0 +1,101 @@
+//! Descriptor pipeline and match_shapes on generated meshes.
+mod common;
+
+use common::{deformed, dense_basis, permuted};
+use faer::Mat;
+use fmap_core::pipeline::{
+    compute_descriptors, match_shapes, DescriptorKind, DescriptorNormalization, DescriptorOptions,
+    PipelineOptions,
+};
+use fmap_core::FmapError;
+
+fn l2(m: &Mat<f64>, j: usize, mass: &[f64]) -> f64 {
+    (0..m.nrows())
+        .map(|i| mass[i] * m[(i, j)].powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+#[test]
+fn descriptor_subsampling_normalisation_and_landmarks() {
+    let x = mesh_gen::icosphere(2);
+    let y = deformed(&x, 0.1);
+    let (bx, by) = (dense_basis(&x, 30), dense_basis(&y, 30));
+    let mut o = DescriptorOptions::default();
+    o.k_descr = 30;
+    o.kind = DescriptorKind::Wks { n: 40 };
+    o.subsample = 4;
+    let (dx, dy) = compute_descriptors(&bx, &by, &o).unwrap();
+    assert_eq!((dx.ncols(), dy.ncols()), (10, 10));
+    for j in 0..10 {
+        assert!((l2(&dx, j, &bx.mass) - 1.0).abs() < 1e-12);
+        assert!((l2(&dy, j, &by.mass) - 1.0).abs() < 1e-12);
+    }
+    o.normalization = DescriptorNormalization::SourceNorm;
+    o.landmarks = vec![(0, 0), (5, 5)];
+    o.kind = DescriptorKind::Hks { n: 40 };
+    let (sx, sy) = compute_descriptors(&bx, &by, &o).unwrap();
+    assert_eq!(sx.ncols(), 30);
+    // Source norm: X columns unit, Y columns scaled by the same factors.
+    let (raw_x, raw_y) = {
+        let mut r = o.clone();
+        r.normalization = DescriptorNormalization::None;
+        compute_descriptors(&bx, &by, &r).unwrap()
+    };
+    for j in 0..30 {
+        assert!((l2(&sx, j, &bx.mass) - 1.0).abs() < 1e-12);
+        let f = raw_x[(3, j)] / sx[(3, j)];
+        assert!((raw_y[(7, j)] / f - sy[(7, j)]).abs() < 1e-12 * (1.0 + sy[(7, j)].abs()));
+    }
+    o.landmarks = vec![(0, 9999)];
+    assert!(matches!(
+        compute_descriptors(&bx, &by, &o),
+        Err(FmapError::IndexOutOfRange { .. })
+    ));
+}
+
+#[test]
+fn match_shapes_recovers_permuted_mirror_symmetric_shape() {
+    // `deformed` is mirror-symmetric (y ↦ −y): intrinsic descriptors cannot
+    // tell the two halves apart, the orientation check must.
+    let x = deformed(&mesh_gen::icosphere(3), 0.15);
+    let n = x.n_vertices();
+    let (y, perm) = permuted(&x, 21);
+    let (bx, by) = (dense_basis(&x, 40), dense_basis(&y, 40));
+    let mut o = PipelineOptions::default();
+    o.descriptors.k_descr = 40;
+    o.k_init = 15;
+    o.k_final = 40;
+    o.zoomout_samples = Some(300);
+    let res = match_shapes(&x, &bx, &y, &by, &o).unwrap();
+    let correct = res
+        .point_map
+        .target
+        .iter()
+        .zip(&perm)
+        .filter(|(a, b)| a == b)
+        .count();
+    assert!(correct as f64 >= 0.95 * n as f64, "{correct}/{n} exact");
+    assert_eq!(res.candidates.len(), 2);
+    assert!(!res.candidates[0].reversing);
+    assert!(res.candidates[0].orientation_score < 0.5 && res.candidates[1].orientation_score > 0.5);
+    assert_eq!((res.fmap.k_to(), res.fmap.k_from()), (40, 40));
+}
+
+#[test]
+fn match_shapes_rejects_mismatched_inputs() {
+    let x = mesh_gen::icosphere(2);
+    let bx = dense_basis(&x, 30);
+    let o = PipelineOptions::default(); // k_final = 100 > 30
+    assert!(matches!(
+        match_shapes(&x, &bx, &x, &bx, &o),
+        Err(FmapError::SizeMismatch { .. })
+    ));
+    let small = mesh_gen::icosphere(1);
+    let mut o2 = PipelineOptions::default();
+    o2.k_final = 30;
+    assert!(matches!(
+        match_shapes(&small, &bx, &x, &bx, &o2),
+        Err(FmapError::SizeMismatch { .. })
+    ));
+}

@@ -1,0 +1,138 @@
+//! ICP, ZoomOut and shape differences.
+mod common;
+
+use common::{deformed, dense_basis, max_abs_diff, permuted};
+use faer::{Mat, Par};
+use fmap_core::convert::pointwise_to_fmap;
+use fmap_core::refine::icp::nearest_orthogonal;
+use fmap_core::refine::{icp_refine, zoomout_refine, IcpOptions, ShapeDifference, ZoomOutOptions};
+use fmap_core::{FunctionalMap, PointMap};
+
+fn truncate(c: &FunctionalMap, k: usize) -> FunctionalMap {
+    FunctionalMap::new(c.c.as_ref().submatrix(0, 0, k, k).to_owned())
+}
+
+#[test]
+fn icp_output_is_orthogonal_and_recovers_isometry() {
+    let x = deformed(&mesh_gen::icosphere(2), 0.15);
+    let (y, perm) = permuted(&x, 3);
+    let k = 20;
+    let (bx, by) = (dense_basis(&x, k), dense_basis(&y, k));
+    let gt = pointwise_to_fmap(
+        &PointMap::new(perm.clone(), x.n_vertices()),
+        &bx,
+        k,
+        &by,
+        k,
+        Par::Seq,
+    )
+    .unwrap();
+    // Perturb the ground truth, then refine.
+    let noisy = FunctionalMap::new(&gt.c + common::random_mat(k, k, 1) * faer::Scale(0.05));
+    let res = icp_refine(&noisy, &bx, &by, &IcpOptions::default()).unwrap();
+    let ctc = res.map.c.transpose() * &res.map.c;
+    assert!(max_abs_diff(&ctc, &Mat::identity(k, k)) < 1e-10);
+    assert_eq!(res.point_map.target, perm);
+    // Rectangular: semi-orthogonal.
+    let rect = FunctionalMap::new(gt.c.as_ref().submatrix(0, 0, 12, 20).to_owned());
+    let r = icp_refine(&rect, &bx, &by, &IcpOptions::default()).unwrap();
+    let cct = &r.map.c * r.map.c.transpose();
+    assert!(max_abs_diff(&cct, &Mat::identity(12, 12)) < 1e-10);
+}
+
+#[test]
+fn nearest_orthogonal_determinant_fix() {
+    // A reflection stays a reflection unless forced to a rotation.
+    let mut m = Mat::<f64>::identity(4, 4);
+    m[(3, 3)] = -0.5;
+    let keep = nearest_orthogonal(m.as_ref(), false).unwrap();
+    assert!((keep.determinant() + 1.0).abs() < 1e-12);
+    let rot = nearest_orthogonal(m.as_ref(), true).unwrap();
+    assert!((rot.determinant() - 1.0).abs() < 1e-12);
+    assert!(max_abs_diff(&(rot.transpose() * &rot), &Mat::identity(4, 4)) < 1e-12);
+    assert!(max_abs_diff(&rot, &Mat::identity(4, 4)) < 1e-12);
+}
+
+#[test]
+fn zoomout_at_full_rank_with_correct_map_is_a_fixed_point() {
+    let x = mesh_gen::icosphere(1);
+    let n = x.n_vertices();
+    let (y, perm) = permuted(&x, 11);
+    let (bx, by) = (dense_basis(&x, n), dense_basis(&y, n));
+    let t = PointMap::new(perm.clone(), n);
+    let gt = pointwise_to_fmap(&t, &bx, n, &by, n, Par::Seq).unwrap();
+    let res = zoomout_refine(&gt, &bx, &by, &ZoomOutOptions::to_size(n, 1)).unwrap();
+    assert_eq!(res.steps, 0);
+    assert_eq!(res.point_map, t);
+    assert!(res.fixed_point_residual < 1e-12);
+    assert!(max_abs_diff(&res.map.c, &gt.c) < 1e-12);
+}
+
+#[test]
+fn zoomout_upsamples_truncated_ground_truth_to_exact_map() {
+    // Non-symmetric shape and a permuted copy: exact isometry.
+    let x = deformed(&mesh_gen::icosphere(2), 0.15);
+    let n = x.n_vertices();
+    let (y, perm) = permuted(&x, 5);
+    let k1 = 60;
+    let (bx, by) = (dense_basis(&x, k1), dense_basis(&y, k1));
+    let t = PointMap::new(perm.clone(), n);
+    let gt = pointwise_to_fmap(&t, &bx, k1, &by, k1, Par::Seq).unwrap();
+    for (samples, step) in [
+        (None, 1),
+        (Some((0..n as u32).step_by(2).collect::<Vec<_>>()), 4),
+    ] {
+        let mut o = ZoomOutOptions::to_size(k1, step);
+        if let Some(s) = &samples {
+            o.samples_x = Some(s.clone());
+            // Samples of Y are the images of the samples of X under T⁻¹.
+            let mut inv = vec![0u32; n];
+            for (yy, &xx) in perm.iter().enumerate() {
+                inv[xx as usize] = yy as u32;
+            }
+            o.samples_y = Some(s.iter().map(|&v| inv[v as usize]).collect());
+        }
+        let res = zoomout_refine(&truncate(&gt, 8), &bx, &by, &o).unwrap();
+        assert_eq!(res.point_map, t, "samples {:?}", samples.is_some());
+        assert!(max_abs_diff(&res.map.c, &gt.c) < 1e-8);
+        assert!(res.fixed_point_residual < 1e-8);
+    }
+}
+
+#[test]
+fn shape_differences_of_an_isometry_are_identity() {
+    let x = deformed(&mesh_gen::icosphere(2), 0.15);
+    let n = x.n_vertices();
+    let (y, perm) = permuted(&x, 8);
+    let (bx, by) = (dense_basis(&x, n), dense_basis(&y, n));
+    let c = pointwise_to_fmap(&PointMap::new(perm, n), &bx, n, &by, n, Par::Seq).unwrap();
+    let da = ShapeDifference::area(&c);
+    assert!(
+        da.deviation_from_identity() < 1e-8,
+        "{}",
+        da.deviation_from_identity()
+    );
+    let dc = ShapeDifference::conformal(&c, &bx.eigenvalues, &by.eigenvalues, 1e-9);
+    assert!(
+        dc.deviation_from_identity() < 1e-6,
+        "{}",
+        dc.deviation_from_identity()
+    );
+    assert!((0..n).all(|j| dc.matrix[(0, j)] == 0.0));
+}
+
+#[test]
+fn shape_differences_detect_area_distortion() {
+    // Identity map onto a deformed copy: area changes, D^A ≠ I.
+    let x = mesh_gen::icosphere(2);
+    let y = deformed(&x, 0.2);
+    let n = x.n_vertices();
+    let (bx, by) = (dense_basis(&x, n), dense_basis(&y, n));
+    let c = pointwise_to_fmap(&PointMap::identity(n), &bx, n, &by, n, Par::Seq).unwrap();
+    let da = ShapeDifference::area(&c);
+    // Full rank: D^A = Φ_Xᵀ A_Y Φ_X (A_Y in X's vertex order), trace = Σ a_Y/a_X.
+    let tr: f64 = (0..n).map(|i| da.matrix[(i, i)]).sum();
+    let expect: f64 = (0..n).map(|i| by.mass[i] / bx.mass[i]).sum();
+    assert!((tr - expect).abs() < 1e-8 * expect);
+    assert!(da.deviation_from_identity() > 0.1);
+}

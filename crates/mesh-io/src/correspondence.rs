@@ -1,0 +1,344 @@
+//! Correspondence files: `.vts` (1-based), plain 0-based vertex maps, and the
+//! self-describing `adjmap-map` format, plus ground truth from `.vts` pairs.
+//!
+//! # Formats
+//! | format | one line per | index base | header |
+//! |---|---|---|---|
+//! | `.vts` (FAUST_r, TOSCA_r, SCAPE_a) | entry `k` | **1** | none |
+//! | plain vertex map (pyFM `lion2cat`) | source vertex `i` | 0 | none |
+//! | `adjmap-map` (ours) | source vertex `i` | given | `# adjmap-map v1 from=<n_from> to=<n_to> base=<0\|1>` |
+//!
+//! All readers return **0-based** `u32` indices. Each non-empty line holds one
+//! integer (surrounding whitespace and CRLF allowed); blank lines are only
+//! allowed at the end of the file, so line `k` is always entry `k`.
+//! When a vertex count is given every index is checked against it
+//! ([`MeshIoError::IndexOutOfRange`] with the line number).
+//!
+//! ## `adjmap-map` v1
+//! ```text
+//! # adjmap-map v1 from=4 to=3 base=0
+//! 0
+//! 2
+//! 2
+//! 1
+//! ```
+//! It stores a pointwise map `T: from → to`: line `i` after the header is
+//! `T(i)`, an index into the `to` shape, written in base `base`. There are
+//! exactly `n_from` entries, each `< n_to`. Further `key=value` fields in the
+//! header are ignored (forward compatibility); `#` lines after the header are
+//! comments. In `fmap-core` terms a file with `from = Y`, `to = X` is the
+//! `PointMap { target, n_target: n_X }` that induces `C_{X,Y}` (`k_Y × k_X`).
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::atomic::write_atomic;
+use crate::error::{Location, MeshIoError, Result};
+use crate::text::{parse_i64, show};
+
+/// A pointwise map `T: from → to` with its shape sizes, as stored in an
+/// `adjmap-map` file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct MapFile {
+    /// Number of vertices of the source shape (`= target.len()`).
+    pub n_from: usize,
+    /// Number of vertices of the target shape (every entry is `< n_to`).
+    pub n_to: usize,
+    /// `target[i] = T(i)`, 0-based.
+    pub target: Vec<u32>,
+}
+
+/// Parses index lines starting at `first_line` (1-based line number of the
+/// first line of `data`), subtracting `base`, checking `< n` when given.
+fn parse_index_lines(
+    data: &[u8],
+    file: &Path,
+    first_line: usize,
+    base: i64,
+    n: Option<usize>,
+    allow_comments: bool,
+) -> Result<Vec<u32>> {
+    let mut out = Vec::with_capacity(data.len() / 2);
+    let mut blank_at: Option<usize> = None;
+    for (k, raw) in data.split(|&b| b == b'\n').enumerate() {
+        let ln = first_line + k;
+        let line = raw.trim_ascii();
+        if line.is_empty() {
+            blank_at.get_or_insert(ln);
+            continue;
+        }
+        if allow_comments && line.starts_with(b"#") {
+            continue;
+        }
+        if let Some(b) = blank_at {
+            return Err(MeshIoError::parse(
+                file,
+                Location::Line(b),
+                "blank line inside an index list (entries must be consecutive lines)",
+            ));
+        }
+        let at = Location::Line(ln);
+        let v = parse_i64(line).ok_or_else(|| {
+            MeshIoError::parse(
+                file,
+                at,
+                format!("expected one integer, found `{}`", show(line)),
+            )
+        })?;
+        let v0 = v - base;
+        let limit = n.unwrap_or(u32::MAX as usize) as i64;
+        if v0 < 0 || v0 >= limit {
+            return Err(MeshIoError::IndexOutOfRange {
+                file: file.to_path_buf(),
+                at,
+                index: v0,
+                n: n.unwrap_or(u32::MAX as usize),
+            });
+        }
+        out.push(v0 as u32);
+    }
+    Ok(out)
+}
+
+fn read_file(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(|e| MeshIoError::io(path, e))
+}
+
+/// Parses `.vts` text (1-based, one index per line) into 0-based indices.
+/// `n_vertices`: vertex count of the shape the indices point into, if known.
+///
+/// # Errors
+/// [`MeshIoError::Parse`] for non-integers or inner blank lines,
+/// [`MeshIoError::IndexOutOfRange`] for `0` or values `> n_vertices`.
+pub fn parse_vts(
+    data: &[u8],
+    name: impl AsRef<Path>,
+    n_vertices: Option<usize>,
+) -> Result<Vec<u32>> {
+    parse_index_lines(data, name.as_ref(), 1, 1, n_vertices, false)
+}
+
+/// Reads a `.vts` file; see [`parse_vts`].
+///
+/// # Errors
+/// As [`parse_vts`], plus [`MeshIoError::Io`].
+pub fn read_vts(path: impl AsRef<Path>, n_vertices: Option<usize>) -> Result<Vec<u32>> {
+    let path = path.as_ref();
+    parse_vts(&read_file(path)?, path, n_vertices)
+}
+
+/// Writes 0-based `indices` as a `.vts` file (1-based), atomically.
+///
+/// # Errors
+/// [`MeshIoError::Io`].
+pub fn write_vts(path: impl AsRef<Path>, indices: &[u32]) -> Result<()> {
+    write_index_lines(path.as_ref(), None, indices, 1)
+}
+
+/// Parses a plain 0-based vertex map (line `i` = image of source vertex `i`).
+/// `n_target`: vertex count of the target shape, if known.
+///
+/// # Errors
+/// As [`parse_vts`], with base 0.
+pub fn parse_vertex_map(
+    data: &[u8],
+    name: impl AsRef<Path>,
+    n_target: Option<usize>,
+) -> Result<Vec<u32>> {
+    parse_index_lines(data, name.as_ref(), 1, 0, n_target, false)
+}
+
+/// Reads a plain 0-based vertex map file (e.g. pyFM's `lion2cat`: line `j` is
+/// the cat vertex matched to lion vertex `j`).
+///
+/// # Errors
+/// As [`parse_vertex_map`], plus [`MeshIoError::Io`].
+pub fn read_vertex_map(path: impl AsRef<Path>, n_target: Option<usize>) -> Result<Vec<u32>> {
+    let path = path.as_ref();
+    parse_vertex_map(&read_file(path)?, path, n_target)
+}
+
+/// Writes a plain 0-based vertex map, atomically.
+///
+/// # Errors
+/// [`MeshIoError::Io`].
+pub fn write_vertex_map(path: impl AsRef<Path>, target: &[u32]) -> Result<()> {
+    write_index_lines(path.as_ref(), None, target, 0)
+}
+
+fn write_index_lines(path: &Path, header: Option<String>, v: &[u32], base: u64) -> Result<()> {
+    write_atomic(path, |w| {
+        let io = |e| MeshIoError::io(path, e);
+        if let Some(h) = &header {
+            writeln!(w, "{h}").map_err(io)?;
+        }
+        for &i in v {
+            writeln!(w, "{}", i as u64 + base).map_err(io)?;
+        }
+        Ok(())
+    })
+}
+
+/// Parses an `adjmap-map` v1 file (format in the module docs).
+///
+/// # Errors
+/// [`MeshIoError::Parse`] for a missing/invalid header or entries,
+/// [`MeshIoError::IndexOutOfRange`] for entries `≥ to`, and a parse error if
+/// the number of entries differs from `from`.
+pub fn parse_map_file(data: &[u8], name: impl AsRef<Path>) -> Result<MapFile> {
+    let file = name.as_ref();
+    let end = data.iter().position(|&b| b == b'\n').unwrap_or(data.len());
+    let head = data[..end].trim_ascii();
+    let bad = |m: &str| MeshIoError::parse(file, Location::Line(1), m.to_string());
+    let mut toks = crate::text::tokens(head);
+    if toks.next() != Some(b"#") || toks.next() != Some(b"adjmap-map") {
+        return Err(bad(
+            "expected header `# adjmap-map v1 from=<n> to=<n> base=<0|1>`",
+        ));
+    }
+    if toks.next() != Some(b"v1") {
+        return Err(bad("unsupported adjmap-map version (expected v1)"));
+    }
+    let (mut from, mut to, mut base) = (None, None, None);
+    for t in toks {
+        let Some(eq) = t.iter().position(|&b| b == b'=') else {
+            return Err(bad(&format!("header field `{}` is not key=value", show(t))));
+        };
+        let (k, v) = (&t[..eq], &t[eq + 1..]);
+        let num =
+            || crate::text::parse_u64(v).ok_or_else(|| bad(&format!("bad value in `{}`", show(t))));
+        match k {
+            b"from" => from = Some(num()?),
+            b"to" => to = Some(num()?),
+            b"base" => base = Some(num()?),
+            _ => {}
+        }
+    }
+    let (Some(from), Some(to), Some(base)) = (from, to, base) else {
+        return Err(bad("header needs from=, to= and base="));
+    };
+    if base > 1 {
+        return Err(bad("base must be 0 or 1"));
+    }
+    if to > u32::MAX as u64 || from > u32::MAX as u64 {
+        return Err(bad("counts above 2^32-1"));
+    }
+    let rest = data.get(end + 1..).unwrap_or(&[]);
+    if from.saturating_mul(2) > rest.len() as u64 + 1 {
+        return Err(MeshIoError::HostileCount {
+            file: file.to_path_buf(),
+            at: Location::Line(1),
+            what: "map entries".into(),
+            claimed: from,
+            available: rest.len() as u64,
+            min_bytes_each: 2,
+        });
+    }
+    let target = parse_index_lines(rest, file, 2, base as i64, Some(to as usize), true)?;
+    if target.len() as u64 != from {
+        return Err(MeshIoError::parse(
+            file,
+            Location::File,
+            format!(
+                "header says from={from} but the file has {} entries",
+                target.len()
+            ),
+        ));
+    }
+    Ok(MapFile {
+        n_from: from as usize,
+        n_to: to as usize,
+        target,
+    })
+}
+
+/// Reads an `adjmap-map` v1 file.
+///
+/// # Errors
+/// As [`parse_map_file`], plus [`MeshIoError::Io`].
+pub fn read_map_file(path: impl AsRef<Path>) -> Result<MapFile> {
+    let path = path.as_ref();
+    parse_map_file(&read_file(path)?, path)
+}
+
+/// Writes an `adjmap-map` v1 file with `base=0`, atomically.
+///
+/// # Errors
+/// [`MeshIoError::InvalidInput`] if `map.target.len() != map.n_from` or an
+/// entry is `≥ map.n_to`; [`MeshIoError::Io`].
+pub fn write_map_file(path: impl AsRef<Path>, map: &MapFile) -> Result<()> {
+    let path = path.as_ref();
+    if map.target.len() != map.n_from {
+        return Err(MeshIoError::invalid(path, "target.len() != n_from"));
+    }
+    if let Some((i, &t)) = map
+        .target
+        .iter()
+        .enumerate()
+        .find(|(_, &t)| t as usize >= map.n_to)
+    {
+        return Err(MeshIoError::invalid(
+            path,
+            format!("entry {i} = {t} is not < n_to = {}", map.n_to),
+        ));
+    }
+    let header = format!("# adjmap-map v1 from={} to={} base=0", map.n_from, map.n_to);
+    write_index_lines(path, Some(header), &map.target, 0)
+}
+
+fn check_same_len(a: &[u32], b: &[u32]) -> Result<()> {
+    if a.len() != b.len() {
+        return Err(MeshIoError::invalid(
+            "<vts pair>",
+            format!("A.vts has {} entries but B.vts has {}", a.len(), b.len()),
+        ));
+    }
+    Ok(())
+}
+
+/// Sparse ground truth from two `.vts` lists (0-based, as returned by
+/// [`read_vts`]): `a_vts[k]` on shape A corresponds to `b_vts[k]` on shape B.
+///
+/// **Direction: returns pairs `(b, a)`, i.e. the map `B → A`** restricted to
+/// the listed B vertices, one pair per entry `k` in entry order (a B vertex
+/// listed twice gives two pairs).
+///
+/// # Errors
+/// [`MeshIoError::InvalidInput`] if the lists differ in length.
+pub fn gt_pairs_from_vts(a_vts: &[u32], b_vts: &[u32]) -> Result<Vec<(u32, u32)>> {
+    check_same_len(a_vts, b_vts)?;
+    Ok(b_vts.iter().copied().zip(a_vts.iter().copied()).collect())
+}
+
+/// Dense ground truth `T: B → A` (`target[b] = a`, length `n_b`) from two
+/// `.vts` lists, for when `b_vts` covers every vertex of B. When a B vertex
+/// is listed several times the **first** entry wins. In `fmap-core` terms this
+/// is `PointMap { target, n_target: n_A }` with `Y = B`, `X = A`, which induces
+/// `C_{A,B}` (`k_B × k_A`).
+///
+/// # Errors
+/// [`MeshIoError::InvalidInput`] if the lists differ in length, an entry of
+/// `b_vts` is `≥ n_b`, or some B vertex is not listed (message gives the count
+/// and the first missing vertex).
+pub fn gt_dense_from_vts(a_vts: &[u32], b_vts: &[u32], n_b: usize) -> Result<Vec<u32>> {
+    check_same_len(a_vts, b_vts)?;
+    let mut t: Vec<Option<u32>> = vec![None; n_b];
+    for (&a, &b) in a_vts.iter().zip(b_vts) {
+        let slot = t.get_mut(b as usize).ok_or_else(|| {
+            MeshIoError::invalid(
+                "<vts pair>",
+                format!("B.vts entry {b} is not < n_b = {n_b}"),
+            )
+        })?;
+        slot.get_or_insert(a);
+    }
+    let missing = t.iter().filter(|x| x.is_none()).count();
+    if missing > 0 {
+        let first = t.iter().position(|x| x.is_none()).unwrap_or(0);
+        return Err(MeshIoError::invalid(
+            "<vts pair>",
+            format!("B.vts does not cover shape B: {missing} of {n_b} vertices missing (first: {first})"),
+        ));
+    }
+    Ok(t.into_iter().map(|x| x.unwrap_or(0)).collect())
+}

@@ -1,0 +1,280 @@
+//! [`eigsh`]: the `k` smallest eigenpairs of `W φ = λ A φ` for sparse
+//! symmetric `W` and SPD `A`.
+
+use crate::dense::eigs_dense_general;
+use crate::error::SpectralError;
+use crate::krylov_schur::{krylov_schur, KsParams};
+use crate::mass::MassRef;
+use crate::options::BasisOptions;
+use crate::report::ConvergenceReport;
+use crate::shift_invert::ShiftInvert;
+use crate::sign_rule::{apply_sign_rule, SignFix};
+use crate::verify::{check_pairs, orthonormality_error};
+use faer::sparse::SparseColMat;
+use faer::Mat;
+use std::time::Instant;
+
+/// Maximum `A`-orthonormality defect `max |ΦᵀAΦ − I|` accepted.
+pub const ORTHONORMALITY_TOL: f64 = 1e-10;
+/// Eigenvalues with `|λ| ≤ NEAR_ZERO · (1/area)` count as zero.
+pub const NEAR_ZERO: f64 = 1e-6;
+/// How many times the shift is multiplied by 10 when `W − σA` fails to factor.
+pub const MAX_SHIFT_RETRIES: usize = 4;
+
+/// Eigenpairs from [`eigsh`].
+#[derive(Clone, Debug)]
+pub struct EigResult {
+    /// `λ_0 ≤ … ≤ λ_{k−1}` (Rayleigh quotients of the returned vectors).
+    pub eigenvalues: Vec<f64>,
+    /// `Φ`, `n × k`, `ΦᵀAΦ = I`, signs fixed by [`crate::sign_rule`].
+    pub vectors: Mat<f64>,
+    /// Diagnostics.
+    pub report: ConvergenceReport,
+}
+
+fn check_finite_sparse(
+    m: &SparseColMat<usize, f64>,
+    what: &'static str,
+) -> Result<(), SpectralError> {
+    if m.val().iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(SpectralError::NonFinite { what })
+    }
+}
+
+/// The `k` smallest eigenpairs of `W φ = λ A φ`.
+///
+/// `W` is `n × n` sparse symmetric (both triangles stored), positive
+/// semi-definite in the intended use; `A` is `n × n` SPD (diagonal or
+/// sparse). Shift-invert with `σ` from `opts.shift` (total area `1ᵀA1`),
+/// faer's sparse Cholesky (AMD, supernodal) of `W − σA`, and block
+/// Krylov–Schur on `S = (W − σA)⁻¹A` in the `A`-inner product.
+/// Problems with `n ≤ opts.dense_threshold` (or too small for the Krylov
+/// basis) use a dense O(n³) solve.
+///
+/// # Guarantees
+/// On `Ok`, every pair satisfies `ρ_i ≤ opts.tol` (see
+/// [`ConvergenceReport`]), `max |ΦᵀAΦ − I| ≤ 1e-10`, eigenvalues are
+/// ascending Rayleigh quotients, and each column follows the sign rule.
+/// Within a (numerically) repeated eigenvalue the returned vectors are some
+/// `A`-orthonormal basis of the eigenspace: deterministic for identical
+/// input and options, but not canonical.
+///
+/// # Errors
+/// - [`SpectralError::InvalidK`] if `k == 0` or `k > n`;
+/// - [`SpectralError::DimensionMismatch`] for inconsistent sizes;
+/// - [`SpectralError::NonFinite`] for NaN/∞ entries;
+/// - [`SpectralError::SingularMass`] if a diagonal mass entry is `≤ 0`;
+/// - [`SpectralError::FactorizationFailed`] if `W − σ·10^j A` fails for
+///   `j = 0..=4`;
+/// - [`SpectralError::NotConverged`] / [`SpectralError::NotOrthonormal`]
+///   when the checks fail after `opts.max_restarts` restarts.
+///
+/// # Performance
+/// One symbolic + numeric sparse Cholesky; per restart cycle about
+/// `(ncv − p)/b` multi-RHS solves with `b` columns and O(n·ncv²) dense work.
+/// Memory `n·(ncv + b)` doubles for the Krylov basis plus the factor.
+pub fn eigsh(
+    w: &SparseColMat<usize, f64>,
+    a: MassRef<'_>,
+    k: usize,
+    opts: &BasisOptions,
+) -> Result<EigResult, SpectralError> {
+    let n = w.nrows();
+    if w.ncols() != n {
+        return Err(SpectralError::DimensionMismatch {
+            what: "W must be square",
+            expected: n,
+            got: w.ncols(),
+        });
+    }
+    if a.n() != n {
+        return Err(SpectralError::DimensionMismatch {
+            what: "A and W sizes",
+            expected: n,
+            got: a.n(),
+        });
+    }
+    if k == 0 || k > n {
+        return Err(SpectralError::InvalidK { k, n });
+    }
+    check_finite_sparse(w, "W")?;
+    match a {
+        MassRef::Diagonal(d) => {
+            if d.iter().any(|v| !v.is_finite()) {
+                return Err(SpectralError::NonFinite { what: "A" });
+            }
+            if let Some((i, &m)) = d.iter().enumerate().find(|(_, &m)| m <= 0.0) {
+                return Err(SpectralError::SingularMass { vertex: i, mass: m });
+            }
+        }
+        MassRef::Sparse(m) => {
+            if m.val().iter().any(|v| !v.is_finite()) {
+                return Err(SpectralError::NonFinite { what: "A" });
+            }
+        }
+    }
+    let weights = a.lumped_weights();
+    let area: f64 = weights.iter().sum();
+    if area.is_nan() || area <= 0.0 {
+        return Err(SpectralError::SingularMass {
+            vertex: 0,
+            mass: area,
+        });
+    }
+    let lambda_floor = 1.0 / area;
+    let b = opts.block_size.max(1);
+    let ncv = opts
+        .ncv
+        .unwrap_or((2 * k + 32).max(k + 4 * b))
+        .max(k + 2 * b)
+        .min(n.saturating_sub(b));
+    let mut report = ConvergenceReport {
+        n,
+        k,
+        block_size: b,
+        ncv,
+        ..Default::default()
+    };
+    let par = opts.par;
+
+    let (theta_or_lambda, mut phi) = if n <= opts.dense_threshold || ncv < k + 2 * b {
+        report.method = "dense".into();
+        let t0 = Instant::now();
+        let (vals, vecs) = eigs_dense_general(w, a, k)?;
+        report.iteration_seconds = t0.elapsed().as_secs_f64();
+        (vals, vecs)
+    } else {
+        report.method = "krylov-schur".into();
+        let t0 = Instant::now();
+        let sigma0 = opts.shift.sigma(area, k);
+        let op = ShiftInvert::new(w.as_ref(), a, sigma0, MAX_SHIFT_RETRIES, par)?;
+        report.factorization_seconds = t0.elapsed().as_secs_f64();
+        report.sigma = op.sigma;
+        report.failed_shifts = op.failed_shifts.clone();
+        report.retries = op.failed_shifts.len();
+        if report.retries > 0 {
+            report.warnings.push(format!(
+                "Cholesky of W - sigma*A failed for sigma in {:?} (W indefinite?); used sigma = {:e}; \
+                 eigenvalues below sigma, if any, are not found",
+                op.failed_shifts, op.sigma
+            ));
+        }
+        let t1 = Instant::now();
+        let prm = KsParams {
+            k,
+            block: b,
+            ncv,
+            tol: opts.tol,
+            max_restarts: opts.max_restarts,
+            seed: opts.seed,
+            par,
+        };
+        let mut worst = f64::INFINITY;
+        let mut nconv_true = 0;
+        let res = krylov_schur(&op, a, &prm, |_theta, phi| {
+            let chk = check_pairs(w.as_ref(), a, phi, lambda_floor, par);
+            worst = chk.relative.iter().cloned().fold(0.0, f64::max);
+            nconv_true = chk.relative.iter().filter(|r| **r <= opts.tol).count();
+            worst <= opts.tol
+        });
+        report.iteration_seconds = t1.elapsed().as_secs_f64();
+        match res {
+            Ok(out) => {
+                report.restarts = out.restarts;
+                report.iterations = out.iterations;
+                report.n_solves = out.n_solves;
+                report.solve_seconds = out.timings[0];
+                report.orthogonalization_seconds = out.timings[1];
+                report.rayleigh_ritz_seconds = out.timings[2];
+                report.restart_seconds = out.timings[3];
+                if out.replaced_columns > 0 {
+                    report.warnings.push(format!(
+                        "{} Krylov directions were linearly dependent and replaced by random ones",
+                        out.replaced_columns
+                    ));
+                }
+                let lam = out.theta.iter().map(|t| op.sigma + 1.0 / t).collect();
+                let mut vecs = out.vectors;
+                if opts.polish {
+                    let t2 = Instant::now();
+                    if !crate::polish::polish(&op, w.as_ref(), a, &mut vecs, par) {
+                        report
+                            .warnings
+                            .push("polishing step skipped (projected mass not SPD)".into());
+                    }
+                    report.polish_seconds = t2.elapsed().as_secs_f64();
+                }
+                (lam, vecs)
+            }
+            Err(fail) => {
+                let max_residual = if worst.is_finite() {
+                    worst
+                } else {
+                    fail.max_estimate
+                };
+                return Err(SpectralError::NotConverged {
+                    requested: k,
+                    converged: if worst.is_finite() {
+                        nconv_true
+                    } else {
+                        fail.converged
+                    },
+                    max_residual,
+                });
+            }
+        }
+    };
+    let _ = theta_or_lambda;
+    finish(w, a, &weights, lambda_floor, &mut phi, opts, report)
+}
+
+/// Shared tail: Rayleigh quotients, sort, sign rule, final checks.
+fn finish(
+    w: &SparseColMat<usize, f64>,
+    a: MassRef<'_>,
+    weights: &[f64],
+    lambda_floor: f64,
+    phi: &mut Mat<f64>,
+    opts: &BasisOptions,
+    mut report: ConvergenceReport,
+) -> Result<EigResult, SpectralError> {
+    let t0 = Instant::now();
+    let par = opts.par;
+    let chk = check_pairs(w.as_ref(), a, phi.as_ref(), lambda_floor, par);
+    let k = phi.ncols();
+    let mut order: Vec<usize> = (0..k).collect();
+    order.sort_by(|&i, &j| chk.lambda[i].total_cmp(&chk.lambda[j]));
+    let mut sorted = Mat::<f64>::from_fn(phi.nrows(), k, |i, j| phi[(i, order[j])]);
+    let fixes = apply_sign_rule(&mut sorted, weights);
+    report.sign_fallbacks = fixes.iter().filter(|f| **f == SignFix::MaxEntry).count();
+    let eigenvalues: Vec<f64> = order.iter().map(|&i| chk.lambda[i]).collect();
+    report.residuals = order.iter().map(|&i| chk.residuals[i]).collect();
+    report.max_residual = report.residuals.iter().cloned().fold(0.0, f64::max);
+    report.max_relative_residual = chk.relative.iter().cloned().fold(0.0, f64::max);
+    report.orthonormality_error = orthonormality_error(a, sorted.as_ref(), par);
+    report.near_zero_eigenvalues = eigenvalues
+        .iter()
+        .filter(|l| l.abs() <= NEAR_ZERO * lambda_floor)
+        .count();
+    report.iteration_seconds += t0.elapsed().as_secs_f64();
+    if report.max_relative_residual.is_nan() || report.max_relative_residual > opts.tol {
+        return Err(SpectralError::NotConverged {
+            requested: k,
+            converged: chk.relative.iter().filter(|r| **r <= opts.tol).count(),
+            max_residual: report.max_relative_residual,
+        });
+    }
+    if report.orthonormality_error > ORTHONORMALITY_TOL {
+        return Err(SpectralError::NotOrthonormal {
+            deviation: report.orthonormality_error,
+        });
+    }
+    *phi = sorted;
+    Ok(EigResult {
+        eigenvalues,
+        vectors: std::mem::replace(phi, Mat::zeros(0, 0)),
+        report,
+    })
+}

@@ -1,0 +1,250 @@
+//! Block Krylov–Schur (thick-restart block Lanczos with full
+//! reorthogonalisation) for the largest eigenvalues `θ` of the
+//! `A`-self-adjoint operator `S = (W − σA)⁻¹A`.
+//!
+//! Invariant after each expansion (`V` `A`-orthonormal, `m` columns with
+//! known images, `b` residual columns):
+//! `S V_m = V_m H_m + V_{m:m+b} B`, `H_m = V_mᵀ A S V_m` (symmetric),
+//! `B = H[m..m+b, 0..m]`. A restart keeps `p` Ritz vectors `U = V_m Y_p`,
+//! giving `S U = U Θ_p + V_{m:m+b} (B Y_p)` — the Krylov–Schur form.
+
+use crate::block_orth::{orthonormalize_block, Known, OrthWork};
+use crate::mass::MassRef;
+use crate::shift_invert::ShiftInvert;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatRef, Par, Side};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Iteration parameters.
+pub(crate) struct KsParams {
+    pub k: usize,
+    pub block: usize,
+    pub ncv: usize,
+    pub tol: f64,
+    pub max_restarts: usize,
+    pub seed: u64,
+    pub par: Par,
+}
+
+/// Iteration result: Ritz values `θ` (descending) and `A`-orthonormal Ritz
+/// vectors (`n × k`).
+pub(crate) struct KsOutput {
+    pub theta: Vec<f64>,
+    pub vectors: Mat<f64>,
+    pub restarts: usize,
+    pub iterations: usize,
+    pub n_solves: usize,
+    pub replaced_columns: usize,
+    /// Seconds in operator applications (solves), orthogonalisation,
+    /// Rayleigh–Ritz + checks, and restarts.
+    pub timings: [f64; 4],
+}
+
+/// Failure: how many pairs met the Krylov tolerance, and the largest
+/// Krylov residual estimate among the wanted ones.
+pub(crate) struct KsFailure {
+    pub converged: usize,
+    pub max_estimate: f64,
+}
+
+/// Row-chunk size for the in-place restart product `V ← V Y`.
+const ROW_CHUNK: usize = 2048;
+
+/// Runs the iteration. `accept(θ, Φ)` performs the a-posteriori check of a
+/// candidate result and returns `true` to stop; otherwise the Krylov
+/// tolerance is tightened by 100× and the iteration continues.
+pub(crate) fn krylov_schur(
+    op: &ShiftInvert,
+    a: MassRef<'_>,
+    prm: &KsParams,
+    mut accept: impl FnMut(&[f64], MatRef<'_, f64>) -> bool,
+) -> Result<KsOutput, KsFailure> {
+    let n = a.n();
+    let (k, b, par) = (prm.k, prm.block, prm.par);
+    let m_max = prm.ncv;
+    assert!(m_max + b <= n && k + 2 * b <= m_max, "caller sizes ncv");
+    let mut rng = ChaCha8Rng::seed_from_u64(prm.seed);
+    let mut v = Mat::<f64>::zeros(n, m_max + b);
+    let mut h = Mat::<f64>::zeros(m_max + b, m_max + b);
+    let mut work = OrthWork::new(n, b, m_max + b);
+    let mut zblk = Mat::<f64>::zeros(n, b);
+    let mut coef = Mat::<f64>::zeros(m_max + b, b);
+    let mut rblk = Mat::<f64>::zeros(b, b);
+    let mut mem = op.solve_buffer(b, par);
+    let mut tol = prm.tol;
+    let mut out = KsOutput {
+        theta: vec![],
+        vectors: Mat::zeros(0, 0),
+        restarts: 0,
+        iterations: 0,
+        n_solves: 0,
+        replaced_columns: 0,
+        timings: [0.0; 4],
+    };
+    let clock = std::time::Instant::now;
+
+    // Start block: uniform(-1, 1) from the seeded stream, A-orthonormalised.
+    for j in 0..b {
+        for i in 0..n {
+            zblk[(i, j)] = rng.random::<f64>() * 2.0 - 1.0;
+        }
+    }
+    out.replaced_columns += orthonormalize_block(
+        v.as_ref().subcols(0, 0),
+        zblk.as_mut(),
+        a,
+        &mut work,
+        coef.as_mut().subrows_mut(0, 0),
+        rblk.as_mut(),
+        &mut rng,
+        None,
+        par,
+    );
+    v.as_mut().subcols_mut(0, b).copy_from(&zblk);
+    // Start column of the known (symmetric) coupling of the block being
+    // expanded: None for the very first block.
+    let mut couple_start: Option<usize> = None;
+    let (mut e, mut nb) = (0usize, b);
+    let mut last_estimate;
+    let mut last_conv;
+
+    loop {
+        // Expand the basis block by block.
+        while nb <= m_max {
+            let t0 = clock();
+            op.apply(a, zblk.as_mut(), v.as_ref().subcols(e, b), &mut mem, par);
+            let t1 = clock();
+            out.timings[0] += (t1 - t0).as_secs_f64();
+            out.iterations += 1;
+            out.n_solves += b;
+            let known_coef = couple_start.map(|cs| {
+                h.as_ref()
+                    .submatrix(e, cs, b, e - cs)
+                    .transpose()
+                    .to_owned()
+            });
+            let known = couple_start.zip(known_coef.as_ref()).map(|(cs, c)| Known {
+                start: cs,
+                end: e,
+                coef: c.as_ref(),
+            });
+            out.replaced_columns += orthonormalize_block(
+                v.as_ref().subcols(0, nb),
+                zblk.as_mut(),
+                a,
+                &mut work,
+                coef.as_mut().subrows_mut(0, nb),
+                rblk.as_mut(),
+                &mut rng,
+                known,
+                par,
+            );
+            couple_start = Some(e);
+            h.as_mut()
+                .submatrix_mut(0, e, nb, b)
+                .copy_from(coef.as_ref().subrows(0, nb));
+            h.as_mut().submatrix_mut(nb, e, b, b).copy_from(&rblk);
+            v.as_mut().subcols_mut(nb, b).copy_from(&zblk);
+            out.timings[1] += t1.elapsed().as_secs_f64();
+            e += b;
+            nb += b;
+        }
+        let m = e;
+        let t_rr = clock();
+        // Rayleigh–Ritz on the symmetrised H_m.
+        let hm = Mat::<f64>::from_fn(m, m, |i, j| 0.5 * (h[(i, j)] + h[(j, i)]));
+        let evd = hm.self_adjoint_eigen(Side::Lower).map_err(|_| KsFailure {
+            converged: 0,
+            max_estimate: f64::INFINITY,
+        })?;
+        let s = evd.S().column_vector();
+        let u = evd.U();
+        // Descending θ.
+        let theta: Vec<f64> = (0..m).map(|i| s[m - 1 - i]).collect();
+        let y = Mat::<f64>::from_fn(m, m, |i, j| u[(i, m - 1 - j)]);
+        let bmat = h.as_ref().submatrix(m, 0, b, m).to_owned();
+        let mut by = Mat::<f64>::zeros(b, m);
+        matmul(
+            by.as_mut(),
+            Accum::Replace,
+            bmat.as_ref(),
+            y.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        let est: Vec<f64> = (0..m)
+            .map(|j| {
+                let mut s2 = 0.0;
+                for i in 0..b {
+                    s2 += by[(i, j)] * by[(i, j)];
+                }
+                s2.sqrt() / theta[j].abs().max(f64::MIN_POSITIVE)
+            })
+            .collect();
+        let nconv = (0..k).filter(|&j| est[j] <= tol).count();
+        last_conv = nconv;
+        last_estimate = est[..k].iter().cloned().fold(0.0, f64::max);
+        out.timings[2] += t_rr.elapsed().as_secs_f64();
+        if nconv == k {
+            let t_acc = clock();
+            let mut phi = Mat::<f64>::zeros(n, k);
+            matmul(
+                phi.as_mut(),
+                Accum::Replace,
+                v.as_ref().subcols(0, m),
+                y.as_ref().subcols(0, k),
+                1.0,
+                par,
+            );
+            let ok = accept(&theta[..k], phi.as_ref());
+            out.timings[2] += t_acc.elapsed().as_secs_f64();
+            if ok {
+                out.theta = theta[..k].to_vec();
+                out.vectors = phi;
+                return Ok(out);
+            }
+            tol *= 1e-2;
+            if tol < 1e-17 {
+                break;
+            }
+        }
+        if out.restarts >= prm.max_restarts {
+            break;
+        }
+        out.restarts += 1;
+        let t_rs = clock();
+        // Thick restart: keep p Ritz vectors.
+        let p = (k + (m - k) / 2).min(m - b);
+        for r0 in (0..n).step_by(ROW_CHUNK) {
+            let rows = ROW_CHUNK.min(n - r0);
+            let mut tmp = Mat::<f64>::zeros(rows, p);
+            matmul(
+                tmp.as_mut(),
+                Accum::Replace,
+                v.as_ref().submatrix(r0, 0, rows, m),
+                y.as_ref().subcols(0, p),
+                1.0,
+                par,
+            );
+            v.as_mut().submatrix_mut(r0, 0, rows, p).copy_from(&tmp);
+        }
+        let resid = v.as_ref().subcols(m, b).to_owned();
+        v.as_mut().subcols_mut(p, b).copy_from(&resid);
+        h.fill(0.0);
+        for i in 0..p {
+            h[(i, i)] = theta[i];
+        }
+        h.as_mut()
+            .submatrix_mut(p, 0, b, p)
+            .copy_from(by.as_ref().subcols(0, p));
+        e = p;
+        nb = p + b;
+        couple_start = Some(0);
+        out.timings[3] += t_rs.elapsed().as_secs_f64();
+    }
+    Err(KsFailure {
+        converged: last_conv,
+        max_estimate: last_estimate,
+    })
+}

@@ -1,0 +1,161 @@
+//! Solver settings: [`BasisOptions`], [`MassKind`], [`ShiftRule`].
+
+use faer::Par;
+use serde::{Deserialize, Serialize};
+
+/// Which mass matrix `A` to pair with the cotangent stiffness `W`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum MassKind {
+    /// Barycentric lumped mass (one third of the adjacent face areas), the
+    /// matrix pyFM builds. Diagonal.
+    #[default]
+    Lumped,
+    /// Mixed Voronoi mass (Meyer et al.), diagonal.
+    Voronoi,
+    /// Galerkin (consistent, "FEM") mass, sparse SPD with the pattern of `W`.
+    Fem,
+}
+
+/// How the shift `σ < 0` of the shift-invert operator `(W − σA)⁻¹A` is chosen.
+///
+/// The shift must be scale-free: `λ` scales as `1 / area`, so an absolute
+/// `σ = −0.01` means different things on a unit sphere and on a mesh in
+/// millimetres.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum ShiftRule {
+    /// `σ = −c / area`, where `area = 1ᵀA1` is the total surface area: the
+    /// same relative shift as `σ = −c` on an area-normalised mesh.
+    /// Default `c = 0.01`.
+    AreaNormalized(f64),
+    /// Use this `σ` (must be negative) verbatim — scipy/pyFM's `sigma = −0.01`.
+    Absolute(f64),
+    /// `σ = −c · λ̂_k` with Weyl's estimate `λ̂_k = 4πk / area` of the
+    /// `k`-th eigenvalue. Default, with `c = 0.05`.
+    ///
+    /// Why: the Krylov iteration on `S = (W − σA)⁻¹A` loses accuracy in the
+    /// small Ritz values `θ_k = 1/(λ_k − σ)` in proportion to
+    /// `θ_max / θ_k = 1 + λ_k/|σ|`; with `σ = −0.01/area` that ratio is
+    /// ~10⁵ at k = 100 and the residual tolerance 1e-10 becomes
+    /// unreachable, while `c = 0.05` keeps it near 20 and changes the
+    /// convergence factor `(λ_ncv − σ)/(λ_k − σ)` by only ~2 %.
+    WeylScaled(f64),
+}
+
+impl Default for ShiftRule {
+    fn default() -> Self {
+        ShiftRule::WeylScaled(0.05)
+    }
+}
+
+impl ShiftRule {
+    /// The shift `σ` for a problem of total area `area` and `k` wanted pairs.
+    pub fn sigma(self, area: f64, k: usize) -> f64 {
+        match self {
+            ShiftRule::AreaNormalized(c) => -c.abs() / area,
+            ShiftRule::Absolute(s) => s,
+            ShiftRule::WeylScaled(c) => -c.abs() * 4.0 * std::f64::consts::PI * k as f64 / area,
+        }
+    }
+}
+
+/// Settings of [`crate::compute_basis`] and [`crate::eigsh`].
+///
+/// All fields have documented defaults (`BasisOptions::default()`).
+/// The struct is `#[non_exhaustive]`: outside this crate, struct literals
+/// (even with `..Default::default()`) do not compile; use the `with_*`
+/// builders or assign fields of a `default()` value:
+/// ```
+/// use spectral_basis::{BasisOptions, MassKind};
+/// let opts = BasisOptions::default().with_tol(1e-9).with_par(faer::Par::Seq);
+/// let mut o2 = BasisOptions::default();
+/// o2.mass = MassKind::Lumped;
+/// assert_eq!(opts.tol, 1e-9);
+/// ```
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct BasisOptions {
+    /// Mass matrix kind. Default [`MassKind::Lumped`]. Ignored by
+    /// [`crate::eigsh`] (which takes `A` explicitly).
+    pub mass: MassKind,
+    /// Tolerance on the scale-free relative residual
+    /// `ρ_i = ‖Wφ_i − λ_i Aφ_i‖₂ / (‖Aφ_i‖₂ · λ_ref)`, `λ_ref = max(|λ_{k−1}|, 1/area)`
+    /// (dimensionless). Default `1e-10`.
+    pub tol: f64,
+    /// Maximum number of thick restarts of the Krylov–Schur iteration.
+    /// Default `100`.
+    pub max_restarts: usize,
+    /// Shift rule for the shift-invert operator. Default
+    /// [`ShiftRule::WeylScaled`]`(0.05)`.
+    pub shift: ShiftRule,
+    /// Block size `b` of the block Krylov iteration (columns per operator
+    /// application). Default `8`. Must be at least the largest eigenvalue
+    /// multiplicity one wants resolved robustly.
+    pub block_size: usize,
+    /// Number of Krylov basis vectors `ncv` before a restart; `None` means
+    /// `max(2k + 32, k + 4b)`, capped by `n`. Default `None`.
+    pub ncv: Option<usize>,
+    /// Parallelism for factorisation, solves and dense products. Default
+    /// `Par::Seq` (bitwise deterministic).
+    pub par: Par,
+    /// Seed of the ChaCha8 stream for the start block. Default `0x5EED`.
+    pub seed: u64,
+    /// Apply one step of inverse iteration + Rayleigh–Ritz after
+    /// convergence (lowers the residual floor caused by rounding in
+    /// high-frequency directions). Default `true`.
+    pub polish: bool,
+    /// Problems with `n ≤ dense_threshold` are solved densely (O(n³)).
+    /// Default `400`.
+    pub dense_threshold: usize,
+}
+
+impl Default for BasisOptions {
+    fn default() -> Self {
+        Self {
+            mass: MassKind::Lumped,
+            tol: 1e-10,
+            max_restarts: 100,
+            shift: ShiftRule::default(),
+            block_size: 8,
+            ncv: None,
+            par: Par::Seq,
+            seed: 0x5EED,
+            dense_threshold: 400,
+            polish: true,
+        }
+    }
+}
+
+impl BasisOptions {
+    /// Sets [`BasisOptions::mass`].
+    pub fn with_mass(mut self, mass: MassKind) -> Self {
+        self.mass = mass;
+        self
+    }
+    /// Sets [`BasisOptions::tol`].
+    pub fn with_tol(mut self, tol: f64) -> Self {
+        self.tol = tol;
+        self
+    }
+    /// Sets [`BasisOptions::par`].
+    pub fn with_par(mut self, par: Par) -> Self {
+        self.par = par;
+        self
+    }
+    /// Sets [`BasisOptions::shift`].
+    pub fn with_shift(mut self, shift: ShiftRule) -> Self {
+        self.shift = shift;
+        self
+    }
+    /// Sets [`BasisOptions::block_size`].
+    pub fn with_block_size(mut self, b: usize) -> Self {
+        self.block_size = b;
+        self
+    }
+    /// Sets [`BasisOptions::seed`].
+    pub fn with_seed(mut self, seed: u64) -> Self {
+        self.seed = seed;
+        self
+    }
+}

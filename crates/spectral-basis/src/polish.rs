@@ -1,0 +1,95 @@
+//! One step of block inverse iteration plus Rayleigh–Ritz in the original
+//! pencil `(W, A)`: `X = (W − σA)⁻¹AΦ`, then the `k × k` problem
+//! `XᵀWX y = λ XᵀAX y`, `Φ ← X Y`.
+//!
+//! Why: the Ritz vectors from the Krylov basis carry rounding errors of size
+//! ~`ε` in every direction, and `W` amplifies their high-frequency part by up
+//! to `λ_max`, which puts a floor under `‖Wφ − λAφ‖`. One application of
+//! `(W − σA)⁻¹A` damps the high-frequency error by `(λ_i − σ)/(λ_max − σ)`.
+
+use crate::mass::MassRef;
+use crate::shift_invert::ShiftInvert;
+use faer::linalg::matmul::matmul;
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
+use faer::reborrow::ReborrowMut;
+use faer::sparse::SparseColMatRef;
+use faer::{Accum, Mat, Par, Side};
+
+/// Replaces `phi` (`n × k`) by the polished vectors; returns `false` (and
+/// leaves `phi` unchanged) if the small projected problem is not SPD.
+/// Cost: one `k`-column solve, three O(n·k²) products.
+pub(crate) fn polish(
+    op: &ShiftInvert,
+    w: SparseColMatRef<'_, usize, f64>,
+    a: MassRef<'_>,
+    phi: &mut Mat<f64>,
+    par: Par,
+) -> bool {
+    let (n, k) = (phi.nrows(), phi.ncols());
+    let mut x = Mat::<f64>::zeros(n, k);
+    let mut mem = op.solve_buffer(k, par);
+    op.apply(a, x.as_mut(), phi.as_ref(), &mut mem, par);
+    drop(mem);
+    // XᵀWX and XᵀAX by column chunks (workspace n·CHUNK).
+    const CHUNK: usize = 32;
+    let mut t = Mat::<f64>::zeros(n, CHUNK.min(k));
+    let mut gw = Mat::<f64>::zeros(k, k);
+    let mut ga = Mat::<f64>::zeros(k, k);
+    for j0 in (0..k).step_by(CHUNK) {
+        let m = CHUNK.min(k - j0);
+        let xc = x.as_ref().subcols(j0, m);
+        let mut tc = t.as_mut().subcols_mut(0, m);
+        faer::sparse::linalg::matmul::sparse_dense_matmul(
+            tc.rb_mut(),
+            Accum::Replace,
+            w,
+            xc,
+            1.0,
+            par,
+        );
+        matmul(
+            gw.as_mut().subcols_mut(j0, m),
+            Accum::Replace,
+            x.transpose(),
+            tc.as_ref(),
+            1.0,
+            par,
+        );
+        a.apply(tc.rb_mut(), xc, par);
+        matmul(
+            ga.as_mut().subcols_mut(j0, m),
+            Accum::Replace,
+            x.transpose(),
+            tc.as_ref(),
+            1.0,
+            par,
+        );
+    }
+    drop(t);
+    let ga = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (ga[(i, j)] + ga[(j, i)]));
+    let Ok(llt) = ga.llt(Side::Lower) else {
+        return false;
+    };
+    let l = llt.L();
+    let mut c = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (gw[(i, j)] + gw[(j, i)]));
+    solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);
+    let mut c = c.transpose().to_owned();
+    solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);
+    let c = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+    let Ok(evd) = c.self_adjoint_eigen(Side::Lower) else {
+        return false;
+    };
+    let mut y = evd.U().to_owned();
+    solve_upper_triangular_in_place(l.transpose(), y.as_mut(), Par::Seq);
+    matmul(
+        phi.as_mut(),
+        Accum::Replace,
+        x.as_ref(),
+        y.as_ref(),
+        1.0,
+        par,
+    );
+    true
+}

@@ -1,0 +1,163 @@
+//! The shift-invert operator `S = (W − σA)⁻¹ A` via faer's sparse Cholesky.
+//!
+//! `S` is self-adjoint in the `A`-inner product; its eigenvalues are
+//! `θ = 1 / (λ − σ)`, so the largest `θ` belong to the smallest `λ ≥ σ`.
+
+use crate::error::SpectralError;
+use crate::mass::MassRef;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::reborrow::ReborrowMut;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
+    SymmetricOrdering,
+};
+use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
+use faer::{Conj, MatMut, MatRef, Par, Side};
+
+/// Factor of `K = W − σA` (AMD ordering, supernodal or simplicial as faer
+/// chooses) and the shift that was finally used.
+pub(crate) struct ShiftInvert {
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    /// The shift `σ` actually factorised.
+    pub sigma: f64,
+    /// Shifts that failed before `sigma` succeeded.
+    pub failed_shifts: Vec<f64>,
+    /// Dimension.
+    n: usize,
+}
+
+/// `K = W − σA` with both triangles (entries of `W` plus `−σ A`).
+fn shifted_matrix(
+    w: SparseColMatRef<'_, usize, f64>,
+    a: MassRef<'_>,
+    sigma: f64,
+) -> SparseColMat<usize, f64> {
+    let n = w.nrows();
+    let mut trip = Vec::with_capacity(w.compute_nnz() + n);
+    for j in 0..n {
+        for (r, v) in w
+            .symbolic()
+            .row_idx_of_col_raw(j)
+            .iter()
+            .zip(w.val_of_col(j))
+        {
+            trip.push(Triplet::new(*r, j, *v));
+        }
+    }
+    match a {
+        MassRef::Diagonal(d) => {
+            for (i, di) in d.iter().enumerate() {
+                trip.push(Triplet::new(i, i, -sigma * di));
+            }
+        }
+        MassRef::Sparse(m) => {
+            for j in 0..n {
+                for (r, v) in m
+                    .symbolic()
+                    .row_idx_of_col_raw(j)
+                    .iter()
+                    .zip(m.val_of_col(j))
+                {
+                    trip.push(Triplet::new(*r, j, -sigma * v));
+                }
+            }
+        }
+    }
+    SparseColMat::try_new_from_triplets(n, n, &trip).expect("indices are in range")
+}
+
+impl ShiftInvert {
+    /// Factorises `W − σA`, retrying with `σ ← 10σ` (more negative) up to
+    /// `max_retries` times when the factorisation fails (`W` indefinite, e.g.
+    /// from negative cotangent weights). The symbolic analysis is done once.
+    ///
+    /// # Errors
+    /// [`SpectralError::FactorizationFailed`] when every shift fails.
+    pub fn new(
+        w: SparseColMatRef<'_, usize, f64>,
+        a: MassRef<'_>,
+        sigma0: f64,
+        max_retries: usize,
+        par: Par,
+    ) -> Result<Self, SpectralError> {
+        let n = w.nrows();
+        let mut sigma = sigma0;
+        let mut failed = Vec::new();
+        let k0 = shifted_matrix(w, a, sigma);
+        let symbolic = factorize_symbolic_cholesky(
+            k0.symbolic(),
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            CholeskySymbolicParams::default(),
+        )
+        .map_err(|_| SpectralError::FactorizationFailed { last_sigma: sigma })?;
+        let mut values = vec![0.0f64; symbolic.len_val()];
+        let mut mem =
+            MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+        let mut kmat = k0;
+        for attempt in 0..=max_retries {
+            let ok = symbolic
+                .factorize_numeric_llt::<f64>(
+                    &mut values,
+                    kmat.as_ref(),
+                    Side::Lower,
+                    LltRegularization {
+                        dynamic_regularization_delta: 0.0,
+                        dynamic_regularization_epsilon: 0.0,
+                    },
+                    par,
+                    MemStack::new(&mut mem),
+                    Default::default(),
+                )
+                .is_ok();
+            if ok {
+                return Ok(Self {
+                    symbolic,
+                    values,
+                    sigma,
+                    failed_shifts: failed,
+                    n,
+                });
+            }
+            failed.push(sigma);
+            if attempt == max_retries {
+                break;
+            }
+            sigma *= 10.0;
+            kmat = shifted_matrix(w, a, sigma);
+        }
+        Err(SpectralError::FactorizationFailed { last_sigma: sigma })
+    }
+
+    /// Scratch for solving with `m` right-hand sides.
+    pub fn solve_buffer(&self, m: usize, par: Par) -> MemBuffer {
+        MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(m, par))
+    }
+
+    /// `out = S x = (W − σA)⁻¹ (A x)` for a block `x` (`n × m`), one
+    /// multi-right-hand-side solve. `ax` is a caller-provided `n × m` workspace.
+    pub fn apply(
+        &self,
+        a: MassRef<'_>,
+        mut out: MatMut<'_, f64>,
+        x: MatRef<'_, f64>,
+        mem: &mut MemBuffer,
+        par: Par,
+    ) {
+        debug_assert_eq!(x.nrows(), self.n);
+        a.apply(out.rb_mut(), x, par);
+        self.solve_in_place(out, mem, par);
+    }
+
+    /// `rhs ← (W − σA)⁻¹ rhs` in place.
+    pub fn solve_in_place(&self, rhs: MatMut<'_, f64>, mem: &mut MemBuffer, par: Par) {
+        LltRef::<'_, usize, f64>::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            rhs,
+            par,
+            MemStack::new(mem),
+        );
+    }
+}

@@ -1,0 +1,111 @@
+//! A-posteriori checks of an eigenbasis: Rayleigh quotients, residuals and
+//! `A`-orthonormality, computed from the original `W` and `A`.
+
+use crate::mass::MassRef;
+use faer::linalg::matmul::matmul;
+use faer::sparse::SparseColMatRef;
+use faer::{Accum, Mat, MatRef, Par};
+
+/// Result of [`check_pairs`].
+pub(crate) struct PairCheck {
+    /// Rayleigh quotients `λ_i = φᵀWφ / φᵀAφ`.
+    pub lambda: Vec<f64>,
+    /// `r_i = ‖Wφ − λAφ‖ / ‖Aφ‖`.
+    pub residuals: Vec<f64>,
+    /// `ρ_i = r_i / λ_ref`.
+    pub relative: Vec<f64>,
+}
+
+/// Rayleigh quotients and residuals of the columns of `phi` (`n × k`).
+/// `λ_ref = max(max_i |λ_i|, lambda_floor)`, `lambda_floor` typically `1/area`.
+/// Cost O(nnz(W)·k + n·k).
+pub(crate) fn check_pairs(
+    w: SparseColMatRef<'_, usize, f64>,
+    a: MassRef<'_>,
+    phi: MatRef<'_, f64>,
+    lambda_floor: f64,
+    par: Par,
+) -> PairCheck {
+    let (n, k) = (phi.nrows(), phi.ncols());
+    // Column chunks keep the workspace at 2·n·CHUNK doubles.
+    const CHUNK: usize = 16;
+    let mut wp = Mat::<f64>::zeros(n, CHUNK.min(k));
+    let mut ap = Mat::<f64>::zeros(n, CHUNK.min(k));
+    let mut lambda = Vec::with_capacity(k);
+    let mut residuals = Vec::with_capacity(k);
+    for j in 0..k {
+        let jj = j % CHUNK;
+        if jj == 0 {
+            let m = CHUNK.min(k - j);
+            let blk = phi.subcols(j, m);
+            faer::sparse::linalg::matmul::sparse_dense_matmul(
+                wp.as_mut().subcols_mut(0, m),
+                Accum::Replace,
+                w,
+                blk,
+                1.0,
+                par,
+            );
+            a.apply(ap.as_mut().subcols_mut(0, m), blk, par);
+        }
+        let (p, wc, ac) = (phi.col(j), wp.col(jj), ap.col(jj));
+        let (mut pw, mut pa) = (0.0, 0.0);
+        for i in 0..n {
+            pw += p[i] * wc[i];
+            pa += p[i] * ac[i];
+        }
+        let l = pw / pa;
+        let (mut rr, mut aa) = (0.0, 0.0);
+        for i in 0..n {
+            let d = wc[i] - l * ac[i];
+            rr += d * d;
+            aa += ac[i] * ac[i];
+        }
+        lambda.push(l);
+        residuals.push((rr / aa).sqrt());
+    }
+    let lref = lambda.iter().fold(lambda_floor, |m, l| m.max(l.abs()));
+    let relative = lambda
+        .iter()
+        .zip(&residuals)
+        .map(|(_, r)| r / lref)
+        .collect();
+    PairCheck {
+        lambda,
+        residuals,
+        relative,
+    }
+}
+
+/// `max_ij |(ΦᵀAΦ − I)_ij|`. Cost O(n·k²).
+pub(crate) fn orthonormality_error(a: MassRef<'_>, phi: MatRef<'_, f64>, par: Par) -> f64 {
+    let (n, k) = (phi.nrows(), phi.ncols());
+    // G = Σ_chunks Φ_cᵀ (AΦ)_c over column chunks of AΦ: workspace n·CHUNK.
+    const CHUNK: usize = 32;
+    let mut ap = Mat::<f64>::zeros(n, CHUNK.min(k));
+    let mut g = Mat::<f64>::zeros(k, k);
+    for j0 in (0..k).step_by(CHUNK) {
+        let m = CHUNK.min(k - j0);
+        a.apply(ap.as_mut().subcols_mut(0, m), phi.subcols(j0, m), par);
+        matmul(
+            g.as_mut().subcols_mut(j0, m),
+            Accum::Replace,
+            phi.transpose(),
+            ap.as_ref().subcols(0, m),
+            1.0,
+            par,
+        );
+    }
+    let mut dev = 0.0f64;
+    for j in 0..k {
+        for i in 0..k {
+            let e = g[(i, j)] - if i == j { 1.0 } else { 0.0 };
+            dev = dev.max(e.abs());
+        }
+    }
+    if dev.is_nan() {
+        f64::INFINITY
+    } else {
+        dev
+    }
+}

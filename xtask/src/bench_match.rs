@@ -1,0 +1,413 @@
+//! `cargo xtask bench-faust | bench-scape | bench-tosca`: the paper's map
+//! estimation protocol (§5, Figures 1, 3, 10, 11, 12).
+//!
+//! For every pair `(source, target)`: 20 WKS descriptors (100 energies, every
+//! 5th), maps of size `k × k` (default 60), then
+//! - `standard` — the one-directional least squares of [OBCS*12],
+//! - `ergb16` — Coupled Functional Maps (Eynard et al. 2016),
+//! - `adjoint` — the paper's adjoint-regularised bidirectional problem,
+//!
+//! each converted to a pointwise map by nearest neighbours, with and without
+//! spectral ICP; plus `zoomout`, fmap-core's default pipeline (WKS +
+//! orientation term + ZoomOut 20 → 100), as the modern reference. Only the
+//! map `source → target` is evaluated (`C₁₂` in the paper), with exact
+//! geodesics on the target at farthest-point samples of the source (the
+//! paper's code evaluates on samples too; `--samples 0` evaluates every
+//! ground-truth vertex).
+//!
+//! Direction: shape 1 / X = target, shape 2 / Y = source, so that
+//! `C₁₂ = C_{X,Y}` (`k × k`) is induced by the pointwise map `T : source →
+//! target` that is evaluated.
+
+use crate::protocol::dataset::{self, Dataset, Layout};
+use crate::protocol::geodesic_cache::CachedGeodesic;
+use crate::protocol::pairs::select_pairs;
+use crate::protocol::report::{aggregate, peak_memory_bytes, write_report, PairResult, Report};
+use crate::protocol::{ground_truth, load_shape, CommonArgs, LoadedShape};
+use anyhow::{Context, Result};
+use clap::Parser;
+use coupled_solve::{Method, Params};
+use faer::Par;
+use fmap_core::convert::{fmap_to_pointwise, Recovery};
+use fmap_core::eval::{evaluate_with, EvalInput, EvalParams, GroundTruth};
+use fmap_core::geodesic::ExactGeodesic;
+use fmap_core::pipeline::{
+    compute_descriptors, match_shapes, DescriptorKind, DescriptorOptions, PipelineOptions,
+};
+use fmap_core::refine::{icp_refine, IcpOptions};
+use fmap_core::PointMap;
+use rayon::prelude::*;
+use serde_json::json;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Mutex;
+use std::time::Instant;
+
+#[derive(Parser, Debug)]
+struct Args {
+    #[command(flatten)]
+    common: CommonArgs,
+    /// Functional map size k × k.
+    #[arg(long, default_value_t = 60)]
+    k: usize,
+    /// WKS energies (every 5th is kept: 100 → 20 descriptors, the paper's setting).
+    #[arg(long, default_value_t = 100)]
+    wks: usize,
+    /// Keep every n-th descriptor.
+    #[arg(long, default_value_t = 5)]
+    subsample: usize,
+    /// Landmark vertex ids added as wave-kernel maps on both shapes
+    /// (identity layout only; the authors' code uses 500,1500,2500).
+    #[arg(long, value_delimiter = ',')]
+    landmarks: Vec<u32>,
+    /// Ground-truth vertices evaluated per pair (farthest-point samples);
+    /// 0 = all.
+    #[arg(long, default_value_t = 1000)]
+    samples: usize,
+    /// Methods to run (standard, ergb16, adjoint, zoomout).
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "standard,ergb16,adjoint,zoomout"
+    )]
+    methods: Vec<String>,
+    /// Weight preset of the coupled methods: scale-free (default), paper
+    /// (α, β, γ) = (0.01, 5000, 1.13) or authors (the MATLAB code's).
+    #[arg(long, default_value = "scale-free")]
+    weights: String,
+}
+
+/// One shape pair's results per `(method, refine)`.
+type PairOut = Vec<((String, String), PairResult)>;
+
+fn params_for(method: Method, preset: &str) -> Result<Params> {
+    let mut p = match preset {
+        "scale-free" => Params::default(),
+        "paper" => Params::paper(),
+        "authors" => Params::authors_code(),
+        other => anyhow::bail!("unknown weight preset `{other}` (scale-free, paper, authors)"),
+    };
+    p.method = method;
+    Ok(p)
+}
+
+/// Farthest-point sample indices into the ground-truth pair list, computed on
+/// the source positions of the pairs (Euclidean). Deterministic.
+fn sample_pairs(src: &LoadedShape, gt: &[(u32, u32)], n: usize) -> Vec<(u32, u32)> {
+    if n == 0 || n >= gt.len() {
+        return gt.to_vec();
+    }
+    let pts: Vec<[f64; 3]> = gt
+        .iter()
+        .map(|&(y, _)| src.mesh.positions[y as usize])
+        .collect();
+    let mut chosen = vec![0usize];
+    let mut d: Vec<f64> = pts.iter().map(|p| dist2(*p, pts[0])).collect();
+    while chosen.len() < n {
+        let (far, _) = d
+            .iter()
+            .enumerate()
+            .fold((0, -1.0), |b, (i, &v)| if v > b.1 { (i, v) } else { b });
+        chosen.push(far);
+        for (i, p) in pts.iter().enumerate() {
+            d[i] = d[i].min(dist2(*p, pts[far]));
+        }
+    }
+    chosen.sort_unstable();
+    chosen.into_iter().map(|i| gt[i]).collect()
+}
+
+fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn evaluate_map(
+    src: &LoadedShape,
+    tgt: &LoadedShape,
+    solver: &CachedGeodesic,
+    map: &PointMap,
+    gt: &GroundTruth,
+    sym: Option<&GroundTruth>,
+    seconds: f64,
+) -> Result<PairResult> {
+    let input = EvalInput {
+        mesh_x: &tgt.mesh,
+        mesh_y: &src.mesh,
+        map,
+        gt,
+        sym_gt: sym,
+        back_map: None,
+    };
+    let r = evaluate_with(&input, solver, &EvalParams::default())?;
+    Ok(PairResult {
+        source: src.name.clone(),
+        target: tgt.name.clone(),
+        mean_geodesic_error: r.mean_geodesic_error,
+        auc: r.auc,
+        coverage: r.coverage,
+        seconds,
+        curve: r.curve,
+        symmetric_error: r.mean_symmetric_error,
+        flipped: r.flipped,
+    })
+}
+
+fn run_pair(
+    args: &Args,
+    ds: &Dataset,
+    src: &LoadedShape,
+    tgt: &LoadedShape,
+    solver: &CachedGeodesic,
+    stages: &Mutex<BTreeMap<String, f64>>,
+) -> Result<PairOut> {
+    let k = args.k;
+    let t_gt = Instant::now();
+    let gt_all = ground_truth(ds.layout, src, tgt)?;
+    let sampled = sample_pairs(src, &gt_all, args.samples);
+    let gt = GroundTruth::Pairs(sampled.clone());
+    let sym = match (&src.vts, &tgt.sym_vts) {
+        (Some(sv), Some(tsym)) => {
+            let all: Vec<(u32, u32)> = mesh_io::gt_pairs_from_vts(tsym, sv)?;
+            // keep the same sampled source vertices, in the same order
+            let keep: std::collections::HashMap<u32, u32> = all.into_iter().collect();
+            Some(GroundTruth::Pairs(
+                sampled
+                    .iter()
+                    .map(|&(y, x)| (y, *keep.get(&y).unwrap_or(&x)))
+                    .collect(),
+            ))
+        }
+        _ => None,
+    };
+    let add = |name: &str, s: f64| {
+        *stages
+            .lock()
+            .expect("stages")
+            .entry(name.into())
+            .or_default() += s
+    };
+    add("ground_truth", t_gt.elapsed().as_secs_f64());
+
+    // Descriptors: X = target (shape 1), Y = source (shape 2).
+    let t0 = Instant::now();
+    let mut dopts = DescriptorOptions::default();
+    dopts.kind = DescriptorKind::Wks { n: args.wks };
+    dopts.k_descr = k;
+    dopts.subsample = args.subsample;
+    if ds.layout == Layout::Identity {
+        dopts.landmarks = args.landmarks.iter().map(|&l| (l, l)).collect();
+    }
+    let (dx, dy) = compute_descriptors(&tgt.basis, &src.basis, &dopts)?;
+    let f = tgt.basis.project(dx.as_ref(), k);
+    let g = src.basis.project(dy.as_ref(), k);
+    add("descriptors", t0.elapsed().as_secs_f64());
+
+    let mut out: PairOut = Vec::new();
+    let eval_one = |map: &PointMap, secs: f64| -> Result<PairResult> {
+        let te = Instant::now();
+        let r = evaluate_map(src, tgt, solver, map, &gt, sym.as_ref(), secs);
+        add("eval", te.elapsed().as_secs_f64());
+        r
+    };
+    for name in &args.methods {
+        let method = match name.as_str() {
+            "standard" => Some(Method::Standard),
+            "ergb16" => Some(Method::Ergb16),
+            "adjoint" => Some(Method::Adjoint),
+            "zoomout" => None,
+            other => anyhow::bail!("unknown method `{other}`"),
+        };
+        match method {
+            Some(m) => {
+                let t = Instant::now();
+                let (c12, _c21, _rep) = coupled_solve::estimate_pair(
+                    f.as_ref(),
+                    g.as_ref(),
+                    &tgt.basis.eigenvalues[..k],
+                    &src.basis.eigenvalues[..k],
+                    &params_for(m, &args.weights)?,
+                )
+                .with_context(|| format!("{name} on {} → {}", src.name, tgt.name))?;
+                let fit = t.elapsed().as_secs_f64();
+                add("fit", fit);
+                let t = Instant::now();
+                let pm =
+                    fmap_to_pointwise(&c12, &tgt.basis, &src.basis, Recovery::Spectral, Par::Seq)?;
+                let nn = t.elapsed().as_secs_f64();
+                add("pointwise", nn);
+                out.push(((name.clone(), "none".into()), eval_one(&pm, fit + nn)?));
+                let t = Instant::now();
+                let icp = icp_refine(&c12, &tgt.basis, &src.basis, &IcpOptions::default())?;
+                let ti = t.elapsed().as_secs_f64();
+                add("icp", ti);
+                out.push((
+                    (name.clone(), "icp".into()),
+                    eval_one(&icp.point_map, fit + nn + ti)?,
+                ));
+            }
+            None => {
+                let t = Instant::now();
+                let res = match_shapes(
+                    &tgt.mesh,
+                    &tgt.basis,
+                    &src.mesh,
+                    &src.basis,
+                    &PipelineOptions::default(),
+                )?;
+                let secs = t.elapsed().as_secs_f64();
+                add("zoomout_pipeline", secs);
+                out.push((
+                    (name.clone(), "zoomout".into()),
+                    eval_one(&res.point_map, secs)?,
+                ));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Runs the protocol `name` (`bench-faust`, `bench-scape`, `bench-tosca`).
+pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Result<ExitCode> {
+    let args = Args::parse_from(args);
+    args.common.init_threads();
+    let root: PathBuf = args
+        .common
+        .data
+        .clone()
+        .unwrap_or_else(|| PathBuf::from(default_fixture));
+    let ds = dataset::detect(&root).with_context(|| {
+        format!(
+            "{}: dataset not found (run `cargo xtask fixtures` or pass --data DIR)",
+            root.display()
+        )
+    })?;
+    args.common
+        .progress(format!("{name}: {} — {}", ds.name, ds.description));
+    // On the built-in fixtures (no --data, no --pairs) run 20 random pairs so
+    // the default run stays short; real datasets use their test pairs.
+    let n_pairs = match (&args.common.data, args.common.pairs) {
+        (None, None) => Some(20),
+        (_, p) => p,
+    };
+    let pairs = select_pairs(&ds, n_pairs, args.common.seed, args.common.shard)?;
+    let needed: Vec<usize> = {
+        let mut v: Vec<usize> = pairs.iter().flat_map(|&(a, b)| [a, b]).collect();
+        v.sort_unstable();
+        v.dedup();
+        v
+    };
+    let k_basis = if args.methods.iter().any(|m| m == "zoomout") {
+        args.k.max(100)
+    } else {
+        args.k
+    };
+    let cache = args.common.basis_cache();
+    let t_basis = Instant::now();
+    args.common.progress(format!(
+        "  {} shapes, {} pairs; eigenbases (k = {k_basis}) …",
+        needed.len(),
+        pairs.len()
+    ));
+    let loaded: Vec<(usize, LoadedShape)> = needed
+        .par_iter()
+        .map(|&i| load_shape(&ds, i, k_basis, &cache).map(|s| (i, s)))
+        .collect::<Result<_>>()?;
+    let basis_seconds = t_basis.elapsed().as_secs_f64();
+    let shape = |i: usize| &loaded.iter().find(|(j, _)| *j == i).expect("loaded").1;
+    let solvers: Vec<(usize, CachedGeodesic)> = needed
+        .iter()
+        .map(|&i| {
+            let s = shape(i);
+            Ok((
+                i,
+                CachedGeodesic::new(ExactGeodesic::new(&s.mesh)?, s.mesh.n_vertices()),
+            ))
+        })
+        .collect::<Result<_>>()?;
+    let solver = |i: usize| &solvers.iter().find(|(j, _)| *j == i).expect("solver").1;
+    let stages = Mutex::new(BTreeMap::new());
+    stages
+        .lock()
+        .expect("stages")
+        .insert("basis".into(), basis_seconds);
+    let bar = if args.common.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new(pairs.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "  pairs {bar:30} {pos}/{len} [{elapsed} < {eta}] {msg}",
+            )
+            .expect("template"),
+        );
+        b
+    };
+    let results: Vec<PairOut> = pairs
+        .par_iter()
+        .map(|&(s, t)| {
+            let r = run_pair(&args, &ds, shape(s), shape(t), solver(t), &stages);
+            bar.inc(1);
+            r
+        })
+        .collect::<Result<_>>()?;
+    bar.finish_and_clear();
+    let mut keys: Vec<(String, String)> = Vec::new();
+    for r in &results {
+        for (k, _) in r {
+            if !keys.contains(k) {
+                keys.push(k.clone());
+            }
+        }
+    }
+    let methods = keys
+        .iter()
+        .map(|key| {
+            let prs = results
+                .iter()
+                .flat_map(|r| r.iter().filter(|(k, _)| k == key).map(|(_, p)| p.clone()))
+                .collect();
+            aggregate(&key.0, &key.1, prs)
+        })
+        .collect();
+    let report = Report {
+        protocol: name.into(),
+        dataset: ds.name.clone(),
+        dataset_description: ds.description.clone(),
+        n_pairs: pairs.len(),
+        settings: json!({
+            "k": args.k, "k_basis": k_basis, "wks_energies": args.wks, "subsample": args.subsample,
+            "landmarks": args.landmarks, "samples": args.samples, "weights": args.weights,
+            "pairs": n_pairs, "seed": args.common.seed,
+            "shard": args.common.shard, "data": root.display().to_string(),
+            "pointwise": "nearest neighbours (spectral)", "icp_iterations": IcpOptions::default().max_iter,
+        }),
+        methods,
+        stage_seconds: stages.into_inner().expect("stages"),
+        peak_memory_bytes: peak_memory_bytes(),
+        extra: Default::default(),
+    };
+    let out = args.common.out_dir(name);
+    write_report(&report, &out)?;
+    if !args.common.quiet {
+        eprint!("{}", crate::protocol::report::markdown(&report));
+        eprintln!("report: {}", out.join("report.json").display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `cargo xtask bench-faust`.
+pub fn faust(args: Vec<String>) -> Result<ExitCode> {
+    run_protocol("bench-faust", "fixtures/full/faust", args)
+}
+
+/// `cargo xtask bench-scape`.
+pub fn scape(args: Vec<String>) -> Result<ExitCode> {
+    run_protocol("bench-scape", "fixtures/tiny/scape", args)
+}
+
+/// `cargo xtask bench-tosca`.
+pub fn tosca(args: Vec<String>) -> Result<ExitCode> {
+    run_protocol("bench-tosca", "fixtures/tiny/tosca", args)
+}
