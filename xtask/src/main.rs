@@ -8,6 +8,7 @@ use std::process::ExitCode;
 mod bench_consistency;
 mod bench_eigs;
 mod bench_match;
+mod bench_recovery;
 mod fixtures;
 mod merge_reports;
 mod protocol;
@@ -50,6 +51,11 @@ const COMMANDS: &[(&str, &str, Cmd)] = &[
         "bench-tosca",
         "map estimation protocol on TOSCA-style data (Figure 12)",
         bench_match::tosca,
+    ),
+    (
+        "bench-recovery",
+        "pointwise recovery: NN vs RMC15 vs change of basis (Figures 5, 8, 9)",
+        bench_recovery::run,
     ),
     (
         "merge-reports",

@@ -35,28 +35,40 @@ pub struct Cli {
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// Compute a pointwise map SRC → TGT (and the functional maps).
-    #[command(after_help = "Example:\n  adjmap match tr_reg_000.off tr_reg_001.off -o out \\\n      --gt-vts tr_reg_000.vts tr_reg_001.vts --json\n\
+    #[command(
+        after_help = "Example:\n  adjmap match tr_reg_000.off tr_reg_001.off -o out \\\n      --gt-vts tr_reg_000.vts tr_reg_001.vts --json\n\
 Writes out/map.map (adjmap-map header format, SRC → TGT), out/map.vts (1-based),\n\
-out/map.txt (0-based), out/C_tgt_to_src.txt, out/C_src_to_tgt.txt, out/summary.json.")]
+out/map.txt (0-based), out/C_tgt_to_src.txt, out/C_src_to_tgt.txt, out/summary.json."
+    )]
     Match(MatchArgs),
     /// Evaluate any pointwise map SRC → TGT against a ground truth.
-    #[command(after_help = "Example:\n  adjmap eval out/map.map --src a.off --tgt b.off --gt-vts a.vts b.vts --plot curve.svg")]
+    #[command(
+        after_help = "Example:\n  adjmap eval out/map.map --src a.off --tgt b.off --gt-vts a.vts b.vts --plot curve.svg"
+    )]
     Eval(EvalArgs),
     /// Carry a per-vertex function or the vertex colours from SRC to TGT.
-    #[command(after_help = "Example:\n  adjmap transfer out/map.map --src a.ply --tgt b.off --function f.txt -o b_colored.ply")]
+    #[command(
+        after_help = "Example:\n  adjmap transfer out/map.map --src a.ply --tgt b.off --function f.txt -o b_colored.ply"
+    )]
     Transfer(TransferArgs),
     /// Render a mesh (optionally coloured by a per-vertex field) to PNG.
-    #[command(after_help = "Example:\n  adjmap render b.off --field f.txt --view side --up z -o b.png")]
+    #[command(
+        after_help = "Example:\n  adjmap render b.off --field f.txt --view side --up z -o b.png"
+    )]
     Render(RenderArgs),
     /// Algorithm 1 (highlighting deformations) on a collection manifest.
-    #[command(after_help = "Example:\n  adjmap highlight collection.json -o figures/\n\
-The manifest is JSON: {\"shapes\": [\"a.off\", ...], \"correspondence\": \"identity\"} (see docs/CLI.md).")]
+    #[command(
+        after_help = "Example:\n  adjmap highlight collection.json -o figures/\n\
+The manifest is JSON: {\"shapes\": [\"a.off\", ...], \"correspondence\": \"identity\"} (see docs/CLI.md)."
+    )]
     Highlight(HighlightArgs),
     /// Compute (and cache) a Laplace–Beltrami basis and print its spectrum.
     #[command(after_help = "Example:\n  adjmap basis tr_reg_000.off -k 100 --json")]
     Basis(BasisArgs),
     /// Report mesh defects; `--fix` writes a cleaned mesh and the re-indexing.
-    #[command(after_help = "Example:\n  adjmap validate scan.off\n  adjmap validate scan.off --fix -o clean/")]
+    #[command(
+        after_help = "Example:\n  adjmap validate scan.off\n  adjmap validate scan.off --fix -o clean/"
+    )]
     Validate(ValidateArgs),
 }
 

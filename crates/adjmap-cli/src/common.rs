@@ -19,7 +19,9 @@ pub fn init_threads(n: usize) -> Result<()> {
         bail!("--threads must be at least 1");
     }
     // Ignore "already initialised" (only happens in tests calling twice).
-    let _ = rayon::ThreadPoolBuilder::new().num_threads(n).build_global();
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(n)
+        .build_global();
     Ok(())
 }
 
@@ -52,7 +54,9 @@ pub fn spinner(cli: &Cli, msg: impl Into<String>) -> ProgressBar {
         ProgressBar::hidden()
     } else {
         let pb = ProgressBar::new_spinner();
-        pb.set_style(ProgressStyle::with_template("{spinner} {msg} [{elapsed}]").expect("static template"));
+        pb.set_style(
+            ProgressStyle::with_template("{spinner} {msg} [{elapsed}]").expect("static template"),
+        );
         pb.enable_steady_tick(Duration::from_millis(100));
         pb
     };
@@ -60,18 +64,26 @@ pub fn spinner(cli: &Cli, msg: impl Into<String>) -> ProgressBar {
     pb
 }
 
+/// Largest fraction of non-manifold edges [`load_mesh`] accepts (with a warning).
+pub const NON_MANIFOLD_TOLERANCE: f64 = 0.01;
+
 /// Reads a mesh and rejects what the numerics cannot handle, naming the file
-/// and the fix: non-finite coordinates, non-manifold edges/vertices, meshes
-/// without faces.
+/// and the fix: non-finite coordinates, more than 1 % non-manifold edges,
+/// degenerate faces, unreferenced vertices, meshes without faces.
 pub fn load_mesh(path: &Path) -> Result<TriMesh> {
-    let mesh = mesh_io::read_mesh(path).with_context(|| format!("{}: cannot read mesh", path.display()))?;
+    let mesh = mesh_io::read_mesh(path)
+        .with_context(|| format!("{}: cannot read mesh", path.display()))?;
     let r = mesh_io::validate(&mesh);
     let fix = "run `adjmap validate --fix` to write a cleaned copy";
     if mesh.n_faces() == 0 {
         bail!("{}: mesh has no faces", path.display());
     }
     if r.non_finite_vertices > 0 {
-        let first = mesh.positions.iter().position(|p| p.iter().any(|v| !v.is_finite())).unwrap_or(0);
+        let first = mesh
+            .positions
+            .iter()
+            .position(|p| p.iter().any(|v| !v.is_finite()))
+            .unwrap_or(0);
         bail!(
             "{}: {} vertices with NaN/infinite coordinates (first: vertex {first}); fix the file",
             path.display(),
@@ -82,11 +94,21 @@ pub fn load_mesh(path: &Path) -> Result<TriMesh> {
         let first = first_non_manifold_edge(&mesh)
             .map(|(a, b)| format!(" (first at vertices {a}, {b})"))
             .unwrap_or_default();
-        bail!(
-            "{}: {} non-manifold edges{first}, {} non-manifold vertices; {fix}",
+        let msg = format!(
+            "{}: {} non-manifold edges{first}, {} non-manifold vertices",
             path.display(),
             r.non_manifold_edges,
             r.non_manifold_vertices
+        );
+        // A few isolated defects (real scans, e.g. SCAPE_a has 2 in ~19k
+        // edges) leave the cotan Laplacian well defined: warn and go on.
+        // More than NON_MANIFOLD_TOLERANCE of the edges: refuse.
+        if r.non_manifold_edges as f64 > NON_MANIFOLD_TOLERANCE * r.n_edges.max(1) as f64 {
+            bail!("{msg}; run `adjmap validate {}` for the full report and repair the mesh (`--fix` removes duplicates and degenerate faces)", path.display());
+        }
+        eprintln!(
+            "warning: {msg}; continuing (below {}% of the edges)",
+            NON_MANIFOLD_TOLERANCE * 100.0
         );
     }
     if r.degenerate_faces.repeated_index > 0 || r.degenerate_faces.zero_area > 0 {
@@ -97,7 +119,11 @@ pub fn load_mesh(path: &Path) -> Result<TriMesh> {
         );
     }
     if r.unreferenced_vertices > 0 {
-        bail!("{}: {} unreferenced vertices; {fix}", path.display(), r.unreferenced_vertices);
+        bail!(
+            "{}: {} unreferenced vertices; {fix}",
+            path.display(),
+            r.unreferenced_vertices
+        );
     }
     Ok(mesh)
 }
@@ -114,9 +140,18 @@ fn first_non_manifold_edge(mesh: &TriMesh) -> Option<(u32, u32)> {
 }
 
 /// The first `k` LB eigenpairs of `mesh` (cached unless `--no-cache`).
-pub fn basis(cli: &Cli, mesh: &TriMesh, path: &Path, k: usize) -> Result<(LbBasis, ConvergenceReport)> {
+pub fn basis(
+    cli: &Cli,
+    mesh: &TriMesh,
+    path: &Path,
+    k: usize,
+) -> Result<(LbBasis, ConvergenceReport)> {
     if k > mesh.n_vertices() {
-        bail!("{}: k = {k} eigenpairs requested but the mesh has {} vertices; lower k", path.display(), mesh.n_vertices());
+        bail!(
+            "{}: k = {k} eigenpairs requested but the mesh has {} vertices; lower k",
+            path.display(),
+            mesh.n_vertices()
+        );
     }
     // Default options (sequential, bitwise deterministic) so cache keys agree with xtask.
     let opts = BasisOptions::default();
@@ -131,8 +166,12 @@ pub fn basis(cli: &Cli, mesh: &TriMesh, path: &Path, k: usize) -> Result<(LbBasi
 /// Reads a pointwise map file in any supported format: `adjmap-map` (header),
 /// `.vts` (1-based, by extension) or plain 0-based. Returns `(target, n_to
 /// if known)`; `n_target` is checked against `n_to_expected` when given.
-pub fn read_any_map(path: &Path, n_to_expected: Option<usize>) -> Result<(Vec<u32>, Option<usize>)> {
-    let head = std::fs::read(path).with_context(|| format!("{}: cannot read map file", path.display()))?;
+pub fn read_any_map(
+    path: &Path,
+    n_to_expected: Option<usize>,
+) -> Result<(Vec<u32>, Option<usize>)> {
+    let head =
+        std::fs::read(path).with_context(|| format!("{}: cannot read map file", path.display()))?;
     if head.starts_with(b"# adjmap-map") {
         let m = mesh_io::read_map_file(path)?;
         if let Some(n) = n_to_expected {
@@ -146,7 +185,9 @@ pub fn read_any_map(path: &Path, n_to_expected: Option<usize>) -> Result<(Vec<u3
         }
         return Ok((m.target, Some(m.n_to)));
     }
-    let is_vts = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("vts"));
+    let is_vts = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("vts"));
     let t = if is_vts {
         mesh_io::read_vts(path, n_to_expected)?
     } else {
@@ -170,23 +211,32 @@ pub fn read_point_map(path: &Path, n_src: usize, n_tgt: usize) -> Result<PointMa
 
 /// Reads a per-vertex scalar field (one finite value per line) of length `n`.
 pub fn read_field(path: &Path, n: usize) -> Result<Vec<f64>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read field", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read field", path.display()))?;
     let mut v = Vec::with_capacity(n);
     for (i, line) in text.lines().enumerate() {
         let l = line.trim();
         if l.is_empty() || l.starts_with('#') {
             continue;
         }
-        let x: f64 = l
-            .parse()
-            .with_context(|| format!("{}:{}: expected one number, found `{l}`", path.display(), i + 1))?;
+        let x: f64 = l.parse().with_context(|| {
+            format!(
+                "{}:{}: expected one number, found `{l}`",
+                path.display(),
+                i + 1
+            )
+        })?;
         if !x.is_finite() {
             bail!("{}:{}: non-finite value `{l}`", path.display(), i + 1);
         }
         v.push(x);
     }
     if v.len() != n {
-        bail!("{}: {} values but the mesh has {n} vertices (one value per vertex expected)", path.display(), v.len());
+        bail!(
+            "{}: {} values but the mesh has {n} vertices (one value per vertex expected)",
+            path.display(),
+            v.len()
+        );
     }
     Ok(v)
 }
@@ -206,8 +256,18 @@ pub fn ground_truth(gt: &GtArgs, n_src: usize, n_tgt: usize) -> Result<Option<Gr
     }
     if let Some(v) = &gt.gt_vts {
         let (sp, tp) = (&v[0], &v[1]);
-        let s = mesh_io::read_vts(sp, Some(n_src)).with_context(|| format!("{}: source ground truth (1-based .vts into SRC)", sp.display()))?;
-        let t = mesh_io::read_vts(tp, Some(n_tgt)).with_context(|| format!("{}: target ground truth (1-based .vts into TGT)", tp.display()))?;
+        let s = mesh_io::read_vts(sp, Some(n_src)).with_context(|| {
+            format!(
+                "{}: source ground truth (1-based .vts into SRC)",
+                sp.display()
+            )
+        })?;
+        let t = mesh_io::read_vts(tp, Some(n_tgt)).with_context(|| {
+            format!(
+                "{}: target ground truth (1-based .vts into TGT)",
+                tp.display()
+            )
+        })?;
         if s.len() != t.len() {
             bail!(
                 "{} has {} entries but {} has {}; both .vts files must list the same template vertices",
@@ -224,7 +284,8 @@ pub fn ground_truth(gt: &GtArgs, n_src: usize, n_tgt: usize) -> Result<Option<Gr
 
 /// Reads landmark pairs `src tgt` (0-based, whitespace separated, `#` comments).
 pub fn read_landmarks(path: &Path, n_src: usize, n_tgt: usize) -> Result<Vec<(u32, u32)>> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read landmarks", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read landmarks", path.display()))?;
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let l = line.trim();
@@ -233,10 +294,18 @@ pub fn read_landmarks(path: &Path, n_src: usize, n_tgt: usize) -> Result<Vec<(u3
         }
         let mut it = l.split_whitespace().map(str::parse::<u32>);
         let (Some(Ok(a)), Some(Ok(b)), None) = (it.next(), it.next(), it.next()) else {
-            bail!("{}:{}: expected `src_vertex tgt_vertex` (two 0-based integers), found `{l}`", path.display(), i + 1);
+            bail!(
+                "{}:{}: expected `src_vertex tgt_vertex` (two 0-based integers), found `{l}`",
+                path.display(),
+                i + 1
+            );
         };
         if a as usize >= n_src || b as usize >= n_tgt {
-            bail!("{}:{}: landmark ({a}, {b}) out of range (SRC has {n_src}, TGT {n_tgt} vertices)", path.display(), i + 1);
+            bail!(
+                "{}:{}: landmark ({a}, {b}) out of range (SRC has {n_src}, TGT {n_tgt} vertices)",
+                path.display(),
+                i + 1
+            );
         }
         out.push((a, b));
     }

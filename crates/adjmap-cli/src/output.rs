@@ -15,7 +15,11 @@ fn write_bytes(path: &Path, bytes: &[u8]) -> Result<()> {
 /// Writes `T: SRC → TGT` as `map.map` (adjmap-map v1, 0-based), `map.vts`
 /// (1-based, one line per SRC vertex) and `map.txt` (0-based plain) in `dir`.
 pub fn write_maps(dir: &Path, t: &PointMap) -> Result<()> {
-    let mf = mesh_io::MapFile { n_from: t.n_source(), n_to: t.n_target, target: t.target.clone() };
+    let mf = mesh_io::MapFile {
+        n_from: t.n_source(),
+        n_to: t.n_target,
+        target: t.target.clone(),
+    };
     mesh_io::write_map_file(dir.join("map.map"), &mf)?;
     mesh_io::write_vts(dir.join("map.vts"), &t.target)?;
     mesh_io::write_vertex_map(dir.join("map.txt"), &t.target)?;
@@ -58,9 +62,13 @@ pub fn write_curve(path: &Path, points: &[[f64; 2]], label: &str) -> Result<()> 
             markers: false,
         }],
     };
-    let is_png = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let is_png = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
     if is_png {
-        plot.to_image(640, 480).save_png(path).with_context(|| format!("{}: cannot write", path.display()))?;
+        plot.to_image(640, 480)
+            .save_png(path)
+            .with_context(|| format!("{}: cannot write", path.display()))?;
     } else {
         write_bytes(path, plot.to_svg(640, 480).as_bytes())?;
     }
@@ -69,7 +77,11 @@ pub fn write_curve(path: &Path, points: &[[f64; 2]], label: &str) -> Result<()> 
 
 /// Writes the reverse map `T' : TGT → SRC` as `map_tgt_to_src.map` (adjmap-map v1).
 pub fn write_vertex_map_reverse(dir: &Path, t: &PointMap) -> Result<()> {
-    let mf = mesh_io::MapFile { n_from: t.n_source(), n_to: t.n_target, target: t.target.clone() };
+    let mf = mesh_io::MapFile {
+        n_from: t.n_source(),
+        n_to: t.n_target,
+        target: t.target.clone(),
+    };
     mesh_io::write_map_file(dir.join("map_tgt_to_src.map"), &mf)?;
     Ok(())
 }

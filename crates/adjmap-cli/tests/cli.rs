@@ -8,7 +8,9 @@ use std::path::{Path, PathBuf};
 use tempfile::TempDir;
 
 fn fixture(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fixtures/tiny").join(rel)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/tiny")
+        .join(rel)
 }
 
 fn adjmap(cache: &Path) -> Command {
@@ -25,11 +27,25 @@ fn identity_map(dir: &Path, n: usize) -> PathBuf {
 }
 
 fn stdout_json(out: &std::process::Output) -> serde_json::Value {
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("stdout not JSON ({e}): {}", String::from_utf8_lossy(&out.stdout)))
+    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!(
+            "stdout not JSON ({e}): {}",
+            String::from_utf8_lossy(&out.stdout)
+        )
+    })
 }
 
 fn small_match_args(c: &mut Command) {
-    c.args(["--k-init", "10", "--k-final", "30", "--zoomout-samples", "300", "--samples", "200"]);
+    c.args([
+        "--k-init",
+        "10",
+        "--k-final",
+        "30",
+        "--zoomout-samples",
+        "300",
+        "--samples",
+        "200",
+    ]);
 }
 
 const N_TINY: usize = 1380;
@@ -40,7 +56,11 @@ fn match_writes_parseable_outputs_and_recovers_identity() {
     let gt = identity_map(tmp.path(), N_TINY);
     let out = tmp.path().join("out");
     let mut c = adjmap(&tmp.path().join("cache"));
-    c.arg("match").arg(fixture("faust/tr_reg_000.off")).arg(fixture("faust/tr_reg_001.off")).arg("-o").arg(&out);
+    c.arg("match")
+        .arg(fixture("faust/tr_reg_000.off"))
+        .arg(fixture("faust/tr_reg_001.off"))
+        .arg("-o")
+        .arg(&out);
     small_match_args(&mut c);
     let o = c.arg("--gt").arg(&gt).arg("--json").output().unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -69,17 +89,28 @@ fn match_writes_parseable_outputs_and_recovers_identity() {
         let mut lines = text.lines();
         let head: Vec<&str> = lines.next().unwrap().split_whitespace().collect();
         assert_eq!(&head[..3], &["#", "30", "30"], "{name}");
-        let rows: Vec<Vec<f64>> = lines.map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect()).collect();
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+            .collect();
         assert_eq!(rows.len(), 30);
-        assert!(rows.iter().all(|r| r.len() == 30 && r.iter().all(|x| x.is_finite())));
+        assert!(rows
+            .iter()
+            .all(|r| r.len() == 30 && r.iter().all(|x| x.is_finite())));
         // First basis function is constant on both shapes: |C_00| ≈ 1.
-        assert!((rows[0][0].abs() - 1.0).abs() < 0.1, "{name}: C_00 = {}", rows[0][0]);
+        assert!(
+            (rows[0][0].abs() - 1.0).abs() < 0.1,
+            "{name}: C_00 = {}",
+            rows[0][0]
+        );
     }
 
-    let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["settings"]["method"], "pipeline");
     assert_eq!(s["settings"]["refine"], "zoomout");
-    let gap = s["diagnostics"]["adjoint_vs_inverse"]["area_preservation"].as_f64().unwrap();
+    let gap = s["diagnostics"]["adjoint_vs_inverse"]["area_preservation"]
+        .as_f64()
+        .unwrap();
     assert!(gap.is_finite() && gap >= 0.0);
     assert!((s["evaluation"]["mean_geodesic_error"].as_f64().unwrap() - err).abs() < 1e-12);
     assert!(out.join("accuracy.svg").exists());
@@ -87,11 +118,18 @@ fn match_writes_parseable_outputs_and_recovers_identity() {
     // Evaluating the written map with `adjmap eval` reproduces the error.
     let plot = tmp.path().join("curve.png");
     let o = adjmap(&tmp.path().join("cache"))
-        .arg("eval").arg(out.join("map.vts"))
-        .arg("--src").arg(fixture("faust/tr_reg_000.off"))
-        .arg("--tgt").arg(fixture("faust/tr_reg_001.off"))
-        .arg("--gt").arg(&gt).args(["--samples", "200", "--json", "--plot"]).arg(&plot)
-        .output().unwrap();
+        .arg("eval")
+        .arg(out.join("map.vts"))
+        .arg("--src")
+        .arg(fixture("faust/tr_reg_000.off"))
+        .arg("--tgt")
+        .arg(fixture("faust/tr_reg_001.off"))
+        .arg("--gt")
+        .arg(&gt)
+        .args(["--samples", "200", "--json", "--plot"])
+        .arg(&plot)
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let e = stdout_json(&o);
     assert!((e["mean_geodesic_error"].as_f64().unwrap() - err).abs() < 1e-12);
@@ -103,26 +141,59 @@ fn match_writes_parseable_outputs_and_recovers_identity() {
 fn other_methods_and_refinements_run() {
     let tmp = TempDir::new().unwrap();
     let gt = identity_map(tmp.path(), N_TINY);
-    for (method, refine, recovery) in [("standard", "icp", "nn"), ("ergb16", "none", "nn"), ("adjoint", "none", "basis-change")] {
+    for (method, refine, recovery) in [
+        ("standard", "icp", "nn"),
+        ("ergb16", "none", "nn"),
+        ("adjoint", "none", "basis-change"),
+    ] {
         let out = tmp.path().join(format!("{method}-{refine}"));
         let mut c = adjmap(&tmp.path().join("cache"));
-        c.arg("match").arg(fixture("faust/tr_reg_000.off")).arg(fixture("faust/tr_reg_002.off")).arg("-o").arg(&out);
+        c.arg("match")
+            .arg(fixture("faust/tr_reg_000.off"))
+            .arg(fixture("faust/tr_reg_002.off"))
+            .arg("-o")
+            .arg(&out);
         small_match_args(&mut c);
-        let o = c.args(["--method", method, "--refine", refine, "--recovery", recovery, "--json", "--gt"]).arg(&gt).output().unwrap();
-        assert!(o.status.success(), "{method}/{refine}: {}", String::from_utf8_lossy(&o.stderr));
+        let o = c
+            .args([
+                "--method",
+                method,
+                "--refine",
+                refine,
+                "--recovery",
+                recovery,
+                "--json",
+                "--gt",
+            ])
+            .arg(&gt)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{method}/{refine}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         let v = stdout_json(&o);
         let err = v["mean_geodesic_error"].as_f64().unwrap();
         // Without ZoomOut the k = 10 maps are coarse but far better than random (≈ 0.5).
         assert!(err < 0.25, "{method}/{refine}/{recovery}: {err}");
         let mf = mesh_io::read_map_file(out.join("map.map")).unwrap();
         assert_eq!(mf.target.len(), N_TINY);
-        let s: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+        let s: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
         assert_eq!(s["settings"]["method"], method);
         if method != "ergb16" {
             // Convex solves state a 1e-10 relative optimality residual.
-            assert!(s["init"]["solver"]["relative_residual"].as_f64().unwrap() < 1e-8, "{method}");
+            assert!(
+                s["init"]["solver"]["relative_residual"].as_f64().unwrap() < 1e-8,
+                "{method}"
+            );
         }
-        assert!(s["init"]["adjoint_diagnostics"]["area_preservation"].as_f64().unwrap().is_finite());
+        assert!(s["init"]["adjoint_diagnostics"]["area_preservation"]
+            .as_f64()
+            .unwrap()
+            .is_finite());
     }
 }
 
@@ -135,36 +206,87 @@ fn transfer_render_basis() {
     let src = mesh_io::read_mesh(fixture("faust/tr_reg_000.off")).unwrap();
     let f: Vec<f64> = src.positions.iter().map(|p| p[1]).collect();
     let fpath = tmp.path().join("f.txt");
-    std::fs::write(&fpath, f.iter().map(|v| format!("{v}\n")).collect::<String>()).unwrap();
+    std::fs::write(
+        &fpath,
+        f.iter().map(|v| format!("{v}\n")).collect::<String>(),
+    )
+    .unwrap();
     let ply = tmp.path().join("t.ply");
-    adjmap(&cache).arg("transfer").arg(&map).arg("--src").arg(fixture("faust/tr_reg_000.off"))
-        .arg("--tgt").arg(fixture("faust/tr_reg_001.off")).arg("--function").arg(&fpath).arg("-o").arg(&ply)
-        .assert().success();
+    adjmap(&cache)
+        .arg("transfer")
+        .arg(&map)
+        .arg("--src")
+        .arg(fixture("faust/tr_reg_000.off"))
+        .arg("--tgt")
+        .arg(fixture("faust/tr_reg_001.off"))
+        .arg("--function")
+        .arg(&fpath)
+        .arg("-o")
+        .arg(&ply)
+        .assert()
+        .success();
     let m = mesh_io::read_mesh(&ply).unwrap();
     assert_eq!(m.colors.as_ref().map(Vec::len), Some(N_TINY));
-    let vals: Vec<f64> = std::fs::read_to_string(ply.with_extension("values.txt")).unwrap().lines().map(|l| l.parse().unwrap()).collect();
+    let vals: Vec<f64> = std::fs::read_to_string(ply.with_extension("values.txt"))
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect();
     assert_eq!(vals, f);
 
     // Colour transfer from a coloured PLY (the one just written) back again.
     let ply2 = tmp.path().join("t2.ply");
-    adjmap(&cache).arg("transfer").arg(&map).arg("--src").arg(&ply)
-        .arg("--tgt").arg(fixture("faust/tr_reg_000.off")).arg("-o").arg(&ply2).assert().success();
+    adjmap(&cache)
+        .arg("transfer")
+        .arg(&map)
+        .arg("--src")
+        .arg(&ply)
+        .arg("--tgt")
+        .arg(fixture("faust/tr_reg_000.off"))
+        .arg("-o")
+        .arg(&ply2)
+        .assert()
+        .success();
     assert_eq!(mesh_io::read_mesh(&ply2).unwrap().colors, m.colors);
 
     let png = tmp.path().join("r.png");
-    adjmap(&cache).arg("render").arg(fixture("faust/tr_reg_001.off")).arg("--field").arg(&fpath)
-        .args(["--view", "side", "--up", "y", "--size", "64", "-o"]).arg(&png).assert().success();
+    adjmap(&cache)
+        .arg("render")
+        .arg(fixture("faust/tr_reg_001.off"))
+        .arg("--field")
+        .arg(&fpath)
+        .args(["--view", "side", "--up", "y", "--size", "64", "-o"])
+        .arg(&png)
+        .assert()
+        .success();
     let bytes = std::fs::read(&png).unwrap();
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
 
-    let o = adjmap(&cache).arg("basis").arg(fixture("faust/tr_reg_000.off")).args(["-k", "12", "--json"]).output().unwrap();
+    let o = adjmap(&cache)
+        .arg("basis")
+        .arg(fixture("faust/tr_reg_000.off"))
+        .args(["-k", "12", "--json"])
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v = stdout_json(&o);
-    let ev: Vec<f64> = v["eigenvalues"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let ev: Vec<f64> = v["eigenvalues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
     assert_eq!(ev.len(), 12);
     assert!(ev[0].abs() < 1e-8 && ev.windows(2).all(|w| w[0] <= w[1] + 1e-12));
     // Second call is served from the cache with the same spectrum.
-    let v2 = stdout_json(&adjmap(&cache).arg("basis").arg(fixture("faust/tr_reg_000.off")).args(["-k", "12", "--json"]).output().unwrap());
+    let v2 = stdout_json(
+        &adjmap(&cache)
+            .arg("basis")
+            .arg(fixture("faust/tr_reg_000.off"))
+            .args(["-k", "12", "--json"])
+            .output()
+            .unwrap(),
+    );
     assert_eq!(v2["report"]["from_cache"], true);
     assert_eq!(v2["eigenvalues"], v["eigenvalues"]);
 }
@@ -173,10 +295,23 @@ fn transfer_render_basis() {
 fn highlight_writes_contact_sheet() {
     let tmp = TempDir::new().unwrap();
     let manifest = tmp.path().join("col.json");
-    let shapes: Vec<String> = (0..3).map(|i| fixture(&format!("faust/tr_reg_00{i}.off")).display().to_string()).collect();
+    let shapes: Vec<String> = (0..3)
+        .map(|i| {
+            fixture(&format!("faust/tr_reg_00{i}.off"))
+                .display()
+                .to_string()
+        })
+        .collect();
     std::fs::write(&manifest, serde_json::json!({"name": "tiny", "shapes": shapes, "correspondence": "identity", "m": 12, "n_functions": 2}).to_string()).unwrap();
     let out = tmp.path().join("fig");
-    let o = adjmap(&tmp.path().join("cache")).arg("highlight").arg(&manifest).arg("-o").arg(&out).arg("--json").output().unwrap();
+    let o = adjmap(&tmp.path().join("cache"))
+        .arg("highlight")
+        .arg(&manifest)
+        .arg("-o")
+        .arg(&out)
+        .arg("--json")
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v = stdout_json(&o);
     let sheet = PathBuf::from(v["contact_sheet"].as_str().unwrap());
@@ -193,12 +328,17 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 /// Two triangles sharing an edge plus one with a repeated (duplicate) vertex position.
 const SQUARE_WITH_DUP: &str = "OFF\n5 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n1 1 0\n3 0 1 2\n3 0 4 3\n";
 /// Three triangles on edge (0, 1).
-const NON_MANIFOLD: &str = "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n";
+const NON_MANIFOLD: &str =
+    "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n";
 
 /// Runs `c`, checks the exit code and that stdout+stderr contain every `needle`.
 fn expect(c: &mut Command, code: i32, needles: &[&str]) {
     let o = c.output().unwrap();
-    let text = format!("{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert_eq!(o.status.code(), Some(code), "{text}");
     for n in needles {
         assert!(text.contains(n), "`{n}` not in: {text}");
@@ -209,17 +349,39 @@ fn expect(c: &mut Command, code: i32, needles: &[&str]) {
 fn validate_reports_and_fixes() {
     let tmp = TempDir::new().unwrap();
     let cache = tmp.path().join("cache");
-    expect(adjmap(&cache).arg("validate").arg(fixture("faust/tr_reg_000.off")), 0, &["ok"]);
+    expect(
+        adjmap(&cache)
+            .arg("validate")
+            .arg(fixture("faust/tr_reg_000.off")),
+        0,
+        &["ok"],
+    );
     let nm = write(tmp.path(), "nm.off", NON_MANIFOLD);
-    expect(adjmap(&cache).arg("validate").arg(&nm), 1, &["1 non-manifold edges", "adjmap validate --fix"]);
+    expect(
+        adjmap(&cache).arg("validate").arg(&nm),
+        1,
+        &["1 non-manifold edges", "adjmap validate --fix"],
+    );
     let dup = write(tmp.path(), "dup.off", SQUARE_WITH_DUP);
-    let o = adjmap(&cache).arg("validate").arg(&dup).arg("--fix").arg("-o").arg(tmp.path().join("clean")).arg("--json").output().unwrap();
+    let o = adjmap(&cache)
+        .arg("validate")
+        .arg(&dup)
+        .arg("--fix")
+        .arg("-o")
+        .arg(tmp.path().join("clean"))
+        .arg("--json")
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
     let v = stdout_json(&o);
     assert_eq!(v["ok"], true);
     let fixed = mesh_io::read_mesh(tmp.path().join("clean/dup.clean.off")).unwrap();
     assert_eq!((fixed.n_vertices(), fixed.n_faces()), (4, 2));
-    let re: Vec<i64> = std::fs::read_to_string(tmp.path().join("clean/dup.reindex.txt")).unwrap().lines().map(|l| l.parse().unwrap()).collect();
+    let re: Vec<i64> = std::fs::read_to_string(tmp.path().join("clean/dup.reindex.txt"))
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect();
     assert_eq!(re, vec![0, 1, 2, 3, 2]);
 }
 
@@ -231,7 +393,11 @@ fn bad_input_exit_codes_and_messages() {
     let out = tmp.path().join("o");
     let run_match = |src: &Path, extra: &[&str], needles: &[&str]| {
         let mut c = adjmap(&cache);
-        c.arg("match").arg(src).arg(fixture("faust/tr_reg_001.off")).arg("-o").arg(&out);
+        c.arg("match")
+            .arg(src)
+            .arg(fixture("faust/tr_reg_001.off"))
+            .arg("-o")
+            .arg(&out);
         small_match_args(&mut c);
         c.args(extra);
         expect(&mut c, 1, needles);
@@ -239,23 +405,53 @@ fn bad_input_exit_codes_and_messages() {
     run_match(&tmp.path().join("missing.off"), &[], &["missing.off"]);
     let trunc = write(tmp.path(), "trunc.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n");
     run_match(&trunc, &[], &["trunc.off"]);
-    let nan = write(tmp.path(), "nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n");
+    let nan = write(
+        tmp.path(),
+        "nan.off",
+        "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n",
+    );
     run_match(&nan, &[], &["nan.off"]);
     let nm = write(tmp.path(), "nm.off", NON_MANIFOLD);
-    run_match(&nm, &[], &["nm.off: 1 non-manifold edges (first at vertices 0, 1)", "adjmap validate --fix"]);
+    run_match(
+        &nm,
+        &[],
+        &[
+            "nm.off: 1 non-manifold edges (first at vertices 0, 1)",
+            "for the full report and repair the mesh",
+        ],
+    );
     let short_gt = identity_map(tmp.path(), 100).display().to_string();
     run_match(&good, &["--gt", &short_gt], &["identity.txt", "1380"]);
     // Usage errors exit 2.
     expect(adjmap(&cache).arg("match").arg(&good), 2, &["--out"]);
-    expect(adjmap(&cache).args(["match", "a.off", "b.off", "-o", "x", "--method", "nope"]), 2, &["nope"]);
+    expect(
+        adjmap(&cache).args(["match", "a.off", "b.off", "-o", "x", "--method", "nope"]),
+        2,
+        &["nope"],
+    );
 }
 
 #[test]
 fn every_subcommand_has_an_example_in_help() {
-    for sub in ["match", "eval", "transfer", "render", "highlight", "basis", "validate"] {
-        let o = Command::cargo_bin("adjmap").unwrap().args([sub, "--help"]).output().unwrap();
+    for sub in [
+        "match",
+        "eval",
+        "transfer",
+        "render",
+        "highlight",
+        "basis",
+        "validate",
+    ] {
+        let o = Command::cargo_bin("adjmap")
+            .unwrap()
+            .args([sub, "--help"])
+            .output()
+            .unwrap();
         assert!(o.status.success());
         let s = String::from_utf8_lossy(&o.stdout);
-        assert!(s.contains("Example:") && s.contains(&format!("adjmap {sub}")), "{sub} --help lacks an example");
+        assert!(
+            s.contains("Example:") && s.contains(&format!("adjmap {sub}")),
+            "{sub} --help lacks an example"
+        );
     }
 }

@@ -13,7 +13,6 @@ use mesh_io::TriMesh;
 /// The mass matrix of one kind, owned.
 pub(crate) enum OwnedMass {
     Diagonal(Vec<f64>),
-    #[allow(dead_code)]
     Sparse(SparseColMat<usize, f64>),
 }
 
@@ -29,12 +28,8 @@ impl OwnedMass {
 fn mass_matrix(mesh: &TriMesh, kind: MassKind) -> Result<OwnedMass, SpectralError> {
     match kind {
         MassKind::Lumped => Ok(OwnedMass::Diagonal(dec_operators::lumped_mass(mesh))),
-        MassKind::Voronoi => Err(SpectralError::Unsupported(
-            "Voronoi mass (dec_operators::voronoi_mass) is not available yet".into(),
-        )),
-        MassKind::Fem => Err(SpectralError::Unsupported(
-            "FEM mass (dec_operators::fem_mass) is not available yet".into(),
-        )),
+        MassKind::Voronoi => Ok(OwnedMass::Diagonal(dec_operators::voronoi_mass(mesh))),
+        MassKind::Fem => Ok(OwnedMass::Sparse(dec_operators::fem_mass(mesh))),
     }
 }
 

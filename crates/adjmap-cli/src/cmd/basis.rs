@@ -12,7 +12,10 @@ use crate::common;
 pub fn run(cli: &Cli, a: &BasisArgs) -> Result<ExitCode> {
     let clock = std::time::Instant::now();
     let mesh = common::load_mesh(&a.mesh)?;
-    let pb = common::spinner(cli, format!("eigenbasis of {} (k = {})", a.mesh.display(), a.k));
+    let pb = common::spinner(
+        cli,
+        format!("eigenbasis of {} (k = {})", a.mesh.display(), a.k),
+    );
     let (b, rep) = common::basis(cli, &mesh, &a.mesh, a.k)?;
     pb.finish_and_clear();
     let seconds = clock.elapsed().as_secs_f64();
@@ -24,9 +27,18 @@ pub fn run(cli: &Cli, a: &BasisArgs) -> Result<ExitCode> {
                 "cache_dir": (!cli.no_cache).then(|| common::cache_dir(cli).display().to_string()) })
         );
     } else {
-        println!("{}: {} vertices, k = {} ({}{})", a.mesh.display(), mesh.n_vertices(), b.k(), rep.method,
-            if rep.from_cache { ", from cache" } else { "" });
-        println!("max residual {:.2e}, near-zero eigenvalues {}", rep.max_residual, rep.near_zero_eigenvalues);
+        println!(
+            "{}: {} vertices, k = {} ({}{})",
+            a.mesh.display(),
+            mesh.n_vertices(),
+            b.k(),
+            rep.method,
+            if rep.from_cache { ", from cache" } else { "" }
+        );
+        println!(
+            "max residual {:.2e}, near-zero eigenvalues {}",
+            rep.max_residual, rep.near_zero_eigenvalues
+        );
         for (i, l) in b.eigenvalues.iter().enumerate() {
             println!("lambda_{i:<3} {l:.6e}");
         }

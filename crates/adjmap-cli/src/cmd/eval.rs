@@ -21,11 +21,22 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
         bail!("no ground truth: pass --gt MAPFILE or --gt-vts SRC.vts TGT.vts");
     };
     let pb = common::spinner(cli, "evaluating (exact geodesics on TGT)");
-    let input = EvalInput { mesh_x: &tgt, mesh_y: &src, map: &map, gt: &gt, sym_gt: None, back_map: None };
+    let input = EvalInput {
+        mesh_x: &tgt,
+        mesh_y: &src,
+        map: &map,
+        gt: &gt,
+        sym_gt: None,
+        back_map: None,
+    };
     let r = eval::evaluate(&input, &eval_params(a.gt.samples, n_src, common::par(cli)))?;
     pb.finish_and_clear();
     if let Some(p) = &a.plot {
-        let label = a.map.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        let label = a
+            .map
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
         output::write_curve(p, &r.curve, &label)?;
     }
     let seconds = clock.elapsed().as_secs_f64();
@@ -35,8 +46,14 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
         println!("{v}");
     } else {
         println!("evaluated {} ground-truth pairs", r.n_evaluated);
-        println!("mean geodesic error {:.4} (units of sqrt(area) of TGT)", r.mean_geodesic_error);
-        println!("AUC {:.4}, coverage {:.4}, bijectivity {:.4}, smoothness {:.4}", r.auc, r.coverage, r.bijectivity, r.smoothness);
+        println!(
+            "mean geodesic error {:.4} (units of sqrt(area) of TGT)",
+            r.mean_geodesic_error
+        );
+        println!(
+            "AUC {:.4}, coverage {:.4}, bijectivity {:.4}, smoothness {:.4}",
+            r.auc, r.coverage, r.bijectivity, r.smoothness
+        );
         if let Some(p) = &a.plot {
             println!("accuracy curve: {}", p.display());
         }

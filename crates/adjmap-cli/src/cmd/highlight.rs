@@ -14,7 +14,10 @@ use crate::common;
 /// Runs `adjmap highlight`.
 pub fn run(cli: &Cli, a: &HighlightArgs) -> Result<ExitCode> {
     let m = read_manifest(&a.manifest)?;
-    let pb = common::spinner(cli, format!("loading {} shapes and bases (m = {})", m.shapes.len(), m.m));
+    let pb = common::spinner(
+        cli,
+        format!("loading {} shapes and bases (m = {})", m.shapes.len(), m.m),
+    );
     let cache = (!cli.no_cache).then(|| BasisCache::new(common::cache_dir(cli)));
     let col = load_collection(&a.manifest, &m, cache.as_ref())?;
     pb.set_message("Algorithm 1");

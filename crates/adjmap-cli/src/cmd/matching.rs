@@ -49,7 +49,11 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         None => Vec::new(),
     };
     if a.k_init == 0 || a.k_final < a.k_init {
-        anyhow::bail!("need 0 < --k-init ≤ --k-final (got {} and {})", a.k_init, a.k_final);
+        anyhow::bail!(
+            "need 0 < --k-init ≤ --k-final (got {} and {})",
+            a.k_init,
+            a.k_final
+        );
     }
     stage("load", t);
 
@@ -107,7 +111,12 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
             &p,
         )
         .context("map estimation")?;
-        let d = adjoint::adjoint_diagnostics(&c12, &c21, &bx.eigenvalues[..k_init], &by.eigenvalues[..k_init])?;
+        let d = adjoint::adjoint_diagnostics(
+            &c12,
+            &c21,
+            &bx.eigenvalues[..k_init],
+            &by.eigenvalues[..k_init],
+        )?;
         init_report = json!({ "solver": rep, "adjoint_diagnostics": d });
         stage("estimate", t);
         let t = Instant::now();
@@ -141,9 +150,13 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         pb.set_message(format!("pointwise recovery ({:?})", a.recovery));
         let tm = match (a.recovery, a.refine) {
             (RecoveryArg::BasisChange, r) if r != RefineArg::Zoomout => {
-                let mut cp = pointwise::ChangeOfBasisParams::default();
-                cp.par = par;
-                pointwise::recover_from_fmap(&c, &bx, &by, &cp).context("basis-change recovery")?.map
+                let cp = pointwise::ChangeOfBasisParams {
+                    par,
+                    ..Default::default()
+                };
+                pointwise::recover_from_fmap(&c, &bx, &by, &cp)
+                    .context("basis-change recovery")?
+                    .map
             }
             (_, _) => match tm {
                 Some(tm) => tm,
@@ -162,7 +175,8 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
     let c_adj = FunctionalMap::new(c_xy.c.transpose().to_owned());
     let t_xy = fmap_to_pointwise(&c_adj, &by, &bx, Recovery::Spectral, par)?;
     let c_yx = pointwise_to_fmap(&t_xy, &by, ky, &bx, kx, par)?;
-    let diag = adjoint::adjoint_diagnostics(&c_xy, &c_yx, &bx.eigenvalues[..kx], &by.eigenvalues[..ky])?;
+    let diag =
+        adjoint::adjoint_diagnostics(&c_xy, &c_yx, &bx.eigenvalues[..kx], &by.eigenvalues[..ky])?;
     let coverage = eval::coverage(&t_yx, &bx.mass)?;
     let surjectivity = eval::surjectivity(&t_yx);
     let round_trip = eval::round_trip_fraction(&t_yx, &t_xy)?;
@@ -170,7 +184,8 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
 
     let t = Instant::now();
     pb.set_message("writing outputs");
-    std::fs::create_dir_all(&a.out).with_context(|| format!("{}: cannot create output directory", a.out.display()))?;
+    std::fs::create_dir_all(&a.out)
+        .with_context(|| format!("{}: cannot create output directory", a.out.display()))?;
     output::write_maps(&a.out, &t_yx)?;
     output::write_matrix(
         &a.out.join("C_tgt_to_src.txt"),
@@ -189,7 +204,14 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
     if let Some(gt) = &gt {
         let t = Instant::now();
         pb.set_message("evaluating against the ground truth");
-        let input = EvalInput { mesh_x: &tgt, mesh_y: &src, map: &t_yx, gt, sym_gt: None, back_map: Some(&t_xy) };
+        let input = EvalInput {
+            mesh_x: &tgt,
+            mesh_y: &src,
+            map: &t_yx,
+            gt,
+            sym_gt: None,
+            back_map: Some(&t_xy),
+        };
         let r = eval::evaluate(&input, &eval_params(a.gt.samples, n_src, par))?;
         output::write_curve(&a.out.join("accuracy.svg"), &r.curve, "adjmap")?;
         eval_json = serde_json::to_value(&r)?;
@@ -236,12 +258,20 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
     if cli.json {
         println!("{line}");
     } else {
-        println!("wrote {} (map.map, map.vts, map.txt, C_*.txt, summary.json)", a.out.display());
-        println!("coverage {coverage:.3}, round trip {round_trip:.3}, adjoint-vs-inverse gap {:.3}", diag.area_preservation);
+        println!(
+            "wrote {} (map.map, map.vts, map.txt, C_*.txt, summary.json)",
+            a.out.display()
+        );
+        println!(
+            "coverage {coverage:.3}, round trip {round_trip:.3}, adjoint-vs-inverse gap {:.3}",
+            diag.area_preservation
+        );
         if !eval_json.is_null() {
             println!(
                 "mean geodesic error {:.4} (units of sqrt(area) of TGT), AUC {:.3}",
-                eval_json["mean_geodesic_error"].as_f64().unwrap_or(f64::NAN),
+                eval_json["mean_geodesic_error"]
+                    .as_f64()
+                    .unwrap_or(f64::NAN),
                 eval_json["auc"].as_f64().unwrap_or(f64::NAN)
             );
         }
@@ -257,7 +287,9 @@ pub fn eval_params(samples: usize, n_src: usize, par: faer::Par) -> EvalParams {
     if samples == 0 || samples >= n_src {
         p
     } else {
-        p.with_sampling(EvalSampling::Fps { n_samples: samples, metric: Metric::Euclidean })
+        p.with_sampling(EvalSampling::Fps {
+            n_samples: samples,
+            metric: Metric::Euclidean,
+        })
     }
 }
-

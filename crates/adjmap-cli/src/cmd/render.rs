@@ -9,9 +9,14 @@ use crate::common;
 
 /// Runs `adjmap render`.
 pub fn run(cli: &Cli, a: &RenderArgs) -> Result<ExitCode> {
-    let mesh = mesh_io::read_mesh(&a.mesh).with_context(|| format!("{}: cannot read mesh", a.mesh.display()))?;
+    let mesh = mesh_io::read_mesh(&a.mesh)
+        .with_context(|| format!("{}: cannot read mesh", a.mesh.display()))?;
     mesh_io::check_finite(&mesh, &a.mesh)?;
-    let field = a.field.as_ref().map(|p| common::read_field(p, mesh.n_vertices())).transpose()?;
+    let field = a
+        .field
+        .as_ref()
+        .map(|p| common::read_field(p, mesh.n_vertices()))
+        .transpose()?;
     let mut o = RenderOptions::default();
     o.width = a.size;
     o.height = a.size;
@@ -24,10 +29,15 @@ pub fn run(cli: &Cli, a: &RenderArgs) -> Result<ExitCode> {
         UpArg::Y => UpAxis::Y,
         UpArg::Z => UpAxis::Z,
     };
-    let img = render_mesh(&mesh, field.as_deref(), &o).with_context(|| format!("{}: rendering", a.mesh.display()))?;
-    img.save_png(&a.out).with_context(|| format!("{}: cannot write PNG", a.out.display()))?;
+    let img = render_mesh(&mesh, field.as_deref(), &o)
+        .with_context(|| format!("{}: rendering", a.mesh.display()))?;
+    img.save_png(&a.out)
+        .with_context(|| format!("{}: cannot write PNG", a.out.display()))?;
     if cli.json {
-        println!("{}", serde_json::json!({ "out": a.out.display().to_string(), "width": a.size, "height": a.size }));
+        println!(
+            "{}",
+            serde_json::json!({ "out": a.out.display().to_string(), "width": a.size, "height": a.size })
+        );
     } else {
         println!("wrote {}", a.out.display());
     }

@@ -47,7 +47,9 @@ fn push_forward(f: &[Vec<f64>], t: &[u32], tgt: &TriMesh) -> Vec<Vec<f64>> {
             }
         }
     }
-    val.into_iter().map(|v| v.unwrap_or_else(|| vec![0.0; dim])).collect()
+    val.into_iter()
+        .map(|v| v.unwrap_or_else(|| vec![0.0; dim]))
+        .collect()
 }
 
 /// Runs `adjmap transfer`.
@@ -59,9 +61,15 @@ pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
     // Direction: explicit flag, else by sizes (SRC → TGT when ambiguous).
     let tgt_to_src = if a.map_is_tgt_to_src {
         true
-    } else if t.len() == n_src && n_to.is_none_or(|n| n == n_tgt) && t.iter().all(|&x| (x as usize) < n_tgt) {
+    } else if t.len() == n_src
+        && n_to.is_none_or(|n| n == n_tgt)
+        && t.iter().all(|&x| (x as usize) < n_tgt)
+    {
         false
-    } else if t.len() == n_tgt && n_to.is_none_or(|n| n == n_src) && t.iter().all(|&x| (x as usize) < n_src) {
+    } else if t.len() == n_tgt
+        && n_to.is_none_or(|n| n == n_src)
+        && t.iter().all(|&x| (x as usize) < n_src)
+    {
         true
     } else {
         bail!(
@@ -82,7 +90,10 @@ pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
     };
     let out: Vec<Vec<f64>> = if tgt_to_src {
         if t.len() != n_tgt || t.iter().any(|&y| y as usize >= n_src) {
-            bail!("{}: not a map TGT ({n_tgt} vertices) → SRC ({n_src} vertices)", a.map.display());
+            bail!(
+                "{}: not a map TGT ({n_tgt} vertices) → SRC ({n_src} vertices)",
+                a.map.display()
+            );
         }
         t.iter().map(|&y| values[y as usize].clone()).collect()
     } else {
@@ -90,16 +101,34 @@ pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
     };
     if dim == 1 {
         let f: Vec<f64> = out.iter().map(|v| v[0]).collect();
-        tgt.colors = Some(viz::colorize(&f, viz::Colormap::Viridis, Some(viz::colormap::field_range(&values.iter().map(|v| v[0]).collect::<Vec<_>>()))));
+        tgt.colors = Some(viz::colorize(
+            &f,
+            viz::Colormap::Viridis,
+            Some(viz::colormap::field_range(
+                &values.iter().map(|v| v[0]).collect::<Vec<_>>(),
+            )),
+        ));
         let vp = a.out.with_extension("values.txt");
         let text: String = f.iter().map(|v| format!("{v:e}\n")).collect();
         std::fs::write(&vp, text).with_context(|| format!("{}: cannot write", vp.display()))?;
     } else {
-        tgt.colors = Some(out.iter().map(|v| [v[0], v[1], v[2]].map(|c| c.round().clamp(0.0, 255.0) as u8)).collect());
+        tgt.colors = Some(
+            out.iter()
+                .map(|v| [v[0], v[1], v[2]].map(|c| c.round().clamp(0.0, 255.0) as u8))
+                .collect(),
+        );
     }
-    mesh_io::write_mesh(&a.out, &tgt).with_context(|| format!("{}: cannot write coloured mesh (use .ply, .gltf or .glb)", a.out.display()))?;
+    mesh_io::write_mesh(&a.out, &tgt).with_context(|| {
+        format!(
+            "{}: cannot write coloured mesh (use .ply, .gltf or .glb)",
+            a.out.display()
+        )
+    })?;
     if cli.json {
-        println!("{}", serde_json::json!({ "out": a.out.display().to_string(), "direction": if tgt_to_src { "pull-back (map TGT -> SRC)" } else { "push-forward (map SRC -> TGT)" } }));
+        println!(
+            "{}",
+            serde_json::json!({ "out": a.out.display().to_string(), "direction": if tgt_to_src { "pull-back (map TGT -> SRC)" } else { "push-forward (map SRC -> TGT)" } })
+        );
     } else {
         println!("wrote {}", a.out.display());
     }

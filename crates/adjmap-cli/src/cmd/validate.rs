@@ -15,8 +15,11 @@ use std::process::ExitCode;
 
 use crate::args::{Cli, ValidateArgs};
 
+/// One cleaning step of mesh-io.
+type CleanStep = fn(&TriMesh) -> (TriMesh, Reindex);
+
 fn fix(mesh: &TriMesh) -> (TriMesh, Reindex) {
-    let steps: [fn(&TriMesh) -> (TriMesh, Reindex); 4] = [
+    let steps: [CleanStep; 4] = [
         clean::drop_degenerate_faces,
         clean::remove_duplicate_faces,
         clean::merge_duplicate_vertices,
@@ -33,10 +36,21 @@ fn fix(mesh: &TriMesh) -> (TriMesh, Reindex) {
 }
 
 fn clean_paths(path: &Path, out: Option<&PathBuf>) -> (PathBuf, PathBuf) {
-    let dir = out.cloned().unwrap_or_else(|| path.parent().map(Path::to_path_buf).unwrap_or_default());
-    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "mesh".into());
-    let ext = path.extension().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "off".into());
-    (dir.join(format!("{stem}.clean.{ext}")), dir.join(format!("{stem}.reindex.txt")))
+    let dir = out
+        .cloned()
+        .unwrap_or_else(|| path.parent().map(Path::to_path_buf).unwrap_or_default());
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "mesh".into());
+    let ext = path
+        .extension()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "off".into());
+    (
+        dir.join(format!("{stem}.clean.{ext}")),
+        dir.join(format!("{stem}.reindex.txt")),
+    )
 }
 
 /// Runs `adjmap validate`.
@@ -44,14 +58,24 @@ pub fn run(cli: &Cli, a: &ValidateArgs) -> Result<ExitCode> {
     let mut all_ok = true;
     let mut reports = Vec::new();
     for path in &a.meshes {
-        let mesh = mesh_io::read_mesh(path).with_context(|| format!("{}: cannot read mesh", path.display()))?;
+        let mesh = mesh_io::read_mesh(path)
+            .with_context(|| format!("{}: cannot read mesh", path.display()))?;
         let r = mesh_io::validate(&mesh);
         let problems = r.problems();
-        let mut entry = json!({ "mesh": path.display().to_string(), "report": r, "problems": problems });
+        let mut entry =
+            json!({ "mesh": path.display().to_string(), "report": r, "problems": problems });
         if !cli.json {
-            println!("{}: {} vertices, {} faces, {} components, {} boundary loops, genus {}", path.display(),
-                r.n_vertices, r.n_faces, r.components.len(), r.boundary_loops.len(),
-                r.genus.map(|g| g.to_string()).unwrap_or_else(|| "n/a".into()));
+            println!(
+                "{}: {} vertices, {} faces, {} components, {} boundary loops, genus {}",
+                path.display(),
+                r.n_vertices,
+                r.n_faces,
+                r.components.len(),
+                r.boundary_loops.len(),
+                r.genus
+                    .map(|g| g.to_string())
+                    .unwrap_or_else(|| "n/a".into())
+            );
             if problems.is_empty() {
                 println!("  ok");
             }
@@ -64,15 +88,18 @@ pub fn run(cli: &Cli, a: &ValidateArgs) -> Result<ExitCode> {
             let (m, re) = fix(&mesh);
             let (mp, rp) = clean_paths(path, a.out.as_ref());
             if let Some(d) = mp.parent().filter(|d| !d.as_os_str().is_empty()) {
-                std::fs::create_dir_all(d).with_context(|| format!("{}: cannot create directory", d.display()))?;
+                std::fs::create_dir_all(d)
+                    .with_context(|| format!("{}: cannot create directory", d.display()))?;
             }
-            mesh_io::write_mesh(&mp, &m).with_context(|| format!("{}: cannot write cleaned mesh", mp.display()))?;
+            mesh_io::write_mesh(&mp, &m)
+                .with_context(|| format!("{}: cannot write cleaned mesh", mp.display()))?;
             let text: String = re
                 .new_index
                 .iter()
                 .map(|o| o.map(|i| i as i64).unwrap_or(-1).to_string() + "\n")
                 .collect();
-            std::fs::write(&rp, text).with_context(|| format!("{}: cannot write re-indexing", rp.display()))?;
+            std::fs::write(&rp, text)
+                .with_context(|| format!("{}: cannot write re-indexing", rp.display()))?;
             let after = mesh_io::validate(&m).problems();
             ok = after.is_empty();
             if !cli.json {
@@ -83,7 +110,10 @@ pub fn run(cli: &Cli, a: &ValidateArgs) -> Result<ExitCode> {
             }
             entry["fixed"] = json!({ "mesh": mp.display().to_string(), "reindex": rp.display().to_string(), "remaining_problems": after });
         } else if !ok && !cli.json {
-            println!("  run `adjmap validate --fix {}` to write a cleaned copy", path.display());
+            println!(
+                "  run `adjmap validate --fix {}` to write a cleaned copy",
+                path.display()
+            );
         }
         all_ok &= ok;
         reports.push(entry);
@@ -91,5 +121,9 @@ pub fn run(cli: &Cli, a: &ValidateArgs) -> Result<ExitCode> {
     if cli.json {
         println!("{}", json!({ "meshes": reports, "ok": all_ok }));
     }
-    Ok(if all_ok { ExitCode::SUCCESS } else { ExitCode::from(1) })
+    Ok(if all_ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
