@@ -42,6 +42,12 @@ struct Args {
     /// Up axis of the collection's meshes (y or z).
     #[arg(long, default_value = "y")]
     up: String,
+    /// Views drawn for every shape: front, back, side, other-side.
+    #[arg(long, value_delimiter = ',', default_value = "front,back")]
+    views: Vec<String>,
+    /// Tile size in pixels of one rendered view.
+    #[arg(long, default_value_t = 256)]
+    tile: u32,
 }
 
 /// Angular supports of the two deformations of `mesh_gen::figure4_spheres`
@@ -219,6 +225,20 @@ fn collection(args: &Args, cache: &BasisCache, out: &Path) -> Result<serde_json:
     let seconds = t0.elapsed().as_secs_f64();
     let cyc = cycle_report(&col, options(args).inner_product, 2000)?;
     let mut fo = FigureOptions::default();
+    fo.tile = args.tile;
+    fo.views = args
+        .views
+        .iter()
+        .map(|v| match v.as_str() {
+            "front" => Ok(viz::render::View::Front),
+            "back" => Ok(viz::render::View::Back),
+            "side" => Ok(viz::render::View::Side),
+            "other-side" => Ok(viz::render::View::OtherSide),
+            other => Err(anyhow::anyhow!(
+                "unknown view `{other}` (front, back, side, other-side)"
+            )),
+        })
+        .collect::<Result<_>>()?;
     if args.up == "z" {
         fo.up = viz::render::UpAxis::Z;
     }
