@@ -4,9 +4,12 @@
 use faer::sparse::{SparseColMat, Triplet};
 use mesh_io::TriMesh;
 
-/// Which discretisation of the area (L²) inner product to use.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-#[non_exhaustive]
+/// Which discretisation of the area (L²) inner product — the mass matrix
+/// `A` — to use. Shared by the whole workspace (`spectral-basis` re-exports
+/// it for its solver options).
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Default, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub enum MassKind {
     /// Lumped barycentric, diagonal ([`lumped_mass`](fn@crate::lumped_mass)).
     /// The paper's and pyFM's default.

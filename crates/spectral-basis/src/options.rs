@@ -3,19 +3,10 @@
 use faer::Par;
 use serde::{Deserialize, Serialize};
 
-/// Which mass matrix `A` to pair with the cotangent stiffness `W`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[non_exhaustive]
-pub enum MassKind {
-    /// Barycentric lumped mass (one third of the adjacent face areas), the
-    /// matrix pyFM builds. Diagonal.
-    #[default]
-    Lumped,
-    /// Mixed Voronoi mass (Meyer et al.), diagonal.
-    Voronoi,
-    /// Galerkin (consistent, "FEM") mass, sparse SPD with the pattern of `W`.
-    Fem,
-}
+/// Which mass matrix `A` to pair with the cotangent stiffness `W`
+/// (lumped — the default and pyFM's choice —, mixed Voronoi, or Galerkin
+/// FEM); the one enum of `dec-operators`, re-exported.
+pub use dec_operators::MassKind;
 
 /// How the shift `σ < 0` of the shift-invert operator `(W − σA)⁻¹A` is chosen.
 ///
