@@ -10,6 +10,8 @@ pub struct NearestPoints<'a> {
     cell: f64,
     lo: [f64; 3],
     buckets: HashMap<[i64; 3], Vec<u32>>,
+    /// Largest bucket key per axis (keys run from 0 to this).
+    key_hi: [i64; 3],
 }
 
 impl<'a> NearestPoints<'a> {
@@ -24,16 +26,28 @@ impl<'a> NearestPoints<'a> {
         let diag =
             ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2) + (hi[2] - lo[2]).powi(2)).sqrt();
         // surface-like sets: n ≈ (extent / cell)², aim for ~2 points per cell
-        let cell = (diag / (points.len() as f64 / 2.0).sqrt()).max(1e-12);
+        // A degenerate set (all points equal) gets unit cells; the query
+        // loop below also stops once its shells cover every bucket.
+        let cell = if diag > 0.0 {
+            (diag / (points.len() as f64 / 2.0).sqrt()).max(diag * 1e-9)
+        } else {
+            1.0
+        };
         let mut buckets: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
         let mut s = NearestPoints {
             points,
             cell,
             lo,
             buckets: HashMap::new(),
+            key_hi: [0; 3],
         };
         for (i, p) in points.iter().enumerate() {
             buckets.entry(s.key(*p)).or_default().push(i as u32);
+        }
+        for k in buckets.keys() {
+            for a in 0..3 {
+                s.key_hi[a] = s.key_hi[a].max(k[a]);
+            }
         }
         s.buckets = buckets;
         s
@@ -46,6 +60,12 @@ impl<'a> NearestPoints<'a> {
     /// Index of the point nearest to `q` (exact).
     pub fn nearest(&self, q: [f64; 3]) -> u32 {
         let k = self.key(q);
+        let km = self.key_hi;
+        // shell radius beyond which every bucket has been visited
+        let r_all = (0..3)
+            .map(|a| k[a].abs().max((k[a] - km[a]).abs()))
+            .max()
+            .unwrap_or(0);
         let mut best = (f64::INFINITY, u32::MAX);
         let mut r: i64 = 0;
         loop {
@@ -70,7 +90,7 @@ impl<'a> NearestPoints<'a> {
                 }
             }
             // every point outside shells 0..=r is farther than r·cell
-            if best.1 != u32::MAX && (r as f64 * self.cell).powi(2) >= best.0 {
+            if best.1 != u32::MAX && ((r as f64 * self.cell).powi(2) >= best.0 || r >= r_all) {
                 return best.1;
             }
             r += 1;

@@ -17,3 +17,16 @@ proptest! {
         }
     }
 }
+
+/// Regression: a degenerate set (one point, or all points equal) used to get
+/// a 1e-12 bucket size, so a far query walked ~1e12 empty shells (a hang
+/// found by the proptest above).
+#[test]
+fn degenerate_point_sets_terminate() {
+    let one = [[0.5, -1.0, 2.0]];
+    let nn = mesh_gen::nearest::NearestPoints::new(&one);
+    assert_eq!(nn.nearest([3.0, 3.0, -3.0]), 0);
+    let same = [[1.0, 1.0, 1.0]; 5];
+    let nn = mesh_gen::nearest::NearestPoints::new(&same);
+    assert_eq!(nn.nearest([-3.0, 2.0, 0.0]), 0);
+}
