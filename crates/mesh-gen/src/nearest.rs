@@ -45,8 +45,8 @@ impl<'a> NearestPoints<'a> {
             buckets.entry(s.key(*p)).or_default().push(i as u32);
         }
         for k in buckets.keys() {
-            for a in 0..3 {
-                s.key_hi[a] = s.key_hi[a].max(k[a]);
+            for (hi, &v) in s.key_hi.iter_mut().zip(k) {
+                *hi = (*hi).max(v);
             }
         }
         s.buckets = buckets;
