@@ -12,10 +12,15 @@ fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
+/// The xtask binary, run from the workspace root.
+fn xtask(args: &[&str]) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_xtask"));
+    c.current_dir(workspace_root()).args(args);
+    c
+}
+
 fn run(args: &[&str], out: &Path) -> Value {
-    let status = Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .current_dir(workspace_root())
-        .args(args)
+    let status = xtask(args)
         .arg("--out")
         .arg(out)
         .arg("--cache")
@@ -98,9 +103,7 @@ fn bench_faust_and_merge_on_tiny_fixture() {
     assert!(names.contains(&"standard") && names.contains(&"adjoint"));
     // merging a report with itself doubles the pairs and keeps the means
     let merged = dir.path().join("merged");
-    let status = Command::new(env!("CARGO_BIN_EXE_xtask"))
-        .current_dir(workspace_root())
-        .args(["merge-reports"])
+    let status = xtask(&["merge-reports"])
         .arg(&merged)
         .arg(&out)
         .arg(&out)
