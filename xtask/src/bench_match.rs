@@ -9,7 +9,9 @@
 //!
 //! each converted to a pointwise map by nearest neighbours, with and without
 //! spectral ICP; plus `zoomout`, fmap-core's default pipeline (WKS +
-//! orientation term + ZoomOut 20 → 100), as the modern reference. Only the
+//! orientation term + ZoomOut 20 → 100), as the modern reference, and
+//! `adjoint-zoomout` (reported as `adjoint` / `zoomout`), the same pipeline
+//! with the adjoint-coupled multi-start fit of `coupled_solve::joint`. Only the
 //! map `source → target` is evaluated (`C₁₂` in the paper), with exact
 //! geodesics on the target at farthest-point samples of the source (the
 //! paper's code evaluates on samples too; `--samples 0` evaluates every
@@ -65,11 +67,12 @@ struct Args {
     /// 0 = all.
     #[arg(long, default_value_t = 1000)]
     samples: usize,
-    /// Methods to run (standard, ergb16, adjoint, zoomout).
+    /// Methods to run (standard, ergb16, adjoint, zoomout = fmap-core's
+    /// pipeline, adjoint-zoomout = that pipeline with the adjoint-coupled fit).
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "standard,ergb16,adjoint,zoomout"
+        default_value = "standard,ergb16,adjoint,zoomout,adjoint-zoomout"
     )]
     methods: Vec<String>,
     /// Weight preset of the coupled methods: scale-free (default), paper
@@ -216,7 +219,7 @@ fn run_pair(
             "standard" => Some(Method::Standard),
             "ergb16" => Some(Method::Ergb16),
             "adjoint" => Some(Method::Adjoint),
-            "zoomout" => None,
+            "zoomout" | "adjoint-zoomout" => None,
             other => anyhow::bail!("unknown method `{other}`"),
         };
         match method {
@@ -248,18 +251,29 @@ fn run_pair(
                 ));
             }
             None => {
+                // `zoomout`: fmap-core's pipeline (the modern reference);
+                // `adjoint-zoomout`: the same pipeline with the adjoint-coupled
+                // multi-start fit, reported as method `adjoint`, refine `zoomout`.
                 let t = Instant::now();
-                let res = match_shapes(
-                    &tgt.mesh,
-                    &tgt.basis,
-                    &src.mesh,
-                    &src.basis,
-                    &PipelineOptions::default(),
-                )?;
+                let o = PipelineOptions::default();
+                let (res, label) = if name == "zoomout" {
+                    let r = match_shapes(&tgt.mesh, &tgt.basis, &src.mesh, &src.basis, &o)?;
+                    (r, "zoomout")
+                } else {
+                    let r = coupled_solve::match_shapes_adjoint(
+                        &tgt.mesh,
+                        &tgt.basis,
+                        &src.mesh,
+                        &src.basis,
+                        &o,
+                        &coupled_solve::joint::default_fits(),
+                    )?;
+                    (r, "adjoint")
+                };
                 let secs = t.elapsed().as_secs_f64();
-                add("zoomout_pipeline", secs);
+                add(&format!("{name}_pipeline"), secs);
                 out.push((
-                    (name.clone(), "zoomout".into()),
+                    (label.into(), "zoomout".into()),
                     eval_one(&res.point_map, secs)?,
                 ));
             }
@@ -298,7 +312,11 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
         v.dedup();
         v
     };
-    let k_basis = if args.methods.iter().any(|m| m == "zoomout") {
+    let k_basis = if args
+        .methods
+        .iter()
+        .any(|m| m == "zoomout" || m == "adjoint-zoomout")
+    {
         args.k.max(100)
     } else {
         args.k

@@ -12,6 +12,7 @@ mod bench_recovery;
 mod fixtures;
 mod merge_reports;
 mod protocol;
+mod reproduce;
 mod validate;
 
 type Cmd = fn(Vec<String>) -> anyhow::Result<ExitCode>;
@@ -56,6 +57,11 @@ const COMMANDS: &[(&str, &str, Cmd)] = &[
         "bench-recovery",
         "pointwise recovery: NN vs RMC15 vs change of basis (Figures 5, 8, 9)",
         bench_recovery::run,
+    ),
+    (
+        "reproduce",
+        "every protocol on the fixtures (+ --faust/--scape/--tosca DIR), claims into docs/REPRODUCTION.md",
+        reproduce::run,
     ),
     (
         "merge-reports",

@@ -72,17 +72,28 @@ The manifest is JSON: {\"shapes\": [\"a.off\", ...], \"correspondence\": \"ident
     Validate(ValidateArgs),
 }
 
-/// Map estimator.
+/// Map estimator of the initial `k_init × k_init` map.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MethodArg {
-    /// The paper's adjoint-regularised bidirectional estimate.
+    /// The paper's adjoint-regularised bidirectional estimate (§5) inside the
+    /// orientation-aware pipeline (WKS, orientation term, flip check).
     Adjoint,
-    /// One-directional least squares [OBCS*12].
+    /// One-directional least squares [OBCS*12] in the same pipeline
+    /// (= `fmap_core::match_shapes`).
+    #[value(alias = "pipeline")]
     Standard,
-    /// Coupled functional maps (Eynard et al. 2016).
+    /// Coupled functional maps (Eynard et al. 2016) on WKS, no orientation term.
     Ergb16,
-    /// fmap-core's default pipeline (WKS + orientation term + ZoomOut, flip check).
-    Pipeline,
+    /// The paper's §5 energy exactly as published (WKS, no orientation term,
+    /// no flip check), as in the paper's benchmark protocol.
+    PaperAdjoint,
+}
+
+impl MethodArg {
+    /// Whether the method runs inside fmap-core's orientation-aware pipeline.
+    pub fn is_pipeline(self) -> bool {
+        matches!(self, MethodArg::Adjoint | MethodArg::Standard)
+    }
 }
 
 /// Refinement.
@@ -112,8 +123,11 @@ pub struct GtArgs {
     #[arg(long, conflicts_with = "gt_vts")]
     pub gt: Option<PathBuf>,
     /// Ground truth as two `.vts` files (1-based) into a common template: SRC.vts TGT.vts.
-    #[arg(long, num_args = 2, value_names = ["SRC_VTS", "TGT_VTS"])]
+    #[arg(long, num_args = 2, value_names = ["SRC_VTS", "TGT_VTS"], conflicts_with = "gt_identity")]
     pub gt_vts: Option<Vec<PathBuf>>,
+    /// Ground truth is the identity (SRC and TGT share connectivity, e.g. FAUST originals).
+    #[arg(long, conflicts_with = "gt")]
+    pub gt_identity: bool,
     /// Evaluated source vertices (farthest-point samples); 0 = every ground-truth vertex.
     #[arg(long, default_value_t = 1000)]
     pub samples: usize,
@@ -129,12 +143,10 @@ pub struct MatchArgs {
     /// Output directory (created).
     #[arg(short, long)]
     pub out: PathBuf,
-    /// Estimator. Default `pipeline`: on FAUST_r the adjoint k = 20 initialisation
-    /// followed by ZoomOut was worse than fmap-core's pipeline on 4 of 5 pairs
-    /// (no orientation term, no flip check), see docs/CLI.md.
-    #[arg(long, value_enum, default_value = "pipeline")]
+    /// Estimator of the initial map (see docs/CLI.md for measurements).
+    #[arg(long, value_enum, default_value = "adjoint")]
     pub method: MethodArg,
-    /// Refinement of the `adjoint`/`standard`/`ergb16` estimate (`pipeline` always uses ZoomOut).
+    /// Refinement of the initial map.
     #[arg(long, value_enum, default_value = "zoomout")]
     pub refine: RefineArg,
     /// Pointwise recovery (used with refine icp/none; ZoomOut recovers by NN).
@@ -152,6 +164,12 @@ pub struct MatchArgs {
     /// Landmark pairs: text file with lines `src_vertex tgt_vertex` (0-based).
     #[arg(long)]
     pub landmarks: Option<PathBuf>,
+    /// Up axis of the meshes for the pictures.
+    #[arg(long, value_enum, default_value = "y")]
+    pub up: UpArg,
+    /// Do not write correspondence.png and the coloured PLYs.
+    #[arg(long)]
+    pub no_pictures: bool,
     /// Ground truth (optional, for evaluation).
     #[command(flatten)]
     pub gt: GtArgs,

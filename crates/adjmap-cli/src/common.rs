@@ -254,6 +254,14 @@ pub fn ground_truth(gt: &GtArgs, n_src: usize, n_tgt: usize) -> Result<Option<Gr
         }
         return Ok(Some(GroundTruth::Dense(t)));
     }
+    if gt.gt_identity {
+        if n_src != n_tgt {
+            bail!(
+                "--gt-identity: SRC has {n_src} vertices but TGT has {n_tgt}; identity ground truth needs meshes with the same connectivity (e.g. FAUST originals); pass --gt or --gt-vts instead"
+            );
+        }
+        return Ok(Some(GroundTruth::Dense((0..n_src as u32).collect())));
+    }
     if let Some(v) = &gt.gt_vts {
         let (sp, tp) = (&v[0], &v[1]);
         let s = mesh_io::read_vts(sp, Some(n_src)).with_context(|| {

@@ -106,7 +106,14 @@ fn match_writes_parseable_outputs_and_recovers_identity() {
 
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    assert_eq!(s["settings"]["method"], "pipeline");
+    assert_eq!(s["settings"]["method"], "adjoint");
+    // Adjoint pipeline: 3 weight settings × 2 orientations, all scored.
+    let cands = s["init"]["orientation_candidates"].as_array().unwrap();
+    assert_eq!(cands.len(), 6);
+    assert!(cands.iter().all(|c| {
+        let x = c["orientation_score"].as_f64().unwrap();
+        (0.0..=1.0).contains(&x)
+    }));
     assert_eq!(s["settings"]["refine"], "zoomout");
     let gap = s["diagnostics"]["adjoint_vs_inverse"]["area_preservation"]
         .as_f64()
@@ -145,6 +152,7 @@ fn other_methods_and_refinements_run() {
         ("standard", "icp", "nn"),
         ("ergb16", "none", "nn"),
         ("adjoint", "none", "basis-change"),
+        ("paper-adjoint", "zoomout", "nn"),
     ] {
         let out = tmp.path().join(format!("{method}-{refine}"));
         let mut c = adjmap(&tmp.path().join("cache"));
@@ -183,17 +191,31 @@ fn other_methods_and_refinements_run() {
             serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
                 .unwrap();
         assert_eq!(s["settings"]["method"], method);
-        if method != "ergb16" {
-            // Convex solves state a 1e-10 relative optimality residual.
-            assert!(
-                s["init"]["solver"]["relative_residual"].as_f64().unwrap() < 1e-8,
-                "{method}"
-            );
+        assert_eq!(s["settings"]["refine"], refine);
+        assert_eq!(s["settings"]["recovery"], recovery);
+        match method {
+            "standard" | "adjoint" => {
+                // Orientation-aware pipeline: candidates with scores in [0, 1].
+                let n = s["init"]["orientation_candidates"]
+                    .as_array()
+                    .unwrap()
+                    .len();
+                assert_eq!(n, if method == "adjoint" { 6 } else { 2 }, "{method}");
+            }
+            _ => {
+                if method == "paper-adjoint" {
+                    // Convex solves state a 1e-10 relative optimality residual.
+                    assert!(
+                        s["init"]["solver"]["relative_residual"].as_f64().unwrap() < 1e-8,
+                        "{method}"
+                    );
+                }
+                assert!(s["init"]["adjoint_diagnostics"]["area_preservation"]
+                    .as_f64()
+                    .unwrap()
+                    .is_finite());
+            }
         }
-        assert!(s["init"]["adjoint_diagnostics"]["area_preservation"]
-            .as_f64()
-            .unwrap()
-            .is_finite());
     }
 }
 

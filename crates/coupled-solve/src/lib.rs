@@ -63,6 +63,7 @@ pub mod coupled;
 pub mod dense_reference;
 pub mod ergb16;
 pub mod error;
+pub mod joint;
 pub mod params;
 pub mod pipeline;
 pub mod problem;
@@ -72,6 +73,10 @@ pub use coupled::{adjoint_energy, solve_adjoint_coupled, AdjointSystem, SolveInf
 pub use dense_reference::solve_adjoint_dense;
 pub use ergb16::{ergb16_energy, solve_ergb16, Ergb16Output};
 pub use error::CoupledError;
+pub use joint::{
+    joint_energy, match_shapes_adjoint, solve_adjoint_fit, solve_adjoint_fits, AdjointFit,
+    AdjointFitOptions,
+};
 pub use params::{Effective, Method, Params, Weighting, Weights};
 pub use pipeline::{estimate_pair, PairReport};
 pub use problem::PairData;

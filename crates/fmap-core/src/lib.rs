@@ -64,5 +64,5 @@ pub use convert::{fmap_to_pointwise, pointwise_to_fmap, pointwise_to_fmap_lstsq,
 pub use error::FmapError;
 pub use estimate::{estimate_fmap, EstimateOptions, FmapProblem, FmapSolver, WeightPreset};
 pub use nn_search::{NnBackend, NnIndex};
-pub use pipeline::{match_shapes, MatchResult, PipelineOptions};
+pub use pipeline::{match_shapes, match_shapes_with, FitRequest, MatchResult, PipelineOptions};
 pub use types::{FunctionalMap, PointMap};

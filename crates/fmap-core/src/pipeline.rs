@@ -251,6 +251,9 @@ impl Default for PipelineOptions {
 pub struct Candidate {
     /// Whether the fit used orientation-reversing operators.
     pub reversing: bool,
+    /// Index of the initial map among those the fit returned (0 for
+    /// [`match_shapes`]).
+    pub fit_index: usize,
     /// Initial fit `C_{X,Y}` (`k_init × k_init`).
     pub init: FunctionalMap,
     /// ZoomOut result at the check size `k_check × k_check`
@@ -285,7 +288,8 @@ pub struct MatchResult {
     pub fmap: FunctionalMap,
     /// ZoomOut fixed-point residual of the result.
     pub zoomout_residual: f64,
-    /// All candidates (one, or two with `flip_check`), chosen one first.
+    /// All candidates (one per orientation and initial fit), chosen one
+    /// first (stable sort by orientation score).
     pub candidates: Vec<Candidate>,
     /// Stage timings.
     pub timings: PipelineTimings,
@@ -311,7 +315,37 @@ fn orientation_score(c: MatRef<'_, f64>, ops: &[(Mat<f64>, Mat<f64>)]) -> f64 {
     }
 }
 
+/// One initial fit of [`match_shapes_with`]: the forward problem for
+/// `C_{X,Y}` (`k_init × k_init`, `L²(X) → L²(Y)`) and the same energy with
+/// the roles of X and Y swapped (for `C_{Y,X}`), both already carrying the
+/// candidate's orientation operators (`(O_X, ±O_Y)` forward,
+/// `(O_Y, ±O_X)` reverse; `−` for the orientation-reversing candidate) and
+/// the descriptor-commutativity operators.
+#[derive(Clone, Copy, Debug)]
+pub struct FitRequest<'a> {
+    /// Problem of `C_{X,Y}` (descriptors `F` on X, `G` on Y).
+    pub forward: &'a FmapProblem,
+    /// Problem of `C_{Y,X}` (X and Y swapped).
+    pub reverse: &'a FmapProblem,
+    /// Whether this is the orientation-reversing candidate.
+    pub reversing: bool,
+    /// The pipeline's estimation options.
+    pub estimate: &'a EstimateOptions,
+}
+
+/// The pipeline's own fit: [`FmapSolver`] on `req.forward`.
+///
+/// # Errors
+/// See [`FmapSolver::new`] and [`FmapSolver::solve`].
+pub fn default_fit(req: &FitRequest<'_>) -> Result<Vec<FunctionalMap>, FmapError> {
+    Ok(vec![
+        FmapSolver::new(req.forward, req.estimate)?.solve()?.map,
+    ])
+}
+
 /// The default matching pipeline; returns `T : Y → X`.
+///
+/// Equals [`match_shapes_with`] with [`default_fit`].
 ///
 /// # Errors
 /// Degenerate meshes, size mismatches between meshes and bases, bases
@@ -327,6 +361,33 @@ pub fn match_shapes(
     mesh_y: &TriMesh,
     basis_y: &LbBasis,
     opts: &PipelineOptions,
+) -> Result<MatchResult, FmapError> {
+    match_shapes_with(mesh_x, basis_x, mesh_y, basis_y, opts, &mut default_fit)
+}
+
+/// The matching pipeline of [`match_shapes`] with the initial `k_init` fit
+/// replaced by `fit`, called once per orientation with a [`FitRequest`]; it
+/// returns one or more initial maps `C_{X,Y}` (`k_init × k_init`, in the
+/// units of [`FmapSolver`]'s output, e.g. one per weight setting). Every
+/// returned map becomes a [`Candidate`]; all candidates are refined to the
+/// check size and the one with the lowest orientation score wins (module
+/// docs). Used by `coupled-solve` to put the paper's adjoint-coupled
+/// bidirectional estimate into this pipeline.
+///
+/// # Errors
+/// As [`match_shapes`], plus whatever `fit` returns, and
+/// [`FmapError::SizeMismatch`] if `fit` returns a map of the wrong size.
+///
+/// # Performance
+/// As [`match_shapes`] plus the cost of `fit`; the reverse problem costs one
+/// more projection of the descriptors (`O(n·k_init·m)`).
+pub fn match_shapes_with(
+    mesh_x: &TriMesh,
+    basis_x: &LbBasis,
+    mesh_y: &TriMesh,
+    basis_y: &LbBasis,
+    opts: &PipelineOptions,
+    fit: &mut dyn FnMut(&FitRequest<'_>) -> Result<Vec<FunctionalMap>, FmapError>,
 ) -> Result<MatchResult, FmapError> {
     for (m, b, what) in [
         (mesh_x, basis_x, "basis_x vertices"),
@@ -356,6 +417,13 @@ pub fn match_shapes(
     if opts.estimate.w_dcomm > 0.0 {
         problem.add_multiplication_ops(basis_x, dx.as_ref(), basis_y, dy.as_ref());
     }
+    let mut reverse =
+        FmapProblem::from_descriptors(basis_y, k, dy.as_ref(), basis_x, k, dx.as_ref());
+    reverse.comm_ops = problem
+        .comm_ops
+        .iter()
+        .map(|(a, b)| (b.clone(), a.clone()))
+        .collect();
     let col = |m: &Mat<f64>, j: usize| -> Vec<f64> { m.col(j).iter().copied().collect() };
     let need_orient = opts.estimate.w_orient > 0.0 || opts.flip_check;
     let mut orient_x = Vec::new();
@@ -412,25 +480,45 @@ pub fn match_shapes(
     let mut candidates = Vec::new();
     for &reversing in reversals {
         let mut p = problem.clone();
+        let mut r = reverse.clone();
         if opts.estimate.w_orient > 0.0 {
-            p.orient_ops = pres
-                .iter()
-                .map(|(a, b)| (a.clone(), if reversing { -b } else { b.clone() }))
-                .collect();
+            let sign = |m: &Mat<f64>| if reversing { -m } else { m.clone() };
+            p.orient_ops = pres.iter().map(|(a, b)| (a.clone(), sign(b))).collect();
+            r.orient_ops = pres.iter().map(|(a, b)| (b.clone(), sign(a))).collect();
         }
         let clock = Instant::now();
-        let est = FmapSolver::new(&p, &opts.estimate)?.solve()?;
-        timings.fit += clock.elapsed().as_secs_f64();
-        let clock = Instant::now();
-        let (checked, _) =
-            crate::refine::zoomout::upsample(est.map.c.clone(), basis_x, basis_y, &zo_check)?;
-        timings.check += clock.elapsed().as_secs_f64();
-        candidates.push(Candidate {
+        let inits = fit(&FitRequest {
+            forward: &p,
+            reverse: &r,
             reversing,
-            init: est.map,
-            orientation_score: orientation_score(checked.as_ref(), &pres),
-            checked: FunctionalMap::new(checked),
-        });
+            estimate: &opts.estimate,
+        })?;
+        timings.fit += clock.elapsed().as_secs_f64();
+        if inits.is_empty() {
+            return Err(FmapError::Empty {
+                what: "initial fits returned by the fit callback",
+            });
+        }
+        for (fit_index, init) in inits.into_iter().enumerate() {
+            if (init.c.nrows(), init.c.ncols()) != (k, k) {
+                return Err(FmapError::SizeMismatch {
+                    what: "initial fit C_{X,Y} (k_init x k_init)",
+                    expected: k,
+                    got: init.c.nrows().max(init.c.ncols()),
+                });
+            }
+            let clock = Instant::now();
+            let (checked, _) =
+                crate::refine::zoomout::upsample(init.c.clone(), basis_x, basis_y, &zo_check)?;
+            timings.check += clock.elapsed().as_secs_f64();
+            candidates.push(Candidate {
+                reversing,
+                fit_index,
+                init,
+                orientation_score: orientation_score(checked.as_ref(), &pres),
+                checked: FunctionalMap::new(checked),
+            });
+        }
     }
     candidates.sort_by(|a, b| a.orientation_score.total_cmp(&b.orientation_score));
     let clock = Instant::now();

@@ -4,12 +4,15 @@
 //! `Y = SRC`, `C_{X,Y}` (`k_SRC × k_TGT`, `L²(TGT) → L²(SRC)`) is the
 //! functional map induced by `T` (pull-back).
 //!
-//! Default (`--method pipeline`): fmap-core's `match_shapes` (WKS, orientation
-//! term, `k_init = 20` fit, flip check, ZoomOut to `k_final = 100` on 1000
-//! farthest-point samples per shape). `--method adjoint` runs the paper's
-//! adjoint-regularised estimate at `k_init` followed by `--refine` (ZoomOut by
-//! default); on FAUST_r that initialisation was worse on 4 of 5 pairs, so it
-//! is not the default (numbers in docs/CLI.md). After either, the reverse map
+//! Default (`--method adjoint --refine zoomout`):
+//! `coupled_solve::match_shapes_adjoint` — fmap-core's orientation-aware
+//! pipeline (WKS, orientation term, flip check between the
+//! orientation-preserving and -reversing candidates) whose `k_init = 20` fit
+//! is the paper's adjoint-coupled bidirectional estimate, then ZoomOut to
+//! `k_final = 100` on 1000 farthest-point samples per shape. `standard` is
+//! the same pipeline with the one-directional fit (`fmap_core::match_shapes`);
+//! `ergb16` and `paper-adjoint` are the raw estimators of the paper's
+//! benchmark (no orientation term). After any of them, the reverse map
 //! `T' : TGT → SRC` is recovered from the area adjoint `C_{X,Y}ᵀ` and
 //! `C_{Y,X}` is its pull-back; the adjoint-vs-inverse gaps compare the two.
 
@@ -25,7 +28,7 @@ use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use crate::args::{Cli, MatchArgs, MethodArg, RecoveryArg, RefineArg};
+use crate::args::{Cli, MatchArgs, MethodArg, RecoveryArg, RefineArg, UpArg};
 use crate::common;
 use crate::output;
 
@@ -57,16 +60,26 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
     }
     stage("load", t);
 
-    let uses_final = a.method == MethodArg::Pipeline || a.refine == RefineArg::Zoomout;
-    let k_basis = if uses_final { a.k_final } else { a.k_init }.max(a.k_init);
-    let k_basis = k_basis.min(n_src).min(n_tgt);
+    let zoom = a.refine == RefineArg::Zoomout;
+    // ZoomOut needs k_final; the flip check of the pipeline methods needs
+    // 2·k_init; the raw estimators only k_init.
+    let k_basis = if zoom {
+        a.k_final
+    } else if a.method.is_pipeline() {
+        2 * a.k_init
+    } else {
+        a.k_init
+    }
+    .max(a.k_init)
+    .min(n_src)
+    .min(n_tgt);
     let t = Instant::now();
     pb.set_message(format!("eigenbases (k = {k_basis})"));
     let (bx, rep_x) = common::basis(cli, &tgt, &a.tgt, k_basis)?;
     let (by, rep_y) = common::basis(cli, &src, &a.src, k_basis)?;
     stage("basis", t);
     let k_init = a.k_init.min(k_basis);
-    let k_final = a.k_final.min(k_basis);
+    let k_final = if zoom { a.k_final.min(k_basis) } else { k_init };
 
     // Landmarks as (x, y) = (tgt, src).
     let lm_xy: Vec<(u32, u32)> = landmarks.iter().map(|&(s, t)| (t, s)).collect();
@@ -74,19 +87,59 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
     dopts.k_descr = dopts.k_descr.min(k_basis);
     dopts.landmarks = lm_xy;
 
-    let mut init_report = serde_json::Value::Null;
-    let (c_xy, t_yx): (FunctionalMap, PointMap) = if a.method == MethodArg::Pipeline {
+    let init_report;
+    // (C_{X,Y} after refinement, T : Y → X if the refinement produced one)
+    let (c, tm): (FunctionalMap, Option<PointMap>) = if a.method.is_pipeline() {
         let t = Instant::now();
-        pb.set_message("fmap-core pipeline (WKS + orientation + ZoomOut)");
+        pb.set_message(format!(
+            "{} fit + flip check{}",
+            if a.method == MethodArg::Adjoint {
+                "adjoint-coupled"
+            } else {
+                "standard"
+            },
+            if zoom { " + ZoomOut" } else { "" }
+        ));
         let mut o = PipelineOptions::default();
         o.descriptors = dopts;
         o.k_init = k_init;
-        o.k_final = k_final;
+        o.k_final = if zoom {
+            k_final
+        } else {
+            (2 * k_init).min(k_basis)
+        };
         o.zoomout_samples = (a.zoomout_samples > 0).then_some(a.zoomout_samples);
         o.par = par;
-        let r = match_shapes(&tgt, &bx, &src, &by, &o).context("matching pipeline")?;
+        let r = if a.method == MethodArg::Adjoint {
+            coupled_solve::match_shapes_adjoint(
+                &tgt,
+                &bx,
+                &src,
+                &by,
+                &o,
+                &coupled_solve::joint::default_fits(),
+            )
+            .context("adjoint-coupled matching pipeline")?
+        } else {
+            match_shapes(&tgt, &bx, &src, &by, &o).context("matching pipeline")?
+        };
+        init_report = json!({
+            "orientation_candidates": r.candidates.iter().map(|c| json!({
+                "reversing": c.reversing, "fit_index": c.fit_index,
+                "orientation_score": c.orientation_score,
+            })).collect::<Vec<_>>(),
+            "zoomout_residual": r.zoomout_residual,
+        });
         stage("pipeline", t);
-        (r.fmap, r.point_map)
+        if zoom {
+            (r.fmap, Some(r.point_map))
+        } else {
+            let init = r.candidates[0].init.clone();
+            let t = Instant::now();
+            let out = refine_small(a.refine, init, &bx, &by, par)?;
+            stage("refine", t);
+            out
+        }
     } else {
         let t = Instant::now();
         pb.set_message("descriptors");
@@ -96,13 +149,10 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         stage("descriptors", t);
         let t = Instant::now();
         pb.set_message(format!("estimate ({:?}, k = {k_init})", a.method));
-        let mut p = Params::default();
-        p.method = match a.method {
-            MethodArg::Adjoint => Method::Adjoint,
-            MethodArg::Standard => Method::Standard,
+        let p = Params::with_method(match a.method {
             MethodArg::Ergb16 => Method::Ergb16,
-            MethodArg::Pipeline => unreachable!("handled above"),
-        };
+            _ => Method::Adjoint,
+        });
         let (c12, c21, rep) = coupled_solve::estimate_pair(
             f.as_ref(),
             g.as_ref(),
@@ -121,51 +171,43 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         stage("estimate", t);
         let t = Instant::now();
         pb.set_message(format!("refine ({:?})", a.refine));
-        let (c, tm) = match a.refine {
-            RefineArg::Zoomout => {
-                let mut zo = ZoomOutOptions::to_size(k_final, 1);
-                if a.zoomout_samples > 0 {
-                    let s = a.zoomout_samples.max(k_final);
-                    if s < n_tgt {
-                        zo.samples_x = Some(fps(&tgt, s, 0, Metric::Euclidean)?);
-                    }
-                    if s < n_src {
-                        zo.samples_y = Some(fps(&src, s, 0, Metric::Euclidean)?);
-                    }
+        let out = if zoom {
+            let mut zo = ZoomOutOptions::to_size(k_final, 1);
+            if a.zoomout_samples > 0 {
+                let s = a.zoomout_samples.max(k_final);
+                if s < n_tgt {
+                    zo.samples_x = Some(fps(&tgt, s, 0, Metric::Euclidean)?);
                 }
-                zo.par = par;
-                let z = zoomout_refine(&c12, &bx, &by, &zo)?;
-                (z.map, Some(z.point_map))
+                if s < n_src {
+                    zo.samples_y = Some(fps(&src, s, 0, Metric::Euclidean)?);
+                }
             }
-            RefineArg::Icp => {
-                let mut o = IcpOptions::default();
-                o.par = par;
-                let r = icp_refine(&c12, &bx, &by, &o)?;
-                (r.map, Some(r.point_map))
-            }
-            RefineArg::None => (c12, None),
+            zo.par = par;
+            let z = zoomout_refine(&c12, &bx, &by, &zo)?;
+            (z.map, Some(z.point_map))
+        } else {
+            refine_small(a.refine, c12, &bx, &by, par)?
         };
         stage("refine", t);
-        let t = Instant::now();
-        pb.set_message(format!("pointwise recovery ({:?})", a.recovery));
-        let tm = match (a.recovery, a.refine) {
-            (RecoveryArg::BasisChange, r) if r != RefineArg::Zoomout => {
-                let cp = pointwise::ChangeOfBasisParams {
-                    par,
-                    ..Default::default()
-                };
-                pointwise::recover_from_fmap(&c, &bx, &by, &cp)
-                    .context("basis-change recovery")?
-                    .map
-            }
-            (_, _) => match tm {
-                Some(tm) => tm,
-                None => fmap_to_pointwise(&c, &bx, &by, Recovery::Spectral, par)?,
-            },
-        };
-        stage("pointwise", t);
-        (c, tm)
+        out
     };
+    let t = Instant::now();
+    pb.set_message(format!("pointwise recovery ({:?})", a.recovery));
+    let t_yx = match (a.recovery, tm) {
+        (RecoveryArg::BasisChange, _) if !zoom => {
+            let cp = pointwise::ChangeOfBasisParams {
+                par,
+                ..Default::default()
+            };
+            pointwise::recover_from_fmap(&c, &bx, &by, &cp)
+                .context("basis-change recovery")?
+                .map
+        }
+        (_, Some(tm)) => tm,
+        (_, None) => fmap_to_pointwise(&c, &bx, &by, Recovery::Spectral, par)?,
+    };
+    stage("pointwise", t);
+    let c_xy = c;
 
     // The other direction: T' : TGT → SRC from the area adjoint C_{X,Y}ᵀ
     // (≈ C_{X,Y}⁻¹ for near-isometries, paper §4), then C_{Y,X} = pull-back of T'.
@@ -198,6 +240,15 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         "C_{Y,X}: L2(SRC) -> L2(TGT), k_TGT x k_SRC, induced by T': TGT -> SRC",
     )?;
     output::write_vertex_map_reverse(&a.out, &t_xy)?;
+    let mut pictures = Vec::new();
+    if !a.no_pictures {
+        pb.set_message("pictures");
+        let up = match a.up {
+            UpArg::Y => viz::render::UpAxis::Y,
+            UpArg::Z => viz::render::UpAxis::Z,
+        };
+        pictures = output::write_correspondence_pictures(&a.out, &src, &tgt, &t_yx.target, up)?;
+    }
     stage("write", t);
 
     let mut eval_json = serde_json::Value::Null;
@@ -225,9 +276,9 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         "direction": "T: SRC -> TGT (map.map line i = T(i)); X = TGT, Y = SRC",
         "n_src": n_src, "n_tgt": n_tgt,
         "settings": {
-            "method": format!("{:?}", a.method).to_lowercase(),
-            "refine": format!("{:?}", a.refine).to_lowercase(),
-            "recovery": format!("{:?}", a.recovery).to_lowercase(),
+            "method": value_name(a.method),
+            "refine": value_name(a.refine),
+            "recovery": value_name(a.recovery),
             "k_init": k_init, "k_final": k_final, "k_basis": k_basis,
             "zoomout_samples": a.zoomout_samples, "landmarks": landmarks.len(),
             "threads": cli.threads,
@@ -244,13 +295,15 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
             "round_trip": round_trip,
         },
         "evaluation": eval_json,
+        "pictures": pictures,
         "stage_seconds": stages,
         "seconds": seconds,
     });
     output::write_json(&a.out.join("summary.json"), &summary)?;
     let mut line = json!({ "coverage": coverage, "seconds": seconds, "out": a.out.display().to_string(),
         "bijectivity": surjectivity, "round_trip": round_trip,
-        "area_preservation_gap": diag.area_preservation, "conformality_gap": diag.conformality });
+        "area_preservation_gap": diag.area_preservation, "conformality_gap": diag.conformality,
+        "pictures": pictures });
     if !eval_json.is_null() {
         line["mean_geodesic_error"] = eval_json["mean_geodesic_error"].clone();
         line["auc"] = eval_json["auc"].clone();
@@ -259,8 +312,16 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         println!("{line}");
     } else {
         println!(
-            "wrote {} (map.map, map.vts, map.txt, C_*.txt, summary.json)",
-            a.out.display()
+            "wrote {} (map.map, map.vts, map.txt, map_tgt_to_src.map, C_*.txt, summary.json{})",
+            a.out.display(),
+            if pictures.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; pictures: {} = TGT coloured by position | SRC coloured through the map",
+                    pictures.join(", ")
+                )
+            }
         );
         println!(
             "coverage {coverage:.3}, round trip {round_trip:.3}, adjoint-vs-inverse gap {:.3}",
@@ -278,6 +339,33 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         println!("{seconds:.2} s");
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The command-line spelling of a value (`paper-adjoint`, `basis-change`).
+fn value_name(v: impl clap::ValueEnum) -> String {
+    v.to_possible_value()
+        .map(|p| p.get_name().to_string())
+        .unwrap_or_default()
+}
+
+/// ICP or no refinement of a `k_init` map `C_{X,Y}`; returns the map and,
+/// for ICP, its pointwise map `T : Y → X`.
+fn refine_small(
+    refine: RefineArg,
+    c: FunctionalMap,
+    bx: &spectral_basis::LbBasis,
+    by: &spectral_basis::LbBasis,
+    par: faer::Par,
+) -> Result<(FunctionalMap, Option<PointMap>)> {
+    Ok(match refine {
+        RefineArg::Icp => {
+            let mut o = IcpOptions::default();
+            o.par = par;
+            let r = icp_refine(&c, bx, by, &o)?;
+            (r.map, Some(r.point_map))
+        }
+        RefineArg::None | RefineArg::Zoomout => (c, None),
+    })
 }
 
 /// Evaluation parameters: `samples` farthest-point samples of SRC (0 or

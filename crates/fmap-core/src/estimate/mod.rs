@@ -393,6 +393,17 @@ impl FmapSolver {
             .energy((c * faer::Scale(1.0 / self.out_scale)).as_ref())
     }
 
+    /// The fixed first column `C[:,0] = c₀e₀` in the solver's units, if
+    /// [`EstimateOptions::fix_constant`] is set (`None` otherwise).
+    pub fn fixed_constant(&self) -> Option<f64> {
+        self.opts.fix_constant.then_some(self.c0)
+    }
+
+    /// The options this solver was built with.
+    pub fn options(&self) -> &EstimateOptions {
+        &self.opts
+    }
+
     /// Factor between the solver's internal units and the returned `C`
     /// (`√(area_Y/area_X)` for `ScaleFree`, else 1).
     pub fn output_scale(&self) -> f64 {

@@ -1,0 +1,543 @@
+//! `cargo xtask reproduce`: every protocol on the fixtures (and on real
+//! dataset folders when given), then the paper's claims checked against the
+//! reports and written into `docs/REPRODUCTION.md`.
+//!
+//! The generated part of the document sits between the markers
+//! `<!-- reproduce:begin -->` and `<!-- reproduce:end -->` (appended when
+//! absent); everything outside them (hand-written analysis of real-data
+//! runs) is kept. The document is replaced atomically.
+//!
+//! Claims are checked by fixed rules on the reports (table in
+//! [`CLAIMS`]); a claim whose methods are missing from a report is reported
+//! as "not run", never as holding.
+
+use crate::protocol::report::Report;
+use anyhow::{Context, Result};
+use clap::Parser;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+#[derive(Parser, Debug)]
+#[command(about = "Run every protocol on the fixtures (and real data), check the paper's claims")]
+struct Args {
+    /// Real FAUST folder (originals or FAUST_r) to run bench-faust on as well.
+    #[arg(long)]
+    faust: Option<PathBuf>,
+    /// Real SCAPE folder (SCAPE_r / SCAPE_a) for bench-scape.
+    #[arg(long)]
+    scape: Option<PathBuf>,
+    /// Real TOSCA folder (TOSCA_r) for bench-tosca.
+    #[arg(long)]
+    tosca: Option<PathBuf>,
+    /// Pairs per real-data run (default: the dataset's test pairs).
+    #[arg(long)]
+    pairs: Option<usize>,
+    /// Pairs of the FAUST-style fixture run.
+    #[arg(long, default_value_t = 10)]
+    fixture_pairs: usize,
+    /// Folder for the protocol reports.
+    #[arg(long, default_value = "target/reports/reproduce")]
+    out: PathBuf,
+    /// Document to update.
+    #[arg(long, default_value = "docs/REPRODUCTION.md")]
+    doc: PathBuf,
+    /// Worker threads.
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Check the claims on existing reports under --out without running.
+    #[arg(long)]
+    no_run: bool,
+    /// No progress output.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// How a claim is decided from one report.
+#[derive(Clone, Copy, Debug)]
+enum Rule {
+    /// `metric(a) < metric(b)` (lower is better: mean geodesic error).
+    LowerError(&'static str, &'static str),
+    /// `auc(a) > auc(b)`.
+    HigherAuc(&'static str, &'static str),
+    /// `coverage(a) ≥ factor · coverage(b)`.
+    CoverageRatio(&'static str, &'static str, f64),
+    /// The extra field `name` is at least `min`.
+    ExtraAtLeast(&'static str, f64),
+    /// Extra field `a` equals extra field `b` (e.g. exact pairs = total pairs).
+    ExtraEqual(&'static str, &'static str),
+}
+
+/// One claim of the paper: where it is, what it says, which protocol checks
+/// it, and the rule. Method keys are `name/refine`.
+struct Claim {
+    id: &'static str,
+    source: &'static str,
+    text: &'static str,
+    protocol: &'static str,
+    rule: Rule,
+}
+
+const CLAIMS: &[Claim] = &[
+    Claim {
+        id: "C1",
+        source: "§5, Fig. 1",
+        text: "adjoint regularisation has a lower mean error than the standard pipeline (no ICP)",
+        protocol: "bench-faust",
+        rule: Rule::LowerError("adjoint/none", "standard/none"),
+    },
+    Claim {
+        id: "C2",
+        source: "§5, Fig. 1",
+        text: "… and after ICP",
+        protocol: "bench-faust",
+        rule: Rule::LowerError("adjoint/icp", "standard/icp"),
+    },
+    Claim {
+        id: "C3",
+        source: "§5, Fig. 1",
+        text: "adjoint's accuracy curve lies above the standard pipeline's (AUC, no ICP)",
+        protocol: "bench-faust",
+        rule: Rule::HigherAuc("adjoint/none", "standard/none"),
+    },
+    Claim {
+        id: "C4",
+        source: "§5, Fig. 3",
+        text: "coverage before ICP far above the standard pipeline's (5 % vs 49.8 %; rule: ≥ 2×)",
+        protocol: "bench-faust",
+        rule: Rule::CoverageRatio("adjoint/none", "standard/none", 2.0),
+    },
+    Claim {
+        id: "C5",
+        source: "§5, Fig. 3",
+        text: "coverage before ICP above Coupled Functional Maps' (38.3 % vs 49.8 %)",
+        protocol: "bench-faust",
+        rule: Rule::CoverageRatio("adjoint/none", "ergb16/none", 1.0),
+    },
+    Claim {
+        id: "C6",
+        source: "§5, Fig. 1",
+        text: "adjoint regularisation has a lower mean error than Coupled Functional Maps (no ICP)",
+        protocol: "bench-faust",
+        rule: Rule::LowerError("adjoint/none", "ergb16/none"),
+    },
+    Claim {
+        id: "C7",
+        source: "§5, Fig. 11",
+        text: "SCAPE: adjoint beats the standard pipeline (no ICP)",
+        protocol: "bench-scape",
+        rule: Rule::LowerError("adjoint/none", "standard/none"),
+    },
+    Claim {
+        id: "C8",
+        source: "§5, Fig. 11",
+        text: "SCAPE: … and after ICP",
+        protocol: "bench-scape",
+        rule: Rule::LowerError("adjoint/icp", "standard/icp"),
+    },
+    Claim {
+        id: "C9",
+        source: "§5, Fig. 12",
+        text: "TOSCA: adjoint beats the standard pipeline (no ICP)",
+        protocol: "bench-tosca",
+        rule: Rule::LowerError("adjoint/none", "standard/none"),
+    },
+    Claim {
+        id: "C10",
+        source: "§5, Fig. 12",
+        text: "TOSCA: … and after ICP",
+        protocol: "bench-tosca",
+        rule: Rule::LowerError("adjoint/icp", "standard/icp"),
+    },
+    Claim {
+        id: "C11",
+        source: "§7, Fig. 5",
+        text: "the adjoint change of basis recovers the deformed-sphere maps exactly",
+        protocol: "bench-recovery",
+        rule: Rule::ExtraEqual("spheres_exact_pairs", "spheres_total_pairs"),
+    },
+    Claim {
+        id: "C12",
+        source: "§7, Figs. 8–9",
+        text: "change of basis recovers pointwise maps more accurately than nearest neighbours",
+        protocol: "bench-recovery",
+        rule: Rule::LowerError("basis-change/none", "nn/none"),
+    },
+    Claim {
+        id: "C13",
+        source: "§7, Figs. 8–9",
+        text: "change of basis is more accurate than RMC15",
+        protocol: "bench-recovery",
+        rule: Rule::LowerError("basis-change/none", "rmc15/none"),
+    },
+    Claim {
+        id: "C14",
+        source: "§6, Fig. 4",
+        text: "the top highlight function concentrates on the two deformed regions (≥ 50 % of its L² mass)",
+        protocol: "bench-consistency",
+        rule: Rule::ExtraAtLeast("synthetic_mass_fraction", 0.5),
+    },
+];
+
+/// The verdict of one claim on one report.
+#[derive(Debug, PartialEq)]
+enum Verdict {
+    Holds(String),
+    DoesNotHold(String),
+    NotRun(String),
+}
+
+fn method<'a>(r: &'a Report, key: &str) -> Option<&'a crate::protocol::report::MethodReport> {
+    let (name, refine) = key.split_once('/').unwrap_or((key, "none"));
+    r.methods
+        .iter()
+        .find(|m| m.name == name && m.refine == refine)
+}
+
+fn extra(r: &Report, key: &str) -> Option<f64> {
+    r.extra.get(key).and_then(|v| v.as_f64())
+}
+
+fn judge(rule: Rule, r: &Report) -> Verdict {
+    let verdict = |ok: bool, s: String| {
+        if ok {
+            Verdict::Holds(s)
+        } else {
+            Verdict::DoesNotHold(s)
+        }
+    };
+    let pair = |a: &str, b: &str| match (method(r, a), method(r, b)) {
+        (Some(x), Some(y)) => Ok((x, y)),
+        _ => Err(Verdict::NotRun(format!(
+            "{a} or {b} missing from the report"
+        ))),
+    };
+    match rule {
+        Rule::LowerError(a, b) => match pair(a, b) {
+            Ok((x, y)) => verdict(
+                x.mean_geodesic_error < y.mean_geodesic_error,
+                format!(
+                    "{a} {:.4} vs {b} {:.4}",
+                    x.mean_geodesic_error, y.mean_geodesic_error
+                ),
+            ),
+            Err(v) => v,
+        },
+        Rule::HigherAuc(a, b) => match pair(a, b) {
+            Ok((x, y)) => verdict(
+                x.auc > y.auc,
+                format!("AUC {a} {:.3} vs {b} {:.3}", x.auc, y.auc),
+            ),
+            Err(v) => v,
+        },
+        Rule::CoverageRatio(a, b, f) => match pair(a, b) {
+            Ok((x, y)) => verdict(
+                x.coverage >= f * y.coverage,
+                format!(
+                    "coverage {a} {:.1} % vs {b} {:.1} %",
+                    100.0 * x.coverage,
+                    100.0 * y.coverage
+                ),
+            ),
+            Err(v) => v,
+        },
+        Rule::ExtraAtLeast(k, min) => match extra(r, k) {
+            Some(x) => verdict(x >= min, format!("{k} = {x:.3}")),
+            None => Verdict::NotRun(format!("{k} missing from the report")),
+        },
+        Rule::ExtraEqual(a, b) => match (extra(r, a), extra(r, b)) {
+            (Some(x), Some(y)) => verdict(x == y, format!("{x} of {y}")),
+            _ => Verdict::NotRun(format!("{a} or {b} missing from the report")),
+        },
+    }
+}
+
+/// One protocol run of the plan.
+struct Run {
+    protocol: &'static str,
+    label: String,
+    args: Vec<String>,
+}
+
+fn plan(a: &Args) -> Vec<Run> {
+    let mut runs = vec![
+        Run {
+            protocol: "bench-faust",
+            label: "fixtures".into(),
+            args: vec!["--pairs".into(), a.fixture_pairs.to_string()],
+        },
+        Run {
+            protocol: "bench-scape",
+            label: "fixtures".into(),
+            args: vec![],
+        },
+        Run {
+            protocol: "bench-tosca",
+            label: "fixtures".into(),
+            args: vec![],
+        },
+        Run {
+            protocol: "bench-recovery",
+            label: "fixtures".into(),
+            args: vec![],
+        },
+        Run {
+            protocol: "bench-consistency",
+            label: "fixtures".into(),
+            args: vec![],
+        },
+    ];
+    for (protocol, dir) in [
+        ("bench-faust", &a.faust),
+        ("bench-scape", &a.scape),
+        ("bench-tosca", &a.tosca),
+    ] {
+        if let Some(d) = dir {
+            let mut args = vec!["--data".into(), d.display().to_string()];
+            if let Some(p) = a.pairs {
+                args.extend(["--pairs".into(), p.to_string()]);
+            }
+            let label = d
+                .file_name()
+                .map_or_else(|| d.display().to_string(), |n| n.to_string_lossy().into());
+            runs.push(Run {
+                protocol,
+                label,
+                args,
+            });
+        }
+    }
+    runs
+}
+
+fn run_dir(out: &Path, r: &Run) -> PathBuf {
+    out.join(format!("{}-{}", r.protocol, r.label))
+}
+
+fn execute(a: &Args, r: &Run) -> Result<()> {
+    let mut args = vec![format!("xtask {}", r.protocol)];
+    args.extend(r.args.iter().cloned());
+    args.extend(["--out".into(), run_dir(&a.out, r).display().to_string()]);
+    if let Some(t) = a.threads {
+        args.extend(["--threads".into(), t.to_string()]);
+    }
+    if a.quiet {
+        args.push("--quiet".into());
+    }
+    let code = match r.protocol {
+        "bench-faust" => crate::bench_match::faust(args)?,
+        "bench-scape" => crate::bench_match::scape(args)?,
+        "bench-tosca" => crate::bench_match::tosca(args)?,
+        "bench-recovery" => crate::bench_recovery::run(args)?,
+        "bench-consistency" => crate::bench_consistency::run(args)?,
+        other => anyhow::bail!("unknown protocol {other}"),
+    };
+    if code != ExitCode::SUCCESS {
+        anyhow::bail!("{} on {} failed", r.protocol, r.label);
+    }
+    Ok(())
+}
+
+const BEGIN: &str = "<!-- reproduce:begin -->";
+const END: &str = "<!-- reproduce:end -->";
+
+/// The generated section (between the markers, markers included).
+fn section(reports: &[(String, String, Option<Report>)], timing: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "{BEGIN}");
+    let _ = writeln!(
+        s,
+        "## Claims checked by `cargo xtask reproduce` (generated)\n\n\
+         Written by `cargo xtask reproduce` ({timing}); do not edit between the \
+         markers. Each claim is decided by a fixed rule on the protocol's \
+         `report.json` (rules in `xtask/src/reproduce.rs`); reports are in \
+         `target/reports/reproduce/`.\n"
+    );
+    let _ = writeln!(s, "| claim | paper | statement | data | ours | verdict |");
+    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let (mut holds, mut total) = (0, 0);
+    for c in CLAIMS {
+        for (protocol, label, rep) in reports {
+            if protocol != c.protocol {
+                continue;
+            }
+            let v = match rep {
+                Some(r) => judge(c.rule, r),
+                None => Verdict::NotRun("no report".into()),
+            };
+            let (ours, word) = match &v {
+                Verdict::Holds(x) => (x.clone(), "**holds**"),
+                Verdict::DoesNotHold(x) => (x.clone(), "**does not hold**"),
+                Verdict::NotRun(x) => (x.clone(), "not run"),
+            };
+            if !matches!(v, Verdict::NotRun(_)) {
+                total += 1;
+                holds += usize::from(matches!(v, Verdict::Holds(_)));
+            }
+            let _ = writeln!(
+                s,
+                "| {} | {} | {} | {label} | {ours} | {word} |",
+                c.id, c.source, c.text
+            );
+        }
+    }
+    let _ = writeln!(s, "\n{holds} of {total} checked claims hold.\n");
+    let _ = writeln!(s, "{END}");
+    s
+}
+
+/// `doc` with the generated section replaced (or appended).
+fn splice(doc: &str, generated: &str) -> String {
+    match (doc.find(BEGIN), doc.find(END)) {
+        (Some(b), Some(e)) if e > b => {
+            let tail = &doc[e + END.len()..];
+            let tail = tail.strip_prefix('\n').unwrap_or(tail);
+            format!("{}{}{}", &doc[..b], generated, tail)
+        }
+        _ => {
+            let sep = if doc.is_empty() || doc.ends_with("\n\n") {
+                ""
+            } else if doc.ends_with('\n') {
+                "\n"
+            } else {
+                "\n\n"
+            };
+            format!("{doc}{sep}{generated}")
+        }
+    }
+}
+
+/// `cargo xtask reproduce`.
+pub fn run(args: Vec<String>) -> Result<ExitCode> {
+    let a = Args::parse_from(args);
+    let t0 = Instant::now();
+    let runs = plan(&a);
+    let mut reports = Vec::new();
+    for r in &runs {
+        if !a.no_run {
+            if !a.quiet {
+                eprintln!("== reproduce: {} on {}", r.protocol, r.label);
+            }
+            if let Err(e) = execute(&a, r) {
+                eprintln!("warning: {e:#}");
+            }
+        }
+        let path = run_dir(&a.out, r).join("report.json");
+        let rep = std::fs::read_to_string(&path)
+            .ok()
+            .and_then(|t| serde_json::from_str::<Report>(&t).ok());
+        reports.push((r.protocol.to_string(), r.label.clone(), rep));
+    }
+    let timing = format!(
+        "{} protocol runs, {:.0} s wall",
+        runs.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    let generated = section(&reports, &timing);
+    let doc = std::fs::read_to_string(&a.doc).unwrap_or_default();
+    let bytes = splice(&doc, &generated);
+    viz::image::write_atomic(&a.doc, bytes.as_bytes())
+        .with_context(|| format!("writing {}", a.doc.display()))?;
+    if !a.quiet {
+        eprint!("{generated}");
+        eprintln!("updated {}", a.doc.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::protocol::report::MethodReport;
+
+    fn m(name: &str, refine: &str, err: f64, auc: f64, cov: f64) -> MethodReport {
+        serde_json::from_value(serde_json::json!({
+            "name": name, "refine": refine, "mean_geodesic_error": err, "auc": auc,
+            "coverage": cov, "seconds_per_pair": 0.0, "curve": [], "pairs": []
+        }))
+        .unwrap()
+    }
+
+    fn report(methods: Vec<MethodReport>, extra: serde_json::Value) -> Report {
+        let mut r: Report = serde_json::from_value(serde_json::json!({
+            "protocol": "bench-faust", "dataset": "d", "dataset_description": "",
+            "n_pairs": 1, "settings": {}, "methods": [], "stage_seconds": {},
+            "peak_memory_bytes": null
+        }))
+        .unwrap();
+        r.methods = methods;
+        if let serde_json::Value::Object(o) = extra {
+            r.extra = o;
+        }
+        r
+    }
+
+    #[test]
+    fn rules_decide_from_the_numbers() {
+        let r = report(
+            vec![
+                m("adjoint", "none", 0.1, 0.8, 0.5),
+                m("standard", "none", 0.2, 0.6, 0.1),
+            ],
+            serde_json::json!({"a": 3.0, "b": 3.0, "f": 0.4}),
+        );
+        assert!(matches!(
+            judge(Rule::LowerError("adjoint/none", "standard/none"), &r),
+            Verdict::Holds(_)
+        ));
+        assert!(matches!(
+            judge(Rule::LowerError("standard/none", "adjoint/none"), &r),
+            Verdict::DoesNotHold(_)
+        ));
+        assert!(matches!(
+            judge(
+                Rule::CoverageRatio("adjoint/none", "standard/none", 2.0),
+                &r
+            ),
+            Verdict::Holds(_)
+        ));
+        assert!(matches!(
+            judge(
+                Rule::CoverageRatio("adjoint/none", "standard/none", 6.0),
+                &r
+            ),
+            Verdict::DoesNotHold(_)
+        ));
+        assert!(matches!(
+            judge(Rule::HigherAuc("standard/none", "adjoint/none"), &r),
+            Verdict::DoesNotHold(_)
+        ));
+        assert!(matches!(
+            judge(Rule::ExtraEqual("a", "b"), &r),
+            Verdict::Holds(_)
+        ));
+        assert!(matches!(
+            judge(Rule::ExtraAtLeast("f", 0.5), &r),
+            Verdict::DoesNotHold(_)
+        ));
+        // Missing methods or fields are "not run", never "holds".
+        assert!(matches!(
+            judge(Rule::LowerError("adjoint/icp", "standard/icp"), &r),
+            Verdict::NotRun(_)
+        ));
+        assert!(matches!(
+            judge(Rule::ExtraAtLeast("missing", 0.0), &r),
+            Verdict::NotRun(_)
+        ));
+    }
+
+    #[test]
+    fn splice_keeps_the_hand_written_parts() {
+        let g1 = format!("{BEGIN}\nA\n{END}\n");
+        let g2 = format!("{BEGIN}\nB\n{END}\n");
+        let doc = splice("# Title\n\nhand text\n", &g1);
+        assert_eq!(doc, format!("# Title\n\nhand text\n\n{g1}"));
+        let doc = format!("{doc}\n## after\n");
+        let doc2 = splice(&doc, &g2);
+        assert!(doc2.contains("hand text") && doc2.contains("## after"));
+        assert!(doc2.contains("\nB\n") && !doc2.contains("\nA\n"));
+        assert_eq!(doc2.matches(BEGIN).count(), 1);
+        assert_eq!(splice(&doc2, &g2), doc2);
+    }
+}
