@@ -46,9 +46,9 @@ out/map.txt (0-based), out/C_tgt_to_src.txt, out/C_src_to_tgt.txt, out/summary.j
         after_help = "Example:\n  adjmap eval out/map.map --src a.off --tgt b.off --gt-vts a.vts b.vts --plot curve.svg"
     )]
     Eval(EvalArgs),
-    /// Carry a per-vertex function or the vertex colours from SRC to TGT.
+    /// Carry a per-vertex function, the vertex colours or the texture coordinates from SRC to TGT.
     #[command(
-        after_help = "Example:\n  adjmap transfer out/map.map --src a.ply --tgt b.off --function f.txt -o b_colored.ply"
+        after_help = "Example:\n  adjmap transfer out/map.map --src a.ply --tgt b.off --function f.txt -o b_colored.ply\n  adjmap transfer out/map.map --src a.obj --tgt b.obj --uv --texture skin.png -o b_textured.obj"
     )]
     Transfer(TransferArgs),
     /// Render a mesh (optionally coloured by a per-vertex field) to PNG.
@@ -208,10 +208,16 @@ pub struct TransferArgs {
     /// Per-vertex function on SRC (text, one value per line); without it the SRC vertex colours are carried.
     #[arg(long)]
     pub function: Option<PathBuf>,
+    /// Carry SRC's per-vertex texture coordinates (OBJ `vt`, glTF `TEXCOORD_0`, PLY `u v`) instead of colours.
+    #[arg(long, conflicts_with = "function")]
+    pub uv: bool,
+    /// With `--uv` and an `.obj` output: image to reference from a written `<out>.mtl` (map_Kd).
+    #[arg(long, requires = "uv")]
+    pub texture: Option<PathBuf>,
     /// The map file is TGT → SRC (needed only when both meshes have the same vertex count).
     #[arg(long)]
     pub map_is_tgt_to_src: bool,
-    /// Output mesh with vertex colours (`.ply`, `.gltf`, `.glb`); with `--function` the values are also written to `<out>.values.txt`.
+    /// Output mesh (`.ply`, `.gltf`, `.glb`; `.obj` too with `--uv`); with `--function` the values are also written to `<out>.values.txt`.
     #[arg(short, long)]
     pub out: PathBuf,
 }

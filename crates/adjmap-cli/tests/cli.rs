@@ -477,3 +477,81 @@ fn every_subcommand_has_an_example_in_help() {
         );
     }
 }
+
+#[test]
+fn transfer_carries_texture_coordinates_with_a_material() {
+    let tmp = TempDir::new().unwrap();
+    let cache = tmp.path().join("cache");
+    let map = identity_map(tmp.path(), N_TINY);
+    // SRC as OBJ with UVs from its front-view coordinates.
+    let mut src = mesh_io::read_mesh(fixture("faust/tr_reg_000.off")).unwrap();
+    src.uvs = Some(src.positions.iter().map(|p| [p[0], p[1]]).collect());
+    let src_obj = tmp.path().join("src.obj");
+    mesh_io::write_mesh(&src_obj, &src).unwrap();
+    std::fs::write(tmp.path().join("skin.png"), b"not really a png").unwrap();
+    let out = tmp.path().join("tgt_textured.obj");
+    adjmap(&cache)
+        .arg("transfer")
+        .arg(&map)
+        .arg("--src")
+        .arg(&src_obj)
+        .arg("--tgt")
+        .arg(fixture("faust/tr_reg_001.off"))
+        .args(["--uv", "--texture"])
+        .arg(tmp.path().join("skin.png"))
+        .arg("-o")
+        .arg(&out)
+        .assert()
+        .success();
+    // Identity map: the TGT UVs are SRC's, exactly; the OBJ names the material.
+    let back = mesh_io::read_mesh(&out).unwrap();
+    assert_eq!(back.uvs, src.uvs);
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("mtllib tgt_textured.mtl") && text.contains("usemtl adjmap"));
+    let mtl = std::fs::read_to_string(tmp.path().join("tgt_textured.mtl")).unwrap();
+    assert!(
+        mtl.contains("newmtl adjmap") && mtl.contains("map_Kd skin.png"),
+        "{mtl}"
+    );
+
+    // glTF output keeps TEXCOORD_0 (f32).
+    let glb = tmp.path().join("t.glb");
+    adjmap(&cache)
+        .arg("transfer")
+        .arg(&map)
+        .arg("--src")
+        .arg(&src_obj)
+        .arg("--tgt")
+        .arg(fixture("faust/tr_reg_001.off"))
+        .arg("--uv")
+        .arg("-o")
+        .arg(&glb)
+        .assert()
+        .success();
+    let g = mesh_io::read_mesh(&glb).unwrap();
+    let (gu, su) = (g.uvs.unwrap(), src.uvs.clone().unwrap());
+    assert!(gu
+        .iter()
+        .zip(&su)
+        .all(|(a, b)| (a[0] - b[0]).abs() < 1e-6 && (a[1] - b[1]).abs() < 1e-6));
+
+    // A source without UVs is a clear error naming the file.
+    let o = adjmap(&cache)
+        .arg("transfer")
+        .arg(&map)
+        .arg("--src")
+        .arg(fixture("faust/tr_reg_000.off"))
+        .arg("--tgt")
+        .arg(fixture("faust/tr_reg_001.off"))
+        .arg("--uv")
+        .arg("-o")
+        .arg(tmp.path().join("x.obj"))
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("tr_reg_000.off") && err.contains("texture coordinates"),
+        "{err}"
+    );
+}

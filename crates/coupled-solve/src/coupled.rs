@@ -27,21 +27,60 @@
 //! and `E₃` pairs entry `(i,j)` of `P` with entry `(i,j)` of `Q` — so rows of
 //! `C₁₂` are coupled to columns of `C₂₁ᵀ` and the `2k₁k₂` system does not
 //! split into independent blocks. It is SPD (a sum of PSD terms, definite as
-//! soon as `E₁`, `E₂` are) and solved by preconditioned CG with the
-//! matrix-free operator above (O(k³) per iteration). The preconditioner is
-//! the exact inverse of 𝒜 with the `Q`-block `M₂ ⊗ I + diag(c)` replaced by a
-//! diagonal `e` with the same inverse diagonal
-//! (`e_{ij} = 1/[(M₂ + diag c_{·j})⁻¹]_{ii}`): per row `i` a `k₁ × k₁` Schur
-//! complement `M₁ + diag(a − b²/e)`, Cholesky-factored once. It is exact for
-//! the `β`, `γ` pairing (however large `β` is) and for `E₁`; CG only has to
-//! resolve the off-diagonal part of the `Q`-block. Iteration counts therefore
-//! grow when `β` is moderate and `α` tiny (see Performance below).
+//! soon as `E₁`, `E₂` are) and solved by preconditioned CG (O(k³) per
+//! iteration).
+//!
+//! # Kronecker form and the preconditioner
+//! Every entrywise weight is a sum of separable terms
+//! (`D_{ij} = λ₂ᵢ² − 2λ₂ᵢλ₁ⱼ + λ₁ⱼ²`), so with `Λₛ = diag λₛ`
+//!
+//! ```text
+//! 𝒜_P = B₂ P + P A₁ − 2α Λ₂ P Λ₁ − β Q − γ Λ₂ Q Λ₁
+//! 𝒜_Q = A₂ Q + Q B₁ − 2α Λ₂ Q Λ₁ − β P − γ Λ₂ P Λ₁
+//! Aₛ = Mₛ + αΛₛ²,   Bₛ = β + (α + γ)Λₛ²
+//! ```
+//!
+//! CG runs in the rotated unknowns `P̂ = U₂ᵀ P U₁`, `Q̂ = U₂ᵀ Q U₁` with
+//! `Uₛ` the eigenvectors of `Mₛ + τₛΛₛ²`, `τₛ = max(α, 10⁻³·mean diag Mₛ /
+//! max λₛ²)` (= α for the scale-free defaults), so `Aₛ` is (near) diagonal
+//! in that basis. Taking `Mₛ + τΛₛ²` rather than `Mₛ` matters: `Mₛ = FFᵀ`,
+//! `GGᵀ` have rank ≤ d (descriptor count) and the `Λ²` term chooses the basis
+//! of their (near) null space so that `Λₛ` is as diagonal as possible there,
+//! which is where the commutativity and `γ` terms are all that constrain the
+//! maps (plain eigenvectors of `Mₛ`: 2–20× more iterations). The
+//! preconditioner is the 2 × 2 block diagonal of the rotated operator — per
+//! entry `(p, q)` the pair `(P̂_{pq}, Q̂_{pq})` with blocks
+//! `[B̂₂ₚₚ + Â₁_qq − 2αΛ̂₂ₚₚΛ̂₁_qq, −β − γΛ̂₂ₚₚΛ̂₁_qq; ·, Â₂ₚₚ + B̂₁_qq − 2αΛ̂₂ₚₚΛ̂₁_qq]`
+//! (`X̂ = UᵀXU`) — SPD as principal blocks of an SPD operator (guarded by a
+//! ridge); it is exact for `M₁`, `M₂` (in the rotated basis) and for the
+//! constant `β` pairing, and approximates the `Λ`-dependent terms by their
+//! rotated diagonals. Cost: two symmetric EVDs of `k₁ × k₁` and `k₂ × k₂` at
+//! setup; per iteration the rotated operator is 8 GEMMs of size ≤
+//! `max(k₁,k₂)³`, the preconditioner O(k₁k₂).
+//!
+//! The rotated operator only drives CG. The iterate is kept in the original
+//! basis: each pass rotates the true residual (entrywise operator
+//! [`AdjointSystem::apply`]) in, runs PCG, and adds the rotated-back
+//! correction (defect correction). The guarantee `‖∇E‖/‖∇E(0)‖ ≤ tol` is
+//! checked with that entrywise residual; one pass suffices except when the
+//! rotations' rounding is amplified (huge `β`), where a second short pass
+//! recovers it.
+//!
+//! # Performance
+//! Iterations on synthetic data (bench `coupled_solve`, 20 descriptors) with
+//! the scale-free defaults: 46 at 60 × 60 (≈ 6 ms), 63 at 100 × 100
+//! (≈ 25 ms); on FAUST WKS descriptors 250–340 (test
+//! `faust_adjoint_iterations`). The previous preconditioner (row-Schur
+//! blocks with a diagonal `Q`-block) needed 400 / 1100 and 2k–8.6k. The
+//! remaining iterations come from the `Λ`-dependent terms in the (near) null
+//! space of `M₁`, `M₂`, which the rotated diagonal only approximates.
 
 use crate::params::Effective;
 use crate::problem::{commutator_weights, PairData};
 use crate::CoupledError;
-use faer::linalg::solvers::{Llt, Solve};
-use faer::{Mat, MatRef, Side};
+use faer::linalg::evd;
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatMut, MatRef, Par};
 use serde::Serialize;
 
 /// What a coupled solve achieved.
@@ -57,124 +96,215 @@ pub struct SolveInfo {
 }
 
 /// The operator 𝒜 of the normal equations, its right-hand side and the
-/// row-Schur preconditioner. Reusable for several right-hand sides.
+/// rotated-basis 2 × 2 block preconditioner (module docs). Reusable for
+/// several solves.
 pub struct AdjointSystem {
     m1: Mat<f64>,
     m2: Mat<f64>,
     r: Mat<f64>,
-    /// `αD + β + γλ₂ᵢ²`
-    a: Mat<f64>,
-    /// `αD + β + γλ₁ⱼ²`
-    c: Mat<f64>,
-    /// `−(β + γλ₂ᵢλ₁ⱼ)`
+    /// `b = −(β + γλ₂ᵢλ₁ⱼ)`: the `P`–`Q` pairing.
     b: Mat<f64>,
-    /// `1 / [(M₂ + diag c_{·j})⁻¹]_{ii}`
-    e: Mat<f64>,
-    rows: Vec<Llt<f64>>,
+    /// `a + b = αD + γλ₂ᵢ(λ₂ᵢ − λ₁ⱼ)` with `a = αD + β + γλ₂ᵢ²` the
+    /// diagonal weight of `P`, computed without cancellation.
+    apb: Mat<f64>,
+    /// `c + b = αD + γλ₁ⱼ(λ₁ⱼ − λ₂ᵢ)`, `c = αD + β + γλ₁ⱼ²` (for `Q`).
+    cpb: Mat<f64>,
+    /// Rotation bases: eigenvectors of `M₁ + τ₁Λ₁²` (`k₁ × k₁`), `M₂ + τ₂Λ₂²`.
+    u1: Mat<f64>,
+    u2: Mat<f64>,
+    /// `U₁ᵀ(M₁ + αΛ₁²)U₁`, `U₂ᵀ(M₂ + αΛ₂²)U₂`.
+    ah1: Mat<f64>,
+    ah2: Mat<f64>,
+    /// `Uᵀ(β + (α+γ)Λ²)U`.
+    bh1: Mat<f64>,
+    bh2: Mat<f64>,
+    /// `UᵀΛU`.
+    lh1: Mat<f64>,
+    lh2: Mat<f64>,
+    alpha: f64,
+    beta: f64,
+    gamma: f64,
+    /// Inverse 2 × 2 blocks of the preconditioner (`k₂ × k₁` each):
+    /// `[ipp ipq; ipq iqq]` per rotated entry.
+    ipp: Mat<f64>,
+    iqq: Mat<f64>,
+    ipq: Mat<f64>,
+}
+
+/// `dst = lhs · rhs` (sequential GEMM).
+fn gemm(dst: MatMut<'_, f64>, lhs: MatRef<'_, f64>, rhs: MatRef<'_, f64>) {
+    matmul(dst, Accum::Replace, lhs, rhs, 1.0, Par::Seq);
+}
+
+/// `Uᵀ diag(w) U` for a square `U`.
+fn congruence_diag(u: &Mat<f64>, w: &[f64]) -> Mat<f64> {
+    let wu = Mat::from_fn(u.nrows(), u.ncols(), |i, j| w[i] * u[(i, j)]);
+    let mut out = Mat::<f64>::zeros(u.ncols(), u.ncols());
+    gemm(out.as_mut(), u.transpose(), wu.as_ref());
+    out
+}
+
+/// Eigenvectors of `M + τΛ²`, `τ = max(α, 10⁻³·mean diag M / max λ²)`.
+fn rotation_basis(m: &Mat<f64>, lambda: &[f64], alpha: f64) -> Result<Mat<f64>, CoupledError> {
+    let k = m.nrows();
+    if k == 0 {
+        return Ok(Mat::zeros(0, 0));
+    }
+    let mean_diag = (0..k).map(|i| m[(i, i)]).sum::<f64>() / k as f64;
+    let top = lambda.iter().fold(0.0f64, |t, l| t.max(l * l));
+    let floor = if top > 0.0 {
+        1e-3 * mean_diag / top
+    } else {
+        0.0
+    };
+    let tau = alpha.max(floor);
+    let mut t = m.clone();
+    for i in 0..k {
+        t[(i, i)] += tau * lambda[i] * lambda[i];
+    }
+    // sequential EVD (the global rayon pool oversubscribes a shared machine)
+    let mut s = faer::diag::Diag::<f64>::zeros(k);
+    let mut u = Mat::<f64>::zeros(k, k);
+    let params = Default::default();
+    let req =
+        evd::self_adjoint_evd_scratch::<f64>(k, evd::ComputeEigenvectors::Yes, Par::Seq, params);
+    let mut mem = faer::dyn_stack::MemBuffer::new(req);
+    evd::self_adjoint_evd(
+        t.as_ref(),
+        s.as_mut(),
+        Some(u.as_mut()),
+        Par::Seq,
+        faer::dyn_stack::MemStack::new(&mut mem),
+        params,
+    )
+    .map_err(|_| CoupledError::Singular {
+        what: "adjoint preconditioner eigenbasis (EVD did not converge)",
+    })?;
+    Ok(u)
+}
+
+/// Preallocated `k₂ × k₁` buffers for GEMM intermediates of the rotated
+/// operator and the basis rotations.
+struct Work {
+    t: Mat<f64>,
+    u: Mat<f64>,
 }
 
 impl AdjointSystem {
     /// Assembles the system for `data` with effective weights `eff`.
     ///
     /// # Errors
-    /// [`CoupledError::Singular`] if a preconditioner block cannot be
-    /// factored even after a relative ridge of 1e-12.
+    /// [`CoupledError::Singular`] if a symmetric eigendecomposition of the
+    /// preconditioner fails (only possible for non-finite data, which
+    /// [`PairData::new`] rejects).
     ///
     /// # Performance
-    /// O(k²·d + k₂·k₁³).
+    /// O(k²·d + k₁³ + k₂³ + k₁k₂(k₁ + k₂)): two symmetric EVDs and a few
+    /// GEMMs.
     pub fn new(data: &PairData<'_>, eff: &Effective) -> Result<Self, CoupledError> {
         let (k1, k2) = (data.k1(), data.k2());
         let w = eff.weights;
         let (l1, l2) = (&eff.lambda_1, &eff.lambda_2);
-        let m1 = data.f * data.f.transpose();
-        let m2 = data.g * data.g.transpose();
-        let r = data.g * data.f.transpose();
+        let mut m1 = Mat::<f64>::zeros(k1, k1);
+        let mut m2 = Mat::<f64>::zeros(k2, k2);
+        let mut r = Mat::<f64>::zeros(k2, k1);
+        gemm(m1.as_mut(), data.f, data.f.transpose());
+        gemm(m2.as_mut(), data.g, data.g.transpose());
+        gemm(r.as_mut(), data.g, data.f.transpose());
         let d = commutator_weights(l1, l2);
-        let a = Mat::from_fn(k2, k1, |i, j| {
-            w.alpha * d[(i, j)] + w.beta + w.gamma * l2[i] * l2[i]
-        });
-        let c = Mat::from_fn(k2, k1, |i, j| {
-            w.alpha * d[(i, j)] + w.beta + w.gamma * l1[j] * l1[j]
-        });
         let b = Mat::from_fn(k2, k1, |i, j| -(w.beta + w.gamma * l2[i] * l1[j]));
-        // e_ij = 1 / [(M₂ + diag c_{·j})⁻¹]_ii: the diagonal approximation of
-        // the Q-block that has the right inverse diagonal (softness) per entry.
-        let mut e = Mat::<f64>::zeros(k2, k1);
-        {
-            let mut t = Mat::<f64>::zeros(k2, k2);
-            let eye = Mat::<f64>::identity(k2, k2);
-            for j in 0..k1 {
-                t.copy_from(&m2);
-                for i in 0..k2 {
-                    t[(i, i)] += c[(i, j)];
-                }
-                match t.llt(Side::Lower) {
-                    Ok(l) => {
-                        let inv = l.solve(&eye);
-                        for i in 0..k2 {
-                            e[(i, j)] = if inv[(i, i)] > 0.0 {
-                                1.0 / inv[(i, i)]
-                            } else {
-                                0.0
-                            };
-                        }
-                    }
-                    Err(_) => {
-                        for i in 0..k2 {
-                            e[(i, j)] = m2[(i, i)] + c[(i, j)];
-                        }
-                    }
-                }
-            }
-        }
-        let scale =
-            (0..k1).map(|j| m1[(j, j)]).fold(0.0f64, f64::max) + a.norm_max().max(e.norm_max());
-        let mut rows = Vec::with_capacity(k2);
-        let mut s = Mat::<f64>::zeros(k1, k1);
-        for i in 0..k2 {
-            s.copy_from(&m1);
-            for j in 0..k1 {
-                let eij = e[(i, j)];
-                let schur = if eij > 0.0 {
-                    a[(i, j)] - b[(i, j)] * b[(i, j)] / eij
+        let apb = Mat::from_fn(k2, k1, |i, j| {
+            w.alpha * d[(i, j)] + w.gamma * l2[i] * (l2[i] - l1[j])
+        });
+        let cpb = Mat::from_fn(k2, k1, |i, j| {
+            w.alpha * d[(i, j)] + w.gamma * l1[j] * (l1[j] - l2[i])
+        });
+
+        let u1 = rotation_basis(&m1, l1, w.alpha)?;
+        let u2 = rotation_basis(&m2, l2, w.alpha)?;
+        let sq = |l: &[f64], s: f64, o: f64| l.iter().map(|x| o + s * x * x).collect::<Vec<_>>();
+        let rotate_sym = |u: &Mat<f64>, m: &Mat<f64>, l: &[f64]| {
+            // Uᵀ(M + αΛ²)U
+            let mut mu = Mat::<f64>::zeros(m.nrows(), u.ncols());
+            gemm(mu.as_mut(), m.as_ref(), u.as_ref());
+            let mut out = Mat::<f64>::zeros(u.ncols(), u.ncols());
+            gemm(out.as_mut(), u.transpose(), mu.as_ref());
+            out + congruence_diag(u, &sq(l, w.alpha, 0.0))
+        };
+        let ah1 = rotate_sym(&u1, &m1, l1);
+        let ah2 = rotate_sym(&u2, &m2, l2);
+        let bh1 = congruence_diag(&u1, &sq(l1, w.alpha + w.gamma, w.beta));
+        let bh2 = congruence_diag(&u2, &sq(l2, w.alpha + w.gamma, w.beta));
+        let lh1 = congruence_diag(&u1, l1);
+        let lh2 = congruence_diag(&u2, l2);
+
+        // 2 × 2 blocks of the rotated operator's diagonal, inverted.
+        let scale = (0..k1)
+            .map(|q| ah1[(q, q)] + bh1[(q, q)])
+            .chain((0..k2).map(|p| ah2[(p, p)] + bh2[(p, p)]))
+            .fold(0.0f64, f64::max);
+        let ridge = 1e-13 * scale.max(f64::MIN_POSITIVE);
+        let mut ipp = Mat::<f64>::zeros(k2, k1);
+        let mut iqq = Mat::<f64>::zeros(k2, k1);
+        let mut ipq = Mat::<f64>::zeros(k2, k1);
+        for q in 0..k1 {
+            for p in 0..k2 {
+                let ll = lh2[(p, p)] * lh1[(q, q)];
+                let x = (bh2[(p, p)] + ah1[(q, q)] - 2.0 * w.alpha * ll).max(0.0) + ridge;
+                let z = (ah2[(p, p)] + bh1[(q, q)] - 2.0 * w.alpha * ll).max(0.0) + ridge;
+                let y = -w.beta - w.gamma * ll;
+                let det = x * z - y * y;
+                if det > 1e-12 * x * z {
+                    ipp[(p, q)] = z / det;
+                    iqq[(p, q)] = x / det;
+                    ipq[(p, q)] = -y / det;
                 } else {
-                    a[(i, j)]
-                };
-                s[(j, j)] += schur.max(0.0);
-            }
-            let llt = match s.llt(Side::Lower) {
-                Ok(l) => l,
-                Err(_) => {
-                    for j in 0..k1 {
-                        s[(j, j)] += 1e-12 * scale.max(f64::MIN_POSITIVE);
-                    }
-                    s.llt(Side::Lower).map_err(|_| CoupledError::Singular {
-                        what: "adjoint preconditioner row block",
-                    })?
+                    // numerically singular block: drop the pairing (still SPD)
+                    ipp[(p, q)] = 1.0 / x;
+                    iqq[(p, q)] = 1.0 / z;
                 }
-            };
-            rows.push(llt);
+            }
         }
         Ok(Self {
             m1,
             m2,
             r,
-            a,
-            c,
             b,
-            e,
-            rows,
+            apb,
+            cpb,
+            u1,
+            u2,
+            ah1,
+            ah2,
+            bh1,
+            bh2,
+            lh1,
+            lh2,
+            alpha: w.alpha,
+            beta: w.beta,
+            gamma: w.gamma,
+            ipp,
+            iqq,
+            ipq,
         })
     }
 
-    /// `(𝒜_P, 𝒜_Q)` applied to `(P, Q)` (both `k₂ × k₁`). O(k₁k₂(k₁ + k₂)).
+    /// `(𝒜_P, 𝒜_Q)` applied to `(P, Q)` (both `k₂ × k₁`), entrywise form in
+    /// the original basis. The pairing is evaluated as
+    /// `a∘P + b∘Q = (a + b)∘P − b∘(P − Q)` so that a large `β` does not
+    /// amplify the rounding of `P` and `Q` (for `P ≈ Q`, `P − Q` is exact).
+    /// O(k₁k₂(k₁ + k₂)).
     pub fn apply(&self, p: MatRef<'_, f64>, q: MatRef<'_, f64>) -> (Mat<f64>, Mat<f64>) {
-        let mut ap = p * &self.m1;
-        let mut aq = &self.m2 * q;
+        let mut ap = Mat::<f64>::zeros(p.nrows(), p.ncols());
+        let mut aq = Mat::<f64>::zeros(q.nrows(), q.ncols());
+        gemm(ap.as_mut(), p, self.m1.as_ref());
+        gemm(aq.as_mut(), self.m2.as_ref(), q);
         for j in 0..p.ncols() {
             for i in 0..p.nrows() {
-                ap[(i, j)] += self.a[(i, j)] * p[(i, j)] + self.b[(i, j)] * q[(i, j)];
-                aq[(i, j)] += self.c[(i, j)] * q[(i, j)] + self.b[(i, j)] * p[(i, j)];
+                let (x, y) = (p[(i, j)], q[(i, j)]);
+                let bd = self.b[(i, j)] * (x - y);
+                ap[(i, j)] += self.apb[(i, j)] * x - bd;
+                aq[(i, j)] += self.cpb[(i, j)] * y + bd;
             }
         }
         (ap, aq)
@@ -185,34 +315,80 @@ impl AdjointSystem {
         self.r.as_ref()
     }
 
-    /// Preconditioner: exact inverse of 𝒜 with `M₂` replaced by `diag(M₂)`.
-    fn precondition(&self, rp: &Mat<f64>, rq: &Mat<f64>) -> (Mat<f64>, Mat<f64>) {
-        let (k2, k1) = (rp.nrows(), rp.ncols());
-        let mut zp = Mat::<f64>::zeros(k2, k1);
-        let mut zq = Mat::<f64>::zeros(k2, k1);
-        let mut v = Mat::<f64>::zeros(k1, 1);
-        for i in 0..k2 {
-            for j in 0..k1 {
-                let eij = self.e[(i, j)];
-                let t = if eij > 0.0 {
-                    self.b[(i, j)] * rq[(i, j)] / eij
-                } else {
-                    0.0
-                };
-                v[(j, 0)] = rp[(i, j)] - t;
-            }
-            self.rows[i].solve_in_place(v.as_mut());
-            for j in 0..k1 {
-                zp[(i, j)] = v[(j, 0)];
-                let eij = self.e[(i, j)];
-                zq[(i, j)] = if eij > 0.0 {
-                    (rq[(i, j)] - self.b[(i, j)] * v[(j, 0)]) / eij
-                } else {
-                    0.0
-                };
+    /// `out = U₂ᵀ x U₁`.
+    fn rotate_in(&self, x: MatRef<'_, f64>, out: MatMut<'_, f64>, w: &mut Work) {
+        gemm(w.t.as_mut(), self.u2.transpose(), x);
+        gemm(out, w.t.as_ref(), self.u1.as_ref());
+    }
+
+    /// `out = U₂ x U₁ᵀ`.
+    fn rotate_out(&self, x: MatRef<'_, f64>, out: MatMut<'_, f64>, w: &mut Work) {
+        gemm(w.t.as_mut(), self.u2.as_ref(), x);
+        gemm(out, w.t.as_ref(), self.u1.transpose());
+    }
+
+    /// Rotated operator (Kronecker form, module docs): 8 GEMMs.
+    fn apply_rotated(
+        &self,
+        p: MatRef<'_, f64>,
+        q: MatRef<'_, f64>,
+        ap: MatMut<'_, f64>,
+        aq: MatMut<'_, f64>,
+        w: &mut Work,
+    ) {
+        self.apply_rotated_half(p, q, ap, &self.bh2, &self.ah1, w);
+        self.apply_rotated_half(q, p, aq, &self.ah2, &self.bh1, w);
+    }
+
+    /// `out = bl·x + x·ar − βy + Λ̂₂(−2αx − γy)Λ̂₁` (4 GEMMs).
+    fn apply_rotated_half(
+        &self,
+        x: MatRef<'_, f64>,
+        y: MatRef<'_, f64>,
+        mut out: MatMut<'_, f64>,
+        bl: &Mat<f64>,
+        ar: &Mat<f64>,
+        w: &mut Work,
+    ) {
+        let (al, be, ga) = (self.alpha, self.beta, self.gamma);
+        gemm(out.as_mut(), bl.as_ref(), x);
+        matmul(out.as_mut(), Accum::Add, x, ar.as_ref(), 1.0, Par::Seq);
+        for j in 0..x.ncols() {
+            for i in 0..x.nrows() {
+                w.u[(i, j)] = -2.0 * al * x[(i, j)] - ga * y[(i, j)];
             }
         }
-        (zp, zq)
+        gemm(w.t.as_mut(), self.lh2.as_ref(), w.u.as_ref());
+        matmul(
+            out.as_mut(),
+            Accum::Add,
+            w.t.as_ref(),
+            self.lh1.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        for j in 0..out.ncols() {
+            for i in 0..out.nrows() {
+                out[(i, j)] -= be * y[(i, j)];
+            }
+        }
+    }
+
+    /// Preconditioner in the rotated basis: per entry a 2 × 2 solve.
+    fn precondition(
+        &self,
+        rp: MatRef<'_, f64>,
+        rq: MatRef<'_, f64>,
+        mut zp: MatMut<'_, f64>,
+        mut zq: MatMut<'_, f64>,
+    ) {
+        for j in 0..rp.ncols() {
+            for i in 0..rp.nrows() {
+                let (x, y) = (rp[(i, j)], rq[(i, j)]);
+                zp[(i, j)] = self.ipp[(i, j)] * x + self.ipq[(i, j)] * y;
+                zq[(i, j)] = self.ipq[(i, j)] * x + self.iqq[(i, j)] * y;
+            }
+        }
     }
 
     /// Relative optimality residual `‖𝒜(P,Q) − (R,R)‖ / ‖(R,R)‖`.
@@ -227,17 +403,84 @@ impl AdjointSystem {
         }
     }
 
-    /// Preconditioned CG from a zero start to relative residual `tol`.
+    /// Preconditioned CG from a zero start to relative residual `tol`;
+    /// returns `P = C₁₂`, `Q = C₂₁ᵀ` (both `k₂ × k₁`), the total number of
+    /// CG iterations and the recomputed relative residual.
+    ///
+    /// The iterate is kept in the original basis; each pass runs PCG in the
+    /// rotated basis on the current true residual (computed with
+    /// [`Self::apply`]) and adds the rotated-back correction (defect
+    /// correction; usually one pass, a second one when the rotations' rounding
+    /// matters, e.g. for a huge `β`). Passes stop when the true residual is at
+    /// most `tol`, when `max_iter` CG iterations are used up, or when a pass
+    /// no longer halves the residual.
     ///
     /// # Errors
-    /// [`CoupledError::NotConverged`] if the recomputed relative residual at
-    /// exit exceeds `tol`.
+    /// [`CoupledError::NotConverged`] if the relative residual recomputed
+    /// with [`Self::apply`] at exit exceeds `tol`.
+    ///
+    /// # Performance
+    /// O(k₁k₂(k₁ + k₂)) per iteration (8 GEMMs of `k₂ × k₁` operands), plus
+    /// 4 GEMMs and one [`Self::apply`] per pass.
     pub fn solve(
         &self,
         tol: f64,
         max_iter: usize,
     ) -> Result<(Mat<f64>, Mat<f64>, usize, f64), CoupledError> {
         let (k2, k1) = (self.r.nrows(), self.r.ncols());
+        let z = || Mat::<f64>::zeros(k2, k1);
+        let bnorm = 2f64.sqrt() * self.r.norm_l2();
+        if bnorm == 0.0 {
+            return Ok((z(), z(), 0, 0.0));
+        }
+        let mut w = Work { t: z(), u: z() };
+        let (mut p, mut q) = (z(), z());
+        let (mut tp, mut tq) = (self.r.clone(), self.r.clone());
+        let (mut dp, mut dq) = (z(), z());
+        let mut res = 1.0;
+        let mut it = 0;
+        while res > tol && it < max_iter {
+            let used = self.pcg_rotated(&tp, &tq, 0.5 * tol * bnorm, max_iter - it, &mut w);
+            it += used.2;
+            self.rotate_out(used.0.as_ref(), dp.as_mut(), &mut w);
+            self.rotate_out(used.1.as_ref(), dq.as_mut(), &mut w);
+            p += &dp;
+            q += &dq;
+            let (xp, xq) = self.apply(p.as_ref(), q.as_ref());
+            tp = &self.r - &xp;
+            tq = &self.r - &xq;
+            let new_res = (tp.norm_l2().powi(2) + tq.norm_l2().powi(2)).sqrt() / bnorm;
+            let stalled = new_res.is_nan() || new_res > 0.5 * res || used.2 == 0;
+            res = new_res;
+            if stalled {
+                break;
+            }
+        }
+        if res.is_nan() || res > tol {
+            return Err(CoupledError::NotConverged {
+                solver: "adjoint-coupled PCG",
+                residual: res,
+                tol,
+                iterations: it,
+            });
+        }
+        Ok((p, q, it, res))
+    }
+
+    /// PCG in the rotated basis for `𝒜δ = (tp, tq)` (original-basis
+    /// right-hand side) from `δ = 0` until the recursive residual norm is at
+    /// most `abs_tol` or `max_iter` iterations; returns the rotated `δ` and
+    /// the iteration count.
+    fn pcg_rotated(
+        &self,
+        tp: &Mat<f64>,
+        tq: &Mat<f64>,
+        abs_tol: f64,
+        max_iter: usize,
+        w: &mut Work,
+    ) -> (Mat<f64>, Mat<f64>, usize) {
+        let (k2, k1) = (self.r.nrows(), self.r.ncols());
+        let z = || Mat::<f64>::zeros(k2, k1);
         let dot = |a: &Mat<f64>, b: &Mat<f64>, c: &Mat<f64>, d: &Mat<f64>| -> f64 {
             let mut s = 0.0;
             for j in 0..k1 {
@@ -247,62 +490,49 @@ impl AdjointSystem {
             }
             s
         };
-        let mut p = Mat::<f64>::zeros(k2, k1);
-        let mut q = Mat::<f64>::zeros(k2, k1);
-        let mut rp = self.r.clone();
-        let mut rq = self.r.clone();
-        let bnorm = 2f64.sqrt() * self.r.norm_l2();
-        if bnorm == 0.0 {
-            return Ok((p, q, 0, 0.0));
-        }
-        let (mut zp, mut zq) = self.precondition(&rp, &rq);
+        let (mut p, mut q) = (z(), z());
+        let (mut rp, mut rq) = (z(), z());
+        let (mut zp, mut zq) = (z(), z());
+        let (mut ap, mut aq) = (z(), z());
+        self.rotate_in(tp.as_ref(), rp.as_mut(), w);
+        self.rotate_in(tq.as_ref(), rq.as_mut(), w);
+        self.precondition(rp.as_ref(), rq.as_ref(), zp.as_mut(), zq.as_mut());
         let mut dp = zp.clone();
         let mut dq = zq.clone();
         let mut rz = dot(&rp, &zp, &rq, &zq);
         let mut it = 0;
         while it < max_iter {
-            let rnorm = dot(&rp, &rp, &rq, &rq).sqrt();
-            if rnorm <= 0.5 * tol * bnorm {
-                // confirm with a freshly computed residual
-                if self.relative_residual(p.as_ref(), q.as_ref()) <= tol {
-                    break;
-                }
-                let (ap, aq) = self.apply(p.as_ref(), q.as_ref());
-                rp = &self.r - &ap;
-                rq = &self.r - &aq;
-                (zp, zq) = self.precondition(&rp, &rq);
-                dp = zp.clone();
-                dq = zq.clone();
-                rz = dot(&rp, &zp, &rq, &zq);
+            if dot(&rp, &rp, &rq, &rq).sqrt() <= abs_tol {
+                break;
             }
-            let (ap, aq) = self.apply(dp.as_ref(), dq.as_ref());
+            self.apply_rotated(dp.as_ref(), dq.as_ref(), ap.as_mut(), aq.as_mut(), w);
             let dad = dot(&dp, &ap, &dq, &aq);
-            if dad <= 0.0 {
+            if !(dad > 0.0 && rz > 0.0) {
                 break;
             }
             let step = rz / dad;
-            p += faer::Scale(step) * &dp;
-            q += faer::Scale(step) * &dq;
-            rp -= faer::Scale(step) * &ap;
-            rq -= faer::Scale(step) * &aq;
-            (zp, zq) = self.precondition(&rp, &rq);
+            // in-place updates: no allocation inside the loop
+            for j in 0..k1 {
+                for i in 0..k2 {
+                    p[(i, j)] += step * dp[(i, j)];
+                    q[(i, j)] += step * dq[(i, j)];
+                    rp[(i, j)] -= step * ap[(i, j)];
+                    rq[(i, j)] -= step * aq[(i, j)];
+                }
+            }
+            self.precondition(rp.as_ref(), rq.as_ref(), zp.as_mut(), zq.as_mut());
             let rz_new = dot(&rp, &zp, &rq, &zq);
             let beta = rz_new / rz;
             rz = rz_new;
-            dp = &zp + faer::Scale(beta) * &dp;
-            dq = &zq + faer::Scale(beta) * &dq;
+            for j in 0..k1 {
+                for i in 0..k2 {
+                    dp[(i, j)] = zp[(i, j)] + beta * dp[(i, j)];
+                    dq[(i, j)] = zq[(i, j)] + beta * dq[(i, j)];
+                }
+            }
             it += 1;
         }
-        let res = self.relative_residual(p.as_ref(), q.as_ref());
-        if res > tol {
-            return Err(CoupledError::NotConverged {
-                solver: "adjoint-coupled PCG",
-                residual: res,
-                tol,
-                iterations: it,
-            });
-        }
-        Ok((p, q, it, res))
+        (p, q, it)
     }
 }
 
@@ -332,18 +562,20 @@ pub fn adjoint_energy(
 
 /// Exact minimiser of `E₁ + E₂ + E₃` (see module docs): returns `C₁₂`
 /// (`k₂ × k₁`), `C₂₁` (`k₁ × k₂`) and [`SolveInfo`]. Guarantees
-/// `‖∇E‖/‖∇E(0)‖ ≤ tol` or returns [`CoupledError::NotConverged`].
+/// `‖∇E‖/‖∇E(0)‖ ≤ tol` (recomputed at the returned maps) or returns
+/// [`CoupledError::NotConverged`].
 ///
 /// # Errors
 /// See [`AdjointSystem::new`], [`AdjointSystem::solve`].
 ///
 /// # Performance
-/// O(k₁k₂³ + k₂k₁³) setup + O(k₁k₂(k₁+k₂)) per CG iteration. Measured
-/// (`cargo bench -p coupled-solve --bench coupled_solve`, synthetic 20
-/// descriptors): with the paper's raw weights (large β) 6 iterations, ≈ 9 ms
-/// at 60 × 60 and ≈ 39 ms at 100 × 100; with the scale-free defaults (small
-/// α, moderate β) ≈ 400 / 1100 iterations, ≈ 135 ms / 1.2 s — the iteration
-/// count is set by the conditioning of the descriptor-free directions.
+/// O(k²·d + k₁³ + k₂³) setup + O(k₁k₂(k₁+k₂)) per CG iteration (8 GEMMs),
+/// sequential. Measured 2026-12-13 (`cargo bench -p coupled-solve --bench
+/// coupled_solve`, synthetic, 20 descriptors, load ≈ 6 on 2 cores): scale-free
+/// defaults 46 iterations ≈ 5.5 ms at 60 × 60, 63 iterations ≈ 25 ms at
+/// 100 × 100; paper raw weights 57 / 70 iterations, ≈ 5.9 / 27 ms. On FAUST
+/// WKS descriptors (test `faust_adjoint_iterations`) 250–300 iterations
+/// (≈ 60–70 ms) at 60 × 60 and 300–340 (≈ 95–115 ms) at 100 × 100.
 pub fn solve_adjoint_coupled(
     data: &PairData<'_>,
     eff: &Effective,

@@ -2,8 +2,14 @@
 //! PLY and as OFF to a temp dir; each is loaded with `read_mesh` and compared
 //! with a plain `std::fs::read` of the same file (the IO floor).
 //!
-//! Target: binary PLY load ≤ 2× the raw read. Run:
+//! Target: `read_mesh` ≤ 2× the raw read for both files. Run:
 //! `cargo bench -p mesh-io --bench load -- --warm-up-time 1 --measurement-time 3`
+//!
+//! Caveat (docs/BENCHMARKS.md): glibc's dynamic mmap/trim thresholds make
+//! the cost of the 12 MB output vectors depend on what ran before in the
+//! process (fresh pages cost ~2.4 µs each on the benchmark VM), so always
+//! run the whole group in this order (`fs_read` first) and compare within
+//! one run.
 
 use std::hint::black_box;
 

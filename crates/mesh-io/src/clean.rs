@@ -3,7 +3,7 @@
 //! ([`apply_reindex`], [`apply_reindex_pairs`]).
 //!
 //! Operations keep the relative order of surviving vertices and faces, and
-//! carry `normals`/`colors` along.
+//! carry `normals`/`colors`/`uvs` along.
 
 use std::collections::HashMap;
 
@@ -84,6 +84,7 @@ fn rebuild(mesh: &TriMesh, keep: &[bool], faces: Vec<[u32; 3]>) -> (TriMesh, Rei
         faces,
         normals: mesh.normals.as_deref().map(|v| pick(v, keep)),
         colors: mesh.colors.as_deref().map(|v| pick(v, keep)),
+        uvs: mesh.uvs.as_deref().map(|v| pick(v, keep)),
     };
     (
         out,

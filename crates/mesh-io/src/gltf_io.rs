@@ -8,8 +8,10 @@
 //! flipped under mirror transforms so orientation is kept). Vertices of
 //! different primitives are **not** merged. `POINTS` primitives contribute
 //! vertices without faces; line primitives are skipped.
-//! `COLOR_0` (float, normalized u8/u16; VEC3/VEC4) and `NORMAL` are kept when
-//! every contributing primitive has them.
+//! `COLOR_0` (float, normalized u8/u16; VEC3/VEC4), `NORMAL` and
+//! `TEXCOORD_0` (float, normalized u8/u16; VEC2) are kept when every
+//! contributing primitive has them. glTF's texture `v` points down the image;
+//! [`TriMesh::uvs`] use `v` up, so `v ↦ 1 − v` on read and on write.
 //!
 //! Buffers come from the GLB `BIN` chunk, `data:` URIs (base64), or files
 //! relative to the glTF file (no absolute paths, no `..`, no other schemes; no
@@ -20,7 +22,9 @@
 //! # Writing
 //! Positions are stored as `f32` (the only float type glTF allows), so a
 //! round trip rounds coordinates to `f32`; colors are written as normalized
-//! `u8` `COLOR_0` (VEC4, alpha 255), normals as `f32`, indices as `u32`.
+//! `u8` `COLOR_0` (VEC4, alpha 255), normals and `TEXCOORD_0` as `f32`,
+//! indices as `u32` (no material: attach textures in your DCC tool, or use
+//! OBJ + MTL).
 //! `.gltf` embeds the buffer as a base64 data URI (single self-contained file).
 
 use std::path::{Component, Path};
@@ -453,6 +457,7 @@ pub fn parse_gltf(data: &[u8], name: impl AsRef<Path>, base_dir: Option<&Path>) 
     let mut out = TriMesh::default();
     let mut normals: Option<Vec<[f64; 3]>> = Some(Vec::new());
     let mut colors: Option<Vec<[u8; 3]>> = Some(Vec::new());
+    let mut uvs: Option<Vec<[f64; 2]>> = Some(Vec::new());
     let meshes: Vec<gltf::Mesh> = doc.meshes().collect();
     for (mi, world) in &instances {
         let Some(mesh) = meshes.get(*mi) else {
@@ -523,6 +528,21 @@ pub fn parse_gltf(data: &[u8], name: impl AsRef<Path>, base_dir: Option<&Path>) 
                 }
                 _ => colors = None,
             }
+            match (uvs.as_mut(), prim.get(&gltf::Semantic::TexCoords(0))) {
+                (Some(tv), Some(a)) => {
+                    let acc = accessor(&a, &buffers, file)?;
+                    if acc.dims != 2 || acc.count != n {
+                        return Err(gerr(
+                            file,
+                            format!("mesh {mi}: TEXCOORD_0 must be VEC2 with {n} elements"),
+                        ));
+                    }
+                    for i in 0..n {
+                        tv.push([acc.get(i, 0), 1.0 - acc.get(i, 1)]);
+                    }
+                }
+                _ => uvs = None,
+            }
             if mode == Mode::Points {
                 continue;
             }
@@ -580,6 +600,7 @@ pub fn parse_gltf(data: &[u8], name: impl AsRef<Path>, base_dir: Option<&Path>) 
     let nv = out.positions.len();
     out.normals = normals.filter(|v| nv > 0 && v.len() == nv);
     out.colors = colors.filter(|v| nv > 0 && v.len() == nv);
+    out.uvs = uvs.filter(|v| nv > 0 && v.len() == nv);
     Ok(out)
 }
 
@@ -715,6 +736,25 @@ pub fn write_gltf_to(
                 r#"{{"bufferView":{v},"componentType":5121,"normalized":true,"count":{n},"type":"VEC4"}}"#
             ));
             attrs.push(format!(r#""COLOR_0":{}"#, accessors.len() - 1));
+        }
+        if let Some(t) = &mesh.uvs {
+            let mut tb = Vec::with_capacity(8 * n);
+            for (i, t) in t.iter().enumerate() {
+                let (u, v) = (t[0] as f32, (1.0 - t[1]) as f32);
+                if !(u.is_finite() && v.is_finite()) {
+                    return Err(MeshIoError::invalid(
+                        file,
+                        format!("texture coordinate {i} is not finite in f32"),
+                    ));
+                }
+                tb.extend_from_slice(&u.to_le_bytes());
+                tb.extend_from_slice(&v.to_le_bytes());
+            }
+            let v = add_view(&mut bin, &tb, 34962);
+            accessors.push(format!(
+                r#"{{"bufferView":{v},"componentType":5126,"count":{n},"type":"VEC2"}}"#
+            ));
+            attrs.push(format!(r#""TEXCOORD_0":{}"#, accessors.len() - 1));
         }
         let mode_idx = if mesh.n_faces() > 0 {
             let ib: Vec<u8> = mesh

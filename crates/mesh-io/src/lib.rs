@@ -77,7 +77,9 @@ pub mod mesh;
 pub mod obj;
 pub mod off;
 pub mod ply;
+mod pow5;
 mod read;
+mod stream;
 mod text;
 mod union_find;
 mod validate;
@@ -93,7 +95,7 @@ pub use error::{Location, MeshIoError, Result};
 pub use format::MeshFormat;
 pub use gltf_io::{parse_gltf, read_gltf_from, write_gltf_to, GltfContainer};
 pub use mesh::TriMesh;
-pub use obj::{parse_obj, read_obj_from, write_obj_to};
+pub use obj::{parse_obj, read_obj_from, write_obj_to, write_obj_with_material};
 pub use off::{parse_off, read_off_from, write_off_to};
 pub use ply::{parse_ply, read_ply_from, write_ply_to, PlyEncoding};
 pub use read::{

@@ -6,7 +6,10 @@
 /// - Indices are **0-based** into `positions`.
 /// - Triangles are oriented counter-clockwise when seen from outside
 ///   (right-hand rule gives the outward normal) whenever the source file was.
-/// - `normals` and `colors`, when present, have one entry per vertex.
+/// - `normals`, `colors` and `uvs`, when present, have one entry per vertex.
+/// - `uvs` are texture coordinates `(u, v)` with `v` pointing up in the
+///   image (OpenGL / OBJ convention; glTF's `TEXCOORD_0` has `v` down and is
+///   flipped on read and write).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TriMesh {
     /// Vertex positions, `n_vertices` entries.
@@ -17,6 +20,8 @@ pub struct TriMesh {
     pub normals: Option<Vec<[f64; 3]>>,
     /// Optional per-vertex RGB colors (`n_vertices` entries).
     pub colors: Option<Vec<[u8; 3]>>,
+    /// Optional per-vertex texture coordinates (`n_vertices` entries).
+    pub uvs: Option<Vec<[f64; 2]>>,
 }
 
 impl TriMesh {
@@ -27,6 +32,7 @@ impl TriMesh {
             faces,
             normals: None,
             colors: None,
+            uvs: None,
         }
     }
 

@@ -1,4 +1,5 @@
-//! Wavefront OBJ reader and writer (geometry only).
+//! Wavefront OBJ reader and writer (geometry, colours, normals, texture
+//! coordinates).
 //!
 //! # Why not `tobj`
 //! `tobj` (even with `single_index = false`) renumbers vertices in order of
@@ -14,11 +15,18 @@
 //!   (relative: `-1` is the latest `v`) indices; polygons fan-triangulated.
 //!   Faces may reference vertices defined later in the file.
 //! - `#` comments, blank lines, CRLF, `\` line continuations; every other
-//!   statement (`vn`, `vt`, `o`, `g`, `s`, `usemtl`, `mtllib`, `l`, `p`, …) is
-//!   ignored. Normals (`vn`) are per-corner in OBJ; they are kept as
-//!   per-vertex [`TriMesh::normals`] only when there are exactly as many `vn`
-//!   as `v` lines and every corner that names a normal names its own vertex
-//!   index (`a//a`, as this crate's writer produces).
+//!   statement (`o`, `g`, `s`, `usemtl`, `mtllib`, `l`, `p`, …) is ignored.
+//!   Normals (`vn`) are per-corner in OBJ; they are kept as per-vertex
+//!   [`TriMesh::normals`] only when there are exactly as many `vn` as `v`
+//!   lines and every corner that names a normal names its own vertex index
+//!   (`a//a`, as this crate's writer produces).
+//! - Texture coordinates (`vt u v [w]`, w ignored) are per-corner too; they
+//!   are kept as per-vertex [`TriMesh::uvs`] when there are as many `vt` as
+//!   `v` lines and every corner names its own vertex index (`a/a`, this
+//!   crate's writer), or else when every vertex is used by at least one
+//!   corner naming a `vt` and all corners of a vertex name the same `(u, v)`
+//!   — i.e. the file has no UV seams. Meshes with seams load without
+//!   `uvs` (split the seam vertices first to keep them).
 
 use std::io::{Read, Write};
 use std::path::Path;
@@ -54,6 +62,10 @@ pub fn parse_obj(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
     let mut corners: Vec<i64> = Vec::with_capacity(8);
     let mut vnormals: Vec<[f64; 3]> = Vec::new();
     let mut normals_match = true;
+    let mut vts: Vec<[f64; 2]> = Vec::new();
+    // (vertex, vt index, line) of every corner naming a texture coordinate.
+    let mut uv_corners: Vec<(i64, i64, usize)> = Vec::new();
+    let mut uv_usable = true;
     for (ln, line) in Lines::new(data, Some(b'#')) {
         let at = Location::Line(ln);
         let mut it = tokens(line);
@@ -102,13 +114,28 @@ pub fn parse_obj(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
                 }
                 vnormals.push(vals);
             }
+            b"vt" => {
+                let mut vals = [0.0f64; 2];
+                let mut n = 0;
+                for t in it.take(2) {
+                    vals[n] = parse_f64(t).ok_or_else(|| {
+                        MeshIoError::parse(file, at, format!("not a number: `{}`", show(t)))
+                    })?;
+                    n += 1;
+                }
+                if n < 1 {
+                    return Err(MeshIoError::parse(file, at, "`vt` needs at least 1 number"));
+                }
+                vts.push(vals);
+            }
             b"f" => {
                 corners.clear();
                 let nv = positions.len() as i64;
                 for t in it {
                     let mut parts = t.split(|&b| b == b'/');
                     let vtok = parts.next().unwrap_or(b"");
-                    let ntok = parts.nth(1).unwrap_or(b"");
+                    let ttok = parts.next().unwrap_or(b"");
+                    let ntok = parts.next().unwrap_or(b"");
                     let v = parse_i64(vtok).ok_or_else(|| {
                         MeshIoError::parse(file, at, format!("bad face corner `{}`", show(t)))
                     })?;
@@ -141,6 +168,25 @@ pub fn parse_obj(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
                             ni - 1
                         };
                         normals_match = ni == idx;
+                    }
+                    if uv_usable {
+                        if ttok.is_empty() {
+                            uv_usable = false;
+                        } else {
+                            let ti = parse_i64(ttok).ok_or_else(|| {
+                                MeshIoError::parse(
+                                    file,
+                                    at,
+                                    format!("bad face corner `{}`", show(t)),
+                                )
+                            })?;
+                            let ti = if ti < 0 {
+                                vts.len() as i64 + ti
+                            } else {
+                                ti - 1
+                            };
+                            uv_corners.push((idx, ti, ln));
+                        }
                     }
                     corners.push(idx);
                 }
@@ -177,12 +223,58 @@ pub fn parse_obj(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
     }
     let normals = (normals_match && n > 0 && vnormals.len() == n).then_some(vnormals);
     let colors = (all_colored && n > 0 && colors.len() == n).then_some(colors);
+    // `vt` indexed like `v` (this crate's writer): take the `vt` list as is,
+    // unreferenced vertices included; otherwise assign per corner.
+    let uv_identity = uv_usable && n > 0 && vts.len() == n && uv_corners.iter().all(|c| c.0 == c.1);
+    let uvs = if uv_identity {
+        Some(vts)
+    } else if uv_usable && n > 0 && !uv_corners.is_empty() {
+        per_vertex_uvs(file, n, &vts, &uv_corners)?
+    } else {
+        None
+    };
     Ok(TriMesh {
         positions,
         faces,
         normals,
         colors,
+        uvs,
     })
+}
+
+/// Per-vertex UVs from per-corner `vt` references, if every vertex has one
+/// consistent `(u, v)`; `None` when a vertex is unreferenced or on a seam.
+///
+/// # Errors
+/// [`MeshIoError::IndexOutOfRange`] for a `vt` index past the `vt` lines.
+fn per_vertex_uvs(
+    file: &Path,
+    n: usize,
+    vts: &[[f64; 2]],
+    corners: &[(i64, i64, usize)],
+) -> Result<Option<Vec<[f64; 2]>>> {
+    let mut uv: Vec<Option<[f64; 2]>> = vec![None; n];
+    let mut seam = false;
+    for &(v, t, ln) in corners {
+        if t < 0 || t as usize >= vts.len() {
+            return Err(MeshIoError::IndexOutOfRange {
+                file: file.to_path_buf(),
+                at: Location::Line(ln),
+                index: t,
+                n: vts.len(),
+            });
+        }
+        let val = vts[t as usize];
+        match &uv[v as usize] {
+            None => uv[v as usize] = Some(val),
+            Some(old) if *old != val => seam = true,
+            Some(_) => {}
+        }
+    }
+    if seam {
+        return Ok(None);
+    }
+    Ok(uv.into_iter().collect())
 }
 
 fn join_continuations(data: &[u8]) -> Vec<u8> {
@@ -220,14 +312,40 @@ pub fn read_obj_from(mut reader: impl Read, name: impl AsRef<Path>) -> Result<Tr
 }
 
 /// Writes `mesh` as OBJ: `v x y z [r g b]` (colors as floats `c/255`),
-/// `vn` lines if normals are present (faces then use `a//a`), and 1-based
-/// `f a b c`. Positions use shortest round-trip formatting (bit-exact
-/// re-read); colors survive the `/255` round trip exactly.
+/// `vt` lines if texture coordinates are present, `vn` lines if normals are
+/// present, and 1-based faces `f a b c` / `a/a` / `a//a` / `a/a/a` (every
+/// attribute indexed like its vertex). Positions and UVs use shortest
+/// round-trip formatting (bit-exact re-read); colors survive the `/255`
+/// round trip exactly.
 ///
 /// # Errors
 /// [`MeshIoError::InvalidInput`] for inconsistent meshes, [`MeshIoError::Io`].
-pub fn write_obj_to(mut w: impl Write, mesh: &TriMesh, name: impl AsRef<Path>) -> Result<()> {
+pub fn write_obj_to(w: impl Write, mesh: &TriMesh, name: impl AsRef<Path>) -> Result<()> {
+    write_obj_with_material(w, mesh, name, None)
+}
+
+/// [`write_obj_to`] plus, when `material` is `Some((mtllib, name))`, the
+/// lines `mtllib <mtllib>` and `usemtl <name>` before the faces (for a
+/// texture referenced by an `.mtl` file next to the OBJ).
+///
+/// # Errors
+/// As [`write_obj_to`]; [`MeshIoError::InvalidInput`] if a material string
+/// contains a line break.
+pub fn write_obj_with_material(
+    mut w: impl Write,
+    mesh: &TriMesh,
+    name: impl AsRef<Path>,
+    material: Option<(&str, &str)>,
+) -> Result<()> {
     let file = name.as_ref();
+    if let Some((lib, m)) = material {
+        if lib.contains(['\n', '\r']) || m.contains(['\n', '\r']) {
+            return Err(MeshIoError::invalid(
+                file,
+                "material name with a line break",
+            ));
+        }
+    }
     crate::write::check_mesh(mesh, file)?;
     let io = |e| MeshIoError::io(file, e);
     writeln!(
@@ -252,18 +370,29 @@ pub fn write_obj_to(mut w: impl Write, mesh: &TriMesh, name: impl AsRef<Path>) -
         }
         w.write_all(b"\n").map_err(io)?;
     }
+    if let Some(t) = &mesh.uvs {
+        for t in t {
+            writeln!(w, "vt {} {}", t[0], t[1]).map_err(io)?;
+        }
+    }
     if let Some(n) = &mesh.normals {
         for n in n {
             writeln!(w, "vn {} {} {}", n[0], n[1], n[2]).map_err(io)?;
         }
     }
+    if let Some((lib, m)) = material {
+        writeln!(w, "mtllib {lib}\nusemtl {m}").map_err(io)?;
+    }
+    let (has_t, has_n) = (mesh.uvs.is_some(), mesh.normals.is_some());
     for f in &mesh.faces {
         let [a, b, c] = f.map(|i| i as u64 + 1);
-        if mesh.normals.is_some() {
-            writeln!(w, "f {a}//{a} {b}//{b} {c}//{c}").map_err(io)?;
-        } else {
-            writeln!(w, "f {a} {b} {c}").map_err(io)?;
+        match (has_t, has_n) {
+            (false, false) => writeln!(w, "f {a} {b} {c}"),
+            (false, true) => writeln!(w, "f {a}//{a} {b}//{b} {c}//{c}"),
+            (true, false) => writeln!(w, "f {a}/{a} {b}/{b} {c}/{c}"),
+            (true, true) => writeln!(w, "f {a}/{a}/{a} {b}/{b}/{b} {c}/{c}/{c}"),
         }
+        .map_err(io)?;
     }
     w.flush().map_err(io)
 }

@@ -17,6 +17,15 @@
 //! Before allocating, the counts are checked against the bytes left
 //! (a vertex line needs ≥ 6 bytes, a face line ≥ 8), so hostile headers fail
 //! fast with [`MeshIoError::HostileCount`].
+//!
+//! # Performance
+//! Lines of exactly `x y z` (or `x y z nx ny nz` for `NOFF`) and `3 a b c`
+//! are parsed straight from the bytes (SWAR digits, Clinger / Eisel–Lemire
+//! floats bit-identical to `str::parse::<f64>`, which remains the fallback
+//! for every other spelling); all other lines use the general tokenizer.
+//! [`crate::read_mesh`] streams the file through a reused 256 KiB buffer cut
+//! at line boundaries and falls back to [`parse_off`] on the whole file for
+//! any error, so results and errors are the same.
 
 use std::io::{Read, Write};
 use std::path::Path;
@@ -71,9 +80,38 @@ fn parse_keyword(tok: &[u8]) -> Option<std::result::Result<Flags, String>> {
 /// [`MeshIoError::Unsupported`].
 ///
 /// # Performance
-/// One pass, O(file size); allocates only the output.
+/// One pass, O(file size); allocates only the output. Plain `OFF`/`NOFF`
+/// vertex lines of exactly the expected numbers and `3 a b c` face lines
+/// are parsed without tokenizing (decimal floats by Clinger / Eisel–Lemire,
+/// bit-identical to `str::parse::<f64>`); any other line takes the general
+/// tokenizer.
 pub fn parse_off(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
     let file = name.as_ref();
+    let head = parse_head(data, data.len() as u64, file)?;
+    let mut body = Body::new(&head);
+    let (done, line) = body.lines(&data[head.body..], head.line, &head, file)?;
+    if !done {
+        return Err(body.truncated(&head, line, file));
+    }
+    Ok(body.finish())
+}
+
+/// What the keyword and counts lines say.
+struct Head {
+    flags: Flags,
+    nv: usize,
+    nf: usize,
+    /// Byte offset of the first body byte (after the counts line).
+    body: usize,
+    /// Lines consumed by the header.
+    line: usize,
+}
+
+/// Parses the keyword and counts lines of `data`, a prefix of a file of
+/// `total_len` bytes (the whole file for [`parse_off`]); checks the counts
+/// against the bytes left so that no reservation exceeds what the file can
+/// hold. Cost: O(header length).
+fn parse_head(data: &[u8], total_len: u64, file: &Path) -> Result<Head> {
     let mut lines = TokenLines::new(data);
     let mut first: Vec<&[u8]> = Vec::with_capacity(8);
     if !lines.next_into(&mut first) {
@@ -133,7 +171,7 @@ pub fn parse_off(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
             .ok_or_else(|| MeshIoError::parse(file, at, format!("bad count `{}`", show(t))))?;
     }
     let (nv, nf) = (counts[0], counts[1]);
-    let remaining = lines.remaining() as u64;
+    let remaining = total_len.saturating_sub(lines.pos() as u64);
     // A vertex line is at least "0 0 0\n" (6 bytes), a face "3 0 1 2\n" (8).
     for (what, claimed, each, other) in [
         ("vertices", nv, 6u64, 0u64),
@@ -154,22 +192,116 @@ pub fn parse_off(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
     if nv > u32::MAX as u64 {
         return Err(MeshIoError::unsupported(file, "more than 2^32-1 vertices"));
     }
-    let nv = nv as usize;
-    let nf = nf as usize;
+    Ok(Head {
+        flags,
+        nv: nv as usize,
+        nf: nf as usize,
+        body: lines.pos(),
+        line: lines.line(),
+    })
+}
 
-    let mut positions = Vec::with_capacity(nv);
-    let mut normals = flags.normals.then(|| Vec::with_capacity(nv));
-    let mut colors = flags.colors.then(|| Vec::with_capacity(nv));
-    let mut buf: Vec<&[u8]> = Vec::with_capacity(16);
-    for i in 0..nv {
-        if !lines.next_into(&mut buf) {
-            return Err(MeshIoError::truncated(
-                file,
-                Location::Line(lines.line() + 1),
-                format!("expected {nv} vertices, found {i}"),
-            ));
+/// The body being decoded: output so far and how many vertices (`vi`) and
+/// faces (`fi`) have been read.
+struct Body {
+    positions: Vec<[f64; 3]>,
+    normals: Option<Vec<[f64; 3]>>,
+    colors: Option<Vec<[u8; 3]>>,
+    faces: Vec<[u32; 3]>,
+    vi: usize,
+    fi: usize,
+    /// Use the line fast paths (off only in tests, to compare with the
+    /// general path).
+    fast: bool,
+}
+
+impl Body {
+    /// Output vectors sized by the (already bounded) counts.
+    fn new(h: &Head) -> Self {
+        Body {
+            positions: Vec::with_capacity(h.nv),
+            normals: h.flags.normals.then(|| Vec::with_capacity(h.nv)),
+            colors: h.flags.colors.then(|| Vec::with_capacity(h.nv)),
+            faces: Vec::with_capacity(h.nf),
+            vi: 0,
+            fi: 0,
+            fast: true,
         }
-        let at = Location::Line(lines.line());
+    }
+
+    fn finish(self) -> TriMesh {
+        TriMesh {
+            positions: self.positions,
+            faces: self.faces,
+            normals: self.normals,
+            colors: self.colors,
+            uvs: None,
+        }
+    }
+
+    /// The error for a body that ended early; `line` = lines counted.
+    fn truncated(&self, h: &Head, line: usize, file: &Path) -> MeshIoError {
+        let msg = if self.vi < h.nv {
+            format!("expected {} vertices, found {}", h.nv, self.vi)
+        } else {
+            format!("expected {} faces, found {}", h.nf, self.fi)
+        };
+        MeshIoError::truncated(file, Location::Line(line + 1), msg)
+    }
+
+    /// Decodes the vertex and face lines of `seg`, which starts at a line
+    /// boundary after `line0` lines and ends at one (or at the end of the
+    /// file). Returns whether all elements are read, and the lines counted
+    /// (the rest of `seg` is ignored once done). Cost: O(seg.len()).
+    fn lines(&mut self, seg: &[u8], line0: usize, h: &Head, file: &Path) -> Result<(bool, usize)> {
+        let mut lines = TokenLines::with_line(seg, line0);
+        let mut buf: Vec<&[u8]> = Vec::with_capacity(16);
+        let flags = h.flags;
+        let plain = self.fast && !flags.colors && !flags.texcoords;
+        while self.vi < h.nv {
+            if plain {
+                let fast = if flags.normals {
+                    fast_floats::<6>(lines.rest()).map(|(v, n)| {
+                        self.normals
+                            .get_or_insert_with(Vec::new)
+                            .push([v[3], v[4], v[5]]);
+                        ([v[0], v[1], v[2]], n)
+                    })
+                } else {
+                    fast_floats::<3>(lines.rest())
+                };
+                if let Some((p, n)) = fast {
+                    self.positions.push(p);
+                    lines.skip_line(n);
+                    self.vi += 1;
+                    continue;
+                }
+            }
+            if !lines.next_into(&mut buf) {
+                return Ok((false, lines.line()));
+            }
+            self.vertex(&buf, Location::Line(lines.line()), h, file)?;
+            self.vi += 1;
+        }
+        while self.fi < h.nf {
+            if let Some((t, n)) = fast_tri(lines.rest(), h.nv).filter(|_| self.fast) {
+                self.faces.push(t);
+                lines.skip_line(n);
+                self.fi += 1;
+                continue;
+            }
+            if !lines.next_into(&mut buf) {
+                return Ok((false, lines.line()));
+            }
+            self.face(&buf, Location::Line(lines.line()), h, file)?;
+            self.fi += 1;
+        }
+        Ok((true, lines.line()))
+    }
+
+    /// One tokenized vertex line (general path).
+    fn vertex(&mut self, buf: &[&[u8]], at: Location, h: &Head, file: &Path) -> Result<()> {
+        let (i, flags) = (self.vi, h.flags);
         let need = 3 + if flags.normals { 3 } else { 0 } + if flags.texcoords { 2 } else { 0 };
         if buf.len() < need + if flags.colors { 3 } else { 0 } {
             return Err(MeshIoError::parse(
@@ -186,13 +318,14 @@ pub fn parse_off(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
                 MeshIoError::parse(file, at, format!("vertex {i}: not a number: `{}`", show(t)))
             })
         };
-        positions.push([num(buf[0])?, num(buf[1])?, num(buf[2])?]);
+        self.positions
+            .push([num(buf[0])?, num(buf[1])?, num(buf[2])?]);
         let mut k = 3;
-        if let Some(n) = normals.as_mut() {
+        if let Some(n) = self.normals.as_mut() {
             n.push([num(buf[3])?, num(buf[4])?, num(buf[5])?]);
             k = 6;
         }
-        if let Some(c) = colors.as_mut() {
+        if let Some(c) = self.colors.as_mut() {
             let end = if flags.texcoords {
                 buf.len() - 2
             } else {
@@ -215,18 +348,12 @@ pub fn parse_off(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
                 })?,
             );
         }
+        Ok(())
     }
 
-    let mut faces = Vec::with_capacity(nf);
-    for f in 0..nf {
-        if !lines.next_into(&mut buf) {
-            return Err(MeshIoError::truncated(
-                file,
-                Location::Line(lines.line() + 1),
-                format!("expected {nf} faces, found {f}"),
-            ));
-        }
-        let at = Location::Line(lines.line());
+    /// One tokenized face line (general path): polygons fan-triangulated.
+    fn face(&mut self, buf: &[&[u8]], at: Location, h: &Head, file: &Path) -> Result<()> {
+        let (f, nv) = (self.fi, h.nv);
         let mut it = buf.iter().copied();
         let kt = it.next().unwrap_or(b"");
         let k = parse_u64(kt).ok_or_else(|| {
@@ -264,16 +391,141 @@ pub fn parse_off(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
         let mut b = idx(it.next())?;
         for _ in 2..k {
             let c = idx(it.next())?;
-            faces.push([a, b, c]);
+            self.faces.push([a, b, c]);
             b = c;
         }
+        Ok(())
     }
-    Ok(TriMesh {
-        positions,
-        faces,
-        normals,
-        colors,
-    })
+}
+
+/// Blanks that separate tokens on the fast paths.
+#[inline(always)]
+fn blanks(r: &[u8], mut i: usize) -> usize {
+    // Common case first: one space, then a non-blank.
+    if r.get(i) == Some(&b' ') && !matches!(r.get(i + 1), Some(b' ' | b'\t')) {
+        return i + 1;
+    }
+    while let Some(b' ' | b'\t') = r.get(i) {
+        i += 1;
+    }
+    i
+}
+
+/// End of a fast-path line at `i`: optional blanks and `\r`, then `\n` or
+/// the end of the data. Returns the line length including the `\n`.
+#[inline(always)]
+fn line_end(r: &[u8], mut i: usize) -> Option<usize> {
+    while let Some(b' ' | b'\t' | b'\r') = r.get(i) {
+        i += 1;
+    }
+    match r.get(i) {
+        None => Some(i),
+        Some(b'\n') => Some(i + 1),
+        _ => None,
+    }
+}
+
+/// Fast path for a line of exactly `K` decimal numbers separated by blanks
+/// (no leading blank, no comment). `None` = let the tokenizer handle it;
+/// when `Some`, the values are exactly what the tokenizer + [`parse_f64`]
+/// would give, since each number is a whole token parsed by the same code.
+#[inline]
+fn fast_floats<const K: usize>(r: &[u8]) -> Option<([f64; K], usize)> {
+    let mut out = [0.0; K];
+    let mut i = 0;
+    for (k, o) in out.iter_mut().enumerate() {
+        if k > 0 {
+            let j = blanks(r, i);
+            if j == i {
+                return None;
+            }
+            i = j;
+        }
+        let (v, n) = crate::text::parse_f64_prefix(&r[i..])?;
+        *o = v;
+        i += n;
+    }
+    Some((out, line_end(r, i)?))
+}
+
+/// Fast path for a `3 a b c` face line with plain decimal indices in
+/// `0..nv`. `None` = let the tokenizer handle it (polygons, signs, extra
+/// tokens, comments, bad or out-of-range indices: it reports the error).
+#[inline]
+fn fast_tri(r: &[u8], nv: usize) -> Option<([u32; 3], usize)> {
+    if r.first() != Some(&b'3') {
+        return None;
+    }
+    let mut i = 1;
+    let mut t = [0u32; 3];
+    for o in &mut t {
+        let j = blanks(r, i);
+        if j == i {
+            return None;
+        }
+        let (v, n) = crate::text::uint_prefix(r, j);
+        if n == 0 || v >= nv as u64 {
+            return None;
+        }
+        i = j + n;
+        *o = v as u32;
+    }
+    Some((t, line_end(r, i)?))
+}
+
+/// Streaming reader behind [`crate::read_mesh`] for `.off` files: decodes
+/// the file through one reused 256 KiB buffer cut at line boundaries (no
+/// whole-file buffer), with exactly [`parse_off`]'s line logic. Any error,
+/// or a header longer than 64 KiB, re-reads the file and runs
+/// [`parse_off`], so results and errors are exactly [`parse_off`]'s.
+///
+/// # Errors
+/// As [`parse_off`], plus [`MeshIoError::Io`].
+///
+/// # Performance
+/// O(file size), one pass; allocates the output (capacities bounded by the
+/// file size) and the buffer (grown only for a line longer than it).
+pub(crate) fn read_off_path(path: &Path) -> Result<TriMesh> {
+    if let Some(mesh) = stream_off(path) {
+        return Ok(mesh);
+    }
+    let data = std::fs::read(path).map_err(|e| MeshIoError::io(path, e))?;
+    parse_off(&data, path)
+}
+
+/// The streaming path; `None` = "use the general path".
+fn stream_off(path: &Path) -> Option<TriMesh> {
+    let mut ch = crate::stream::Chunked::open(path)?;
+    ch.fill(64 * 1024)?;
+    let head = parse_head(ch.avail(), ch.len(), path).ok()?;
+    // The counts line must have ended inside what was read.
+    if head.body == 0 || ch.avail().get(head.body - 1) != Some(&b'\n') {
+        return None;
+    }
+    ch.consume(head.body);
+    let mut line = head.line;
+    let mut body = Body::new(&head);
+    loop {
+        ch.fill_more()?;
+        let avail = ch.avail();
+        let seg = if ch.at_eof() {
+            avail.len()
+        } else {
+            match avail.iter().rposition(|&b| b == b'\n') {
+                Some(k) => k + 1,
+                None => continue, // a line longer than the buffer: grow
+            }
+        };
+        let (done, l) = body.lines(&avail[..seg], line, &head, path).ok()?;
+        if done {
+            return Some(body.finish());
+        }
+        if ch.at_eof() {
+            return None; // truncated: parse_off reports it
+        }
+        line = l;
+        ch.consume(seg);
+    }
 }
 
 fn parse_color(t: &[&[u8]]) -> Option<[u8; 3]> {
@@ -341,4 +593,226 @@ pub fn write_off_to(mut w: impl Write, mesh: &TriMesh, name: impl AsRef<Path>) -
         writeln!(w, "3 {} {} {}", f[0], f[1], f[2]).map_err(io)?;
     }
     w.flush().map_err(io)
+}
+
+#[cfg(test)]
+mod fast_path_tests {
+    //! The line fast paths and the streaming reader must agree with the
+    //! general tokenizer path on every input, errors included.
+    use super::*;
+    use proptest::prelude::*;
+
+    /// `parse_off` with the line fast paths disabled.
+    fn parse_general(data: &[u8]) -> Result<TriMesh> {
+        let file = Path::new("m.off");
+        let head = parse_head(data, data.len() as u64, file)?;
+        let mut body = Body::new(&head);
+        body.fast = false;
+        let (done, line) = body.lines(&data[head.body..], head.line, &head, file)?;
+        if !done {
+            return Err(body.truncated(&head, line, file));
+        }
+        Ok(body.finish())
+    }
+
+    fn bits(m: &TriMesh) -> (Vec<u64>, Vec<u64>) {
+        let b = |v: &[[f64; 3]]| v.iter().flatten().map(|x| x.to_bits()).collect();
+        (
+            b(&m.positions),
+            m.normals.as_deref().map(b).unwrap_or_default(),
+        )
+    }
+
+    /// general == parse_off == read_off_path (results bit-exact, errors by
+    /// message). Returns whether parsing succeeded.
+    fn agree(data: &[u8]) -> std::result::Result<bool, TestCaseError> {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("m.off");
+        std::fs::write(&p, data).unwrap();
+        let g = parse_general(data);
+        let f = parse_off(data, "m.off");
+        let s = read_off_path(&p);
+        let streamed = stream_off(&p);
+        match (&g, &f, &s) {
+            (Ok(g), Ok(f), Ok(s)) => {
+                prop_assert_eq!(bits(g), bits(f));
+                prop_assert_eq!(bits(g), bits(s));
+                prop_assert_eq!(&g.faces, &f.faces);
+                prop_assert_eq!(&g.faces, &s.faces);
+                prop_assert_eq!(&g.colors, &f.colors);
+                prop_assert_eq!(&g.colors, &s.colors);
+                prop_assert!(streamed.is_some(), "a valid file must stream");
+            }
+            (Err(g), Err(f), Err(s)) => {
+                prop_assert_eq!(g.to_string(), f.to_string());
+                // The streaming reader names the real path.
+                prop_assert_eq!(
+                    g.to_string().replacen("m.off", "", 1),
+                    s.to_string().replacen(&p.display().to_string(), "", 1)
+                );
+                prop_assert!(streamed.is_none());
+            }
+            _ => prop_assert!(
+                false,
+                "general {:?} / fast {:?} / stream {:?}",
+                g.is_ok(),
+                f.is_ok(),
+                s.is_ok()
+            ),
+        }
+        Ok(g.is_ok())
+    }
+
+    /// Number spellings the fast path must get right or hand over.
+    fn num() -> impl Strategy<Value = String> {
+        prop_oneof![
+            6 => any::<f64>().prop_map(|x| format!("{x}")),
+            2 => (-1e3..1e3f64).prop_map(|x| format!("{x:e}")),
+            2 => (-1e3..1e3f64).prop_map(|x| format!("{x:.20}")),
+            1 => prop_oneof![
+                Just("inf".to_string()), Just("NaN".to_string()), Just("+1.5".to_string()),
+                Just("1.".to_string()), Just(".5".to_string()), Just("1e".to_string()),
+                Just("0x1".to_string()), Just("1.5#c".to_string()), Just("-0".to_string()),
+                Just("123456789012345678901234567890".to_string()),
+            ],
+        ]
+    }
+
+    fn sep() -> impl Strategy<Value = &'static str> {
+        prop_oneof![8 => Just(" "), 1 => Just("\t"), 1 => Just("  "), 1 => Just(" \r ")]
+    }
+
+    fn eol() -> impl Strategy<Value = &'static str> {
+        prop_oneof![
+            8 => Just("\n"), 2 => Just("\r\n"), 1 => Just(" \n"), 1 => Just(" # c\n"),
+            1 => Just("\n\n"), 1 => Just("\n# only a comment\n"), 1 => Just(" 7\n"),
+        ]
+    }
+
+    /// An OFF file: `nv` vertex lines of 3 (or 6 for NOFF) numbers and
+    /// faces with random sizes/indices (some out of range), random
+    /// separators and line ends.
+    fn off_file() -> impl Strategy<Value = String> {
+        (1usize..30, any::<bool>()).prop_flat_map(|(nv, normals)| {
+            let k = if normals { 6 } else { 3 };
+            let vline = (
+                proptest::collection::vec((num(), sep()), k),
+                eol(),
+                any::<bool>(),
+            );
+            let face = (
+                prop_oneof![8 => Just(3usize), 1 => 4usize..6, 1 => 0usize..3],
+                proptest::collection::vec(0..nv as u64 + 2, 6),
+                sep(),
+                eol(),
+            );
+            (
+                proptest::collection::vec(vline, nv),
+                proptest::collection::vec(face, 0..30),
+            )
+                .prop_map(move |(vs, fs)| {
+                    let mut s = format!(
+                        "{}\n{nv} {} 0\n",
+                        if normals { "NOFF" } else { "OFF" },
+                        fs.len()
+                    );
+                    for (toks, e, lead) in vs {
+                        if lead {
+                            s.push(' ');
+                        }
+                        let n = toks.len();
+                        for (i, (t, sp)) in toks.into_iter().enumerate() {
+                            s.push_str(&t);
+                            if i + 1 < n {
+                                s.push_str(sp);
+                            }
+                        }
+                        s.push_str(e);
+                    }
+                    for (k, idx, sp, e) in fs {
+                        s.push_str(&k.to_string());
+                        for v in idx.iter().take(k) {
+                            s.push_str(sp);
+                            s.push_str(&v.to_string());
+                        }
+                        s.push_str(e);
+                    }
+                    s
+                })
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(256))]
+
+        #[test]
+        fn fast_paths_and_streaming_equal_the_general_path(f in off_file(), cut in 0usize..50) {
+            agree(f.as_bytes())?;
+            let b = f.as_bytes();
+            agree(&b[..b.len() - cut.min(b.len())])?;
+        }
+
+        #[test]
+        fn written_meshes_take_the_fast_paths(
+            v in proptest::collection::vec(proptest::array::uniform3(any::<f64>()), 3..40),
+            normals: bool,
+        ) {
+            let n = v.len() as u32;
+            let faces: Vec<[u32; 3]> = (0..n - 2).map(|i| [i, i + 1, n - 1 - i % 2]).collect();
+            let mut m = TriMesh::new(v, faces);
+            if normals {
+                m.normals = Some(m.positions.iter().map(|p| [p[1], p[2], p[0]]).collect());
+            }
+            let mut buf = Vec::new();
+            write_off_to(&mut buf, &m, "w.off").unwrap();
+            prop_assert!(agree(&buf)?);
+            let back = parse_off(&buf, "w.off").unwrap();
+            prop_assert_eq!(bits(&back), bits(&m));
+            prop_assert_eq!(back.faces, m.faces);
+        }
+    }
+
+    #[test]
+    fn streaming_crosses_chunk_boundaries_and_long_lines() {
+        let n = 120u32;
+        let mut s = String::from("OFF\n# big\n");
+        let nv = (n + 1) * (n + 1);
+        let nf = 2 * n * n;
+        s.push_str(&format!("{nv} {nf} 0\n"));
+        for j in 0..=n {
+            for i in 0..=n {
+                let (x, y) = (i as f64 / 7.0, j as f64 / 3.0);
+                s.push_str(&format!("{x} {y} {}\n", (x * y).sin()));
+            }
+        }
+        for j in 0..n {
+            for i in 0..n {
+                let id = |i: u32, j: u32| j * (n + 1) + i;
+                s.push_str(&format!(
+                    "3 {} {} {}\n",
+                    id(i, j),
+                    id(i + 1, j),
+                    id(i + 1, j + 1)
+                ));
+                s.push_str(&format!(
+                    "3 {} {} {}\r\n",
+                    id(i, j),
+                    id(i + 1, j + 1),
+                    id(i, j + 1)
+                ));
+            }
+        }
+        // A comment line longer than the buffer in the middle of the faces.
+        let mid = s.len() - 1000;
+        let cut = mid + s[mid..].find('\n').unwrap() + 1;
+        s.insert_str(cut, &format!("#{}\n", "x".repeat(3 * crate::stream::CHUNK)));
+        assert!(s.len() > 4 * crate::stream::CHUNK);
+        assert!(agree(s.as_bytes()).unwrap());
+        // An out-of-range index in the last line: the canonical error.
+        let bad = format!(
+            "{}3 0 1 {nv}\n",
+            &s[..s.len() - s.lines().last().unwrap().len() - 2]
+        );
+        assert!(!agree(bad.as_bytes()).unwrap());
+    }
 }

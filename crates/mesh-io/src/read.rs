@@ -69,14 +69,15 @@ pub fn read_mesh_with(
     options: ReadOptions,
 ) -> Result<TriMesh> {
     let path = path.as_ref();
-    let data = std::fs::read(path).map_err(|e| MeshIoError::io(path, e))?;
+    let read = || std::fs::read(path).map_err(|e| MeshIoError::io(path, e));
     let mesh = match format {
-        MeshFormat::Off => crate::off::parse_off(&data, path)?,
-        MeshFormat::Obj => crate::obj::parse_obj(&data, path)?,
-        MeshFormat::Ply => crate::ply::parse_ply(&data, path)?,
+        // Streaming readers (same results and errors as parse_off/parse_ply).
+        MeshFormat::Off => crate::off::read_off_path(path)?,
+        MeshFormat::Ply => crate::ply::read_ply_path(path)?,
+        MeshFormat::Obj => crate::obj::parse_obj(&read()?, path)?,
         MeshFormat::Gltf | MeshFormat::Glb => {
             let base = path.parent().unwrap_or(Path::new("."));
-            crate::gltf_io::parse_gltf(&data, path, Some(base))?
+            crate::gltf_io::parse_gltf(&read()?, path, Some(base))?
         }
     };
     if options.reject_non_finite {

@@ -29,6 +29,16 @@ pub(crate) fn check_mesh(mesh: &TriMesh, file: &Path) -> Result<()> {
     if mesh.colors.as_ref().is_some_and(|v| v.len() != n) {
         return Err(MeshIoError::invalid(file, "colors length != vertex count"));
     }
+    if mesh.uvs.as_ref().is_some_and(|v| v.len() != n) {
+        return Err(MeshIoError::invalid(file, "uvs length != vertex count"));
+    }
+    if mesh
+        .uvs
+        .as_ref()
+        .is_some_and(|v| v.iter().any(|t| !(t[0].is_finite() && t[1].is_finite())))
+    {
+        return Err(MeshIoError::invalid(file, "non-finite texture coordinate"));
+    }
     Ok(())
 }
 

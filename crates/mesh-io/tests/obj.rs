@@ -125,3 +125,32 @@ fn bad_inputs() {
         MeshIoError::Parse { .. }
     ));
 }
+
+#[test]
+fn texture_coordinates_per_vertex_seams_and_bad_indices() {
+    // Corner-indexed vt (not like v): consistent per vertex → kept.
+    let text = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0.5 0.5\nvt 0 0\nvt 1 0\nvt 0 1\n\
+f 1/2 2/3 3/4\nf 2/3 4/1 3/4\n";
+    let m = mesh_io::parse_obj(text, "uv.obj").unwrap();
+    assert_eq!(
+        m.uvs.unwrap(),
+        vec![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.5, 0.5]]
+    );
+    // A seam (vertex 2 gets two different vt) → no per-vertex UVs.
+    let seam = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvt 0.9 0\n\
+f 1/1 2/2 3/3\nf 2/4 4/1 3/3\n";
+    assert!(mesh_io::parse_obj(seam, "seam.obj").unwrap().uvs.is_none());
+    // Corners without vt → none; a vt index past the list → typed error.
+    let partial = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2 3\n";
+    assert!(mesh_io::parse_obj(partial, "p.obj").unwrap().uvs.is_none());
+    let bad = b"v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/2 3/3\n";
+    let e = mesh_io::parse_obj(bad, "bad.obj").unwrap_err().to_string();
+    assert!(e.contains("bad.obj"), "{e}");
+    // Material lines for a texture.
+    let mut buf = Vec::new();
+    let tex = mesh_io::parse_obj(text, "uv.obj").unwrap();
+    mesh_io::write_obj_with_material(&mut buf, &tex, "t.obj", Some(("t.mtl", "tex"))).unwrap();
+    let s = String::from_utf8(buf.clone()).unwrap();
+    assert!(s.contains("mtllib t.mtl\nusemtl tex\n") && s.contains("f 1/1 2/2 3/3"));
+    assert_eq!(mesh_io::parse_obj(&buf, "t.obj").unwrap(), tex);
+}

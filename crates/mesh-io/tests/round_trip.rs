@@ -20,12 +20,14 @@ fn arb_mesh() -> impl Strategy<Value = TriMesh> {
                 [-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0],
                 nv,
             )),
+            proptest::option::of(proptest::collection::vec([0.0f64..1.0, 0.0f64..1.0], nv)),
         )
-            .prop_map(|(positions, faces, colors, normals)| TriMesh {
+            .prop_map(|(positions, faces, colors, normals, uvs)| TriMesh {
                 positions,
                 faces,
                 normals,
                 colors,
+                uvs,
             })
     })
 }
@@ -41,6 +43,11 @@ fn f32_rounded(m: &TriMesh) -> TriMesh {
         faces: m.faces.clone(),
         normals: m.normals.as_deref().map(r),
         colors: m.colors.clone(),
+        uvs: m.uvs.as_ref().map(|t| {
+            t.iter()
+                .map(|t| [t[0] as f32 as f64, (1.0 - (1.0 - t[1]) as f32 as f64)])
+                .collect()
+        }),
     }
 }
 
@@ -50,8 +57,10 @@ proptest! {
     #[test]
     fn in_memory_text_and_binary_formats(m in arb_mesh()) {
         let mut buf = Vec::new();
+        // OFF has no texture coordinates.
+        let no_uv = TriMesh { uvs: None, ..m.clone() };
         mesh_io::write_off_to(&mut buf, &m, "p.off").unwrap();
-        prop_assert_eq!(&mesh_io::parse_off(&buf, "p.off").unwrap(), &m);
+        prop_assert_eq!(&mesh_io::parse_off(&buf, "p.off").unwrap(), &no_uv);
         buf.clear();
         mesh_io::write_obj_to(&mut buf, &m, "p.obj").unwrap();
         prop_assert_eq!(&mesh_io::parse_obj(&buf, "p.obj").unwrap(), &m);
@@ -78,6 +87,11 @@ proptest! {
             prop_assert_eq!(&back.faces, &want.faces);
             prop_assert_eq!(&back.colors, &want.colors);
             prop_assert_eq!(back.normals.is_some(), want.normals.is_some());
+            // v is flipped (1 − v) on write and back on read, in f32.
+            match (&back.uvs, &want.uvs) {
+                (Some(b), Some(w)) => prop_assert!(b.iter().zip(w).all(|(b, w)| (b[0] - w[0]).abs() < 1e-7 && (b[1] - w[1]).abs() < 1e-7)),
+                (b, w) => prop_assert_eq!(b.is_some(), w.is_some()),
+            }
         }
     }
 }

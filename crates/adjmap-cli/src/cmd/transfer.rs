@@ -1,11 +1,15 @@
-//! `adjmap transfer MAP --src SRC --tgt TGT [--function F] -o OUT.ply`:
-//! carries a per-vertex function (or SRC's vertex colours) to TGT.
+//! `adjmap transfer MAP --src SRC --tgt TGT [--function F | --uv] -o OUT`:
+//! carries a per-vertex function, SRC's vertex colours or SRC's texture
+//! coordinates to TGT.
 //!
 //! With a map `T: TGT → SRC` the transfer is the pull-back `g = f ∘ T`.
 //! With `T: SRC → TGT` (what `adjmap match SRC TGT` writes) it is the
 //! push-forward: `g(x)` is the mean of `f(y)` over `T(y) = x`; target
 //! vertices hit by no `y` take the value of the nearest hit vertex along mesh
 //! edges (breadth-first, in hops). Cost O(n_SRC + n_TGT + edges).
+//! Texture coordinates are carried the same way (averaging UVs is only
+//! meaningful away from seams; SRC meshes with UV seams have no per-vertex
+//! UVs and are rejected by mesh-io's reader, see `mesh_io::parse_obj`).
 
 use anyhow::{bail, Context, Result};
 use mesh_io::TriMesh;
@@ -52,6 +56,39 @@ fn push_forward(f: &[Vec<f64>], t: &[u32], tgt: &TriMesh) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// Writes `out` (OBJ with `vt`) and `out.mtl` whose material `adjmap`
+/// references `texture` (`map_Kd`, path relative to the OBJ when possible),
+/// both atomically.
+fn write_textured_obj(
+    out: &std::path::Path,
+    mesh: &TriMesh,
+    texture: &std::path::Path,
+) -> Result<()> {
+    let mtl = out.with_extension("mtl");
+    let dir = out.parent().unwrap_or(std::path::Path::new("."));
+    let tex = texture
+        .canonicalize()
+        .ok()
+        .and_then(|t| {
+            let d = dir.canonicalize().ok()?;
+            t.strip_prefix(&d).ok().map(|r| r.to_path_buf())
+        })
+        .unwrap_or_else(|| texture.to_path_buf());
+    let text = format!(
+        "# written by adjmap transfer\nnewmtl adjmap\nKa 1 1 1\nKd 1 1 1\nmap_Kd {}\n",
+        tex.display()
+    );
+    crate::output::write_bytes(&mtl, text.as_bytes())?;
+    let mtl_name = mtl
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let mut buf = Vec::new();
+    mesh_io::write_obj_with_material(&mut buf, mesh, out, Some((&mtl_name, "adjmap")))
+        .with_context(|| format!("{}: cannot write", out.display()))?;
+    crate::output::write_bytes(out, &buf)
+}
+
 /// Runs `adjmap transfer`.
 pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
     let src = common::load_mesh(&a.src)?;
@@ -80,6 +117,13 @@ pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
     };
     let (values, dim): (Vec<Vec<f64>>, usize) = match &a.function {
         Some(p) => (common::read_field(p, n_src)?.into_iter().map(|v| vec![v]).collect(), 1),
+        None if a.uv => match &src.uvs {
+            Some(t) => (t.iter().map(|t| t.to_vec()).collect(), 2),
+            None => bail!(
+                "{}: has no per-vertex texture coordinates (OBJ `vt` with UV seams cannot be stored per vertex; split seam vertices first), or pass --function / use vertex colours",
+                a.src.display()
+            ),
+        },
         None => match &src.colors {
             Some(c) => (c.iter().map(|c| c.iter().map(|&u| u as f64).collect()).collect(), 3),
             None => bail!(
@@ -99,7 +143,9 @@ pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
     } else {
         push_forward(&values, &t, &tgt)
     };
-    if dim == 1 {
+    if dim == 2 {
+        tgt.uvs = Some(out.iter().map(|v| [v[0], v[1]]).collect());
+    } else if dim == 1 {
         let f: Vec<f64> = out.iter().map(|v| v[0]).collect();
         tgt.colors = Some(viz::colorize(
             &f,
@@ -118,12 +164,30 @@ pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
                 .collect(),
         );
     }
-    mesh_io::write_mesh(&a.out, &tgt).with_context(|| {
-        format!(
-            "{}: cannot write coloured mesh (use .ply, .gltf or .glb)",
+    let is_obj = a
+        .out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
+    if dim != 2 && is_obj {
+        bail!(
+            "{}: OBJ keeps no per-vertex colours readable by most tools; write .ply, .gltf or .glb",
             a.out.display()
-        )
-    })?;
+        );
+    }
+    match (&a.texture, is_obj) {
+        (Some(tex), true) => write_textured_obj(&a.out, &tgt, tex)?,
+        (Some(_), false) => bail!(
+            "{}: --texture needs an .obj output (the image is referenced from <out>.mtl)",
+            a.out.display()
+        ),
+        (None, _) => mesh_io::write_mesh(&a.out, &tgt).with_context(|| {
+            format!(
+                "{}: cannot write mesh (use .ply, .gltf or .glb{})",
+                a.out.display(),
+                if dim == 2 { ", or .obj" } else { "" }
+            )
+        })?,
+    }
     if cli.json {
         println!(
             "{}",

@@ -1,0 +1,106 @@
+//! The adjoint-coupled PCG converges within a modest number of iterations on
+//! ill-conditioned synthetic problems (few descriptors, so `FFᵀ`, `GGᵀ` are
+//! rank-deficient and only the tiny-α commutativity and the γ term constrain
+//! most of the map), and still agrees with the dense direct solve there.
+//! Iteration counts are deterministic, so these bounds are exact regression
+//! checks of the preconditioner (no timing).
+
+mod common;
+use common::*;
+use coupled_solve::*;
+
+fn solve(s: &Synthetic, params: &Params) -> (faer::Mat<f64>, faer::Mat<f64>, SolveInfo) {
+    let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+    let eff = params.effective(&data).unwrap();
+    solve_adjoint_coupled(&data, &eff, params.tol, params.max_iter).unwrap()
+}
+
+/// Smallest / largest eigenvalue of the (symmetric) normal-equation
+/// operator, by dense EVD of its columns: proves the cases are
+/// ill-conditioned.
+fn condition_number(s: &Synthetic, params: &Params) -> f64 {
+    let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+    let eff = params.effective(&data).unwrap();
+    let sys = AdjointSystem::new(&data, &eff).unwrap();
+    let (k2, k1) = (data.k2(), data.k1());
+    let h = k1 * k2;
+    let mut a = faer::Mat::<f64>::zeros(2 * h, 2 * h);
+    for col in 0..2 * h {
+        let mut p = faer::Mat::<f64>::zeros(k2, k1);
+        let mut q = faer::Mat::<f64>::zeros(k2, k1);
+        let e = col % h;
+        if col < h {
+            p[(e / k1, e % k1)] = 1.0;
+        } else {
+            q[(e / k1, e % k1)] = 1.0;
+        }
+        let (ap, aq) = sys.apply(p.as_ref(), q.as_ref());
+        for row in 0..2 * h {
+            let e = row % h;
+            a[(row, col)] = if row < h {
+                ap[(e / k1, e % k1)]
+            } else {
+                aq[(e / k1, e % k1)]
+            };
+        }
+    }
+    let ev = a.self_adjoint_eigenvalues(faer::Side::Lower).unwrap();
+    let lo = ev.iter().cloned().fold(f64::INFINITY, f64::min);
+    let hi = ev.iter().cloned().fold(0.0f64, f64::max);
+    hi / lo
+}
+
+#[test]
+fn ill_conditioned_default_weights_converge_in_few_iterations() {
+    // k = 40 with only 5 descriptors: 35-dimensional null spaces of FFᵀ, GGᵀ.
+    let s = synthetic(40, 40, 5, 0.2, 11);
+    let params = Params::default();
+    let (_, _, info) = solve(&s, &params);
+    assert!(info.relative_residual <= params.tol);
+    // measured: 73
+    assert!(info.iterations <= 110, "{} iterations", info.iterations);
+}
+
+#[test]
+fn iterations_are_far_below_the_conditioning_bound() {
+    // a half-size analogue whose condition number we can afford to compute:
+    // unpreconditioned CG would need O(√κ · ln(1/tol)) iterations
+    let s = synthetic(20, 20, 3, 0.2, 11);
+    let params = Params::default();
+    let kappa = condition_number(&s, &params);
+    assert!(kappa > 1e5, "ill-conditioned: κ = {kappa:.2e}");
+    let (_, _, info) = solve(&s, &params);
+    assert!(info.relative_residual <= params.tol);
+    // measured: 46 (√κ ≈ 436)
+    assert!(
+        (info.iterations as f64) < 0.25 * kappa.sqrt(),
+        "{} iterations",
+        info.iterations
+    );
+}
+
+#[test]
+fn tiny_alpha_converges_in_few_iterations() {
+    let s = synthetic(40, 36, 4, 0.1, 5);
+    let mut params = Params::default();
+    params.weights.alpha = 1e-6;
+    let (_, _, info) = solve(&s, &params);
+    assert!(info.relative_residual <= params.tol);
+    // measured: 68
+    assert!(info.iterations <= 100, "{} iterations", info.iterations);
+}
+
+#[test]
+fn ill_conditioned_case_matches_the_dense_direct_solve() {
+    for (seed, d) in [(1u64, 2usize), (2, 3), (3, 1)] {
+        let s = synthetic(10, 11, d, 0.2, seed);
+        let params = Params::default();
+        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+        let eff = params.effective(&data).unwrap();
+        let (c12, c21, info) = solve(&s, &params);
+        let (d12, d21) = solve_adjoint_dense(&data, &eff).unwrap();
+        assert!(info.relative_residual <= 1e-10);
+        assert!(rel(&c12, &d12) < 1e-6, "C12 {}", rel(&c12, &d12));
+        assert!(rel(&c21, &d21) < 1e-6, "C21 {}", rel(&c21, &d21));
+    }
+}
