@@ -22,7 +22,7 @@
 //! target` that is evaluated.
 
 use crate::protocol::dataset::{self, Dataset, Layout};
-use crate::protocol::geodesic_cache::CachedGeodesic;
+use crate::protocol::geodesic_cache::{CachedGeodesic, Geodesics};
 use crate::protocol::pairs::select_pairs;
 use crate::protocol::report::{aggregate, peak_memory_bytes, write_report, PairResult, Report};
 use crate::protocol::{ground_truth, load_shape, CommonArgs, LoadedShape};
@@ -32,7 +32,6 @@ use coupled_solve::{Method, Params};
 use faer::Par;
 use fmap_core::convert::{fmap_to_pointwise, Recovery};
 use fmap_core::eval::{evaluate_with, EvalInput, EvalParams, GroundTruth};
-use fmap_core::geodesic::ExactGeodesic;
 use fmap_core::pipeline::{
     compute_descriptors, match_shapes, DescriptorKind, DescriptorOptions, PipelineOptions,
 };
@@ -67,6 +66,10 @@ struct Args {
     /// 0 = all.
     #[arg(long, default_value_t = 1000)]
     samples: usize,
+    /// Geodesics for the errors. Default: exact with `--data`; heat method
+    /// on the built-in fixtures (so the default run stays quick).
+    #[arg(long, value_enum)]
+    geodesics: Option<Geodesics>,
     /// Methods to run (standard, ergb16, adjoint, zoomout = fmap-core's
     /// pipeline, adjoint-zoomout = that pipeline with the adjoint-coupled fit).
     #[arg(
@@ -299,10 +302,10 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
     })?;
     args.common
         .progress(format!("{name}: {} — {}", ds.name, ds.description));
-    // On the built-in fixtures (no --data, no --pairs) run 20 random pairs so
+    // On the built-in fixtures (no --data, no --pairs) run 10 random pairs so
     // the default run stays short; real datasets use their test pairs.
     let n_pairs = match (&args.common.data, args.common.pairs) {
-        (None, None) => Some(20),
+        (None, None) => Some(10),
         (_, p) => p,
     };
     let pairs = select_pairs(&ds, n_pairs, args.common.seed, args.common.shard)?;
@@ -334,14 +337,16 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
         .collect::<Result<_>>()?;
     let basis_seconds = t_basis.elapsed().as_secs_f64();
     let shape = |i: usize| &loaded.iter().find(|(j, _)| *j == i).expect("loaded").1;
+    let geodesics = args.geodesics.unwrap_or(if args.common.data.is_some() {
+        Geodesics::Exact
+    } else {
+        Geodesics::Heat
+    });
     let solvers: Vec<(usize, CachedGeodesic)> = needed
         .iter()
         .map(|&i| {
             let s = shape(i);
-            Ok((
-                i,
-                CachedGeodesic::new(ExactGeodesic::new(&s.mesh)?, s.mesh.n_vertices()),
-            ))
+            Ok((i, CachedGeodesic::for_mesh(&s.mesh, geodesics)?))
         })
         .collect::<Result<_>>()?;
     let solver = |i: usize| &solvers.iter().find(|(j, _)| *j == i).expect("solver").1;
@@ -396,7 +401,7 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
         n_pairs: pairs.len(),
         settings: json!({
             "k": args.k, "k_basis": k_basis, "wks_energies": args.wks, "subsample": args.subsample,
-            "landmarks": args.landmarks, "samples": args.samples, "weights": args.weights,
+            "landmarks": args.landmarks, "samples": args.samples, "weights": args.weights, "geodesics": geodesics,
             "pairs": n_pairs, "seed": args.common.seed,
             "shard": args.common.shard, "data": root.display().to_string(),
             "pointwise": "nearest neighbours (spectral)", "icp_iterations": IcpOptions::default().max_iter,

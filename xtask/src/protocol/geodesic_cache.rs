@@ -1,17 +1,28 @@
-//! Exact geodesic distance rows shared by every method and pair that lands
-//! on the same target shape.
+//! Geodesic distance rows (exact, or heat-method for quick fixture runs)
+//! shared by every method and pair that lands on the same target shape.
 
-use fmap_core::geodesic::{DistanceSolver, ExactGeodesic};
+use fmap_core::geodesic::{DistanceSolver, ExactGeodesic, HeatSolver};
 use fmap_core::FmapError;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
-/// An [`ExactGeodesic`] solver that memoises single-source rows. Evaluation
-/// queries one source (a ground-truth target vertex) at a time; the sampled
-/// protocol uses the same sources for every method and every pair with this
-/// target, so each row is computed once per run.
+/// Which distances the protocols evaluate with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Geodesics {
+    /// Exact polyhedral geodesics (improved Chen–Han); the protocol's default.
+    Exact,
+    /// Heat method (Crane et al. 2013): ≈ 1–2 % mean relative error, one
+    /// prefactored solve per row, for quick runs.
+    Heat,
+}
+
+/// A distance solver that memoises single-source rows. Evaluation queries
+/// one source (a ground-truth target vertex) at a time; the sampled protocol
+/// uses the same sources for every method and every pair with this target,
+/// so each row is computed once per run.
 pub struct CachedGeodesic {
-    inner: ExactGeodesic,
+    inner: Box<dyn DistanceSolver>,
     n: usize,
     rows: Mutex<HashMap<u32, Arc<Vec<f64>>>>,
 }
@@ -20,10 +31,26 @@ impl CachedGeodesic {
     /// Wraps an exact solver for a mesh with `n` vertices.
     pub fn new(inner: ExactGeodesic, n: usize) -> Self {
         Self {
-            inner,
+            inner: Box::new(inner),
             n,
             rows: Mutex::new(HashMap::new()),
         }
+    }
+
+    /// The solver of kind `kind` for `mesh`, memoised.
+    ///
+    /// # Errors
+    /// Degenerate meshes (see [`ExactGeodesic::new`], [`HeatSolver::new`]).
+    pub fn for_mesh(mesh: &mesh_io::TriMesh, kind: Geodesics) -> Result<Self, FmapError> {
+        let inner: Box<dyn DistanceSolver> = match kind {
+            Geodesics::Exact => Box::new(ExactGeodesic::new(mesh)?),
+            Geodesics::Heat => Box::new(HeatSolver::new(mesh)?),
+        };
+        Ok(Self {
+            inner,
+            n: mesh.n_vertices(),
+            rows: Mutex::new(HashMap::new()),
+        })
     }
 
     fn row(&self, s: u32) -> Result<Arc<Vec<f64>>, FmapError> {

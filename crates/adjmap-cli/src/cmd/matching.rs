@@ -129,6 +129,10 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
                 "orientation_score": c.orientation_score,
             })).collect::<Vec<_>>(),
             "zoomout_residual": r.zoomout_residual,
+            "stage_seconds": {
+                "descriptors": r.timings.descriptors, "sampling": r.timings.sampling,
+                "fit": r.timings.fit, "check": r.timings.check, "zoomout": r.timings.zoomout,
+            },
         });
         stage("pipeline", t);
         if zoom {
