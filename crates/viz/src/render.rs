@@ -208,8 +208,12 @@ pub fn render_mesh(
     let span = if fhi > flo { fhi - flo } else { 1.0 };
     let tval = |v: f64| (v - flo) / span;
 
-    let mut img = Image::filled(w, h, opts.background);
-    let mut zbuf = vec![f64::NEG_INFINITY; w as usize * h as usize];
+    // Pass 1 (visibility): nearest face and its barycentric weights per
+    // pixel. Pass 2 shades each visible pixel once (deferred shading), so
+    // the cost of normals and colours does not grow with overdraw.
+    let npix = w as usize * h as usize;
+    let mut zbuf = vec![f64::NEG_INFINITY; npix];
+    let mut hit: Vec<(u32, f64, f64)> = vec![(u32::MAX, 0.0, 0.0); npix];
     for (fi, f) in mesh.faces.iter().enumerate() {
         let idx = f.map(|i| i as usize);
         let [p0, p1, p2] = idx.map(|i| screen[i]);
@@ -221,10 +225,11 @@ pub fn render_mesh(
         let xmax = p0[0].max(p1[0]).max(p2[0]).ceil().min(w as f64 - 1.0) as i64;
         let ymin = p0[1].min(p1[1]).min(p2[1]).floor().max(0.0) as i64;
         let ymax = p0[1].max(p1[1]).max(p2[1]).ceil().min(h as f64 - 1.0) as i64;
-        let flat_val = field.map(|fv| (fv[idx[0]] + fv[idx[1]] + fv[idx[2]]) / 3.0);
         for y in ymin..=ymax {
+            let py = y as f64 + 0.5;
+            let row = y as usize * w as usize;
             for x in xmin..=xmax {
-                let (px, py) = (x as f64 + 0.5, y as f64 + 0.5);
+                let px = x as f64 + 0.5;
                 let w0 = ((p1[0] - px) * (p2[1] - py) - (p1[1] - py) * (p2[0] - px)) / area;
                 let w1 = ((p2[0] - px) * (p0[1] - py) - (p2[1] - py) * (p0[0] - px)) / area;
                 let w2 = 1.0 - w0 - w1;
@@ -232,36 +237,48 @@ pub fn render_mesh(
                     continue;
                 }
                 let z = w0 * p0[2] + w1 * p1[2] + w2 * p2[2];
-                let zi = y as usize * w as usize + x as usize;
+                let zi = row + x as usize;
                 if z <= zbuf[zi] {
                     continue;
                 }
                 zbuf[zi] = z;
-                let nrm = match opts.shading {
-                    Shading::Flat => face_n[fi],
-                    Shading::Smooth => {
-                        let [a, b, c] = idx.map(|i| vert_n[i]);
-                        let v = [
-                            w0 * a[0] + w1 * b[0] + w2 * c[0],
-                            w0 * a[1] + w1 * b[1] + w2 * c[1],
-                            w0 * a[2] + w1 * b[2] + w2 * c[2],
-                        ];
-                        let l = norm(v).max(f64::MIN_POSITIVE);
-                        [v[0] / l, v[1] / l, v[2] / l]
-                    }
-                };
-                let light = 0.35 + 0.65 * nrm[2].abs();
-                let base = match (field, opts.shading) {
-                    (None, _) => opts.base_color,
-                    (Some(_), Shading::Flat) => opts.colormap.color(tval(flat_val.unwrap_or(0.0))),
-                    (Some(fv), Shading::Smooth) => opts
-                        .colormap
-                        .color(tval(w0 * fv[idx[0]] + w1 * fv[idx[1]] + w2 * fv[idx[2]])),
-                };
-                let shade = base.map(|c| (c as f64 * light).round().min(255.0) as u8);
-                img.put(x, y, shade);
+                hit[zi] = (fi as u32, w0, w1);
             }
         }
+    }
+    let mut img = Image::filled(w, h, opts.background);
+    for (zi, &(fi, w0, w1)) in hit.iter().enumerate() {
+        if fi == u32::MAX {
+            continue;
+        }
+        let fi = fi as usize;
+        let idx = mesh.faces[fi].map(|i| i as usize);
+        let w2 = 1.0 - w0 - w1;
+        let nrm = match opts.shading {
+            Shading::Flat => face_n[fi],
+            Shading::Smooth => {
+                let [a, b, c] = idx.map(|i| vert_n[i]);
+                let v = [
+                    w0 * a[0] + w1 * b[0] + w2 * c[0],
+                    w0 * a[1] + w1 * b[1] + w2 * c[1],
+                    w0 * a[2] + w1 * b[2] + w2 * c[2],
+                ];
+                let l = norm(v).max(f64::MIN_POSITIVE);
+                [v[0] / l, v[1] / l, v[2] / l]
+            }
+        };
+        let light = 0.35 + 0.65 * nrm[2].abs();
+        let base = match (field, opts.shading) {
+            (None, _) => opts.base_color,
+            (Some(fv), Shading::Flat) => opts
+                .colormap
+                .color(tval((fv[idx[0]] + fv[idx[1]] + fv[idx[2]]) / 3.0)),
+            (Some(fv), Shading::Smooth) => opts
+                .colormap
+                .color(tval(w0 * fv[idx[0]] + w1 * fv[idx[1]] + w2 * fv[idx[2]])),
+        };
+        let shade = base.map(|c| (c as f64 * light).round().min(255.0) as u8);
+        img.put((zi % w as usize) as i64, (zi / w as usize) as i64, shade);
     }
     Ok(img.downsample(ss))
 }
