@@ -51,9 +51,12 @@ pub struct Weights {
 pub struct Params {
     /// Estimator. Default [`Method::Adjoint`].
     pub method: Method,
-    /// Weights. Default: scale-free `α = 1e-3, β = 1, γ = 1e-1, μ = 1`
-    /// (provisional, not yet tuned: a first FAUST check in the
-    /// `faust_fig1` example already beats the standard pipeline with them).
+    /// Weights. Default: scale-free `α = 1e-3, β = 1, γ = 1e-1, μ = 1`.
+    /// Tuned on real FAUST (`faust_fig1` example, 10 pairs, 20 WKS, 60 × 60,
+    /// no ICP, 300 samples) over `β ∈ {0.3, 1, 3} × γ ∈ {0.03, 0.1, 0.3}`:
+    /// `(1, 0.1)` has the lowest mean error (0.1626; the grid spans
+    /// 0.1626–0.1675, so the result is insensitive to the choice) — see
+    /// docs/REPRODUCTION.md.
     pub weights: Weights,
     /// Weight normalisation. Default [`Weighting::ScaleFree`].
     pub weighting: Weighting,
