@@ -54,8 +54,9 @@ pub struct Params {
     /// Weights. Default: scale-free `α = 1e-3, β = 1, γ = 1e-1, μ = 1`.
     /// Tuned on real FAUST (`faust_fig1` example, 10 pairs, 20 WKS, 60 × 60,
     /// no ICP, 300 samples) over `β ∈ {0.3, 1, 3} × γ ∈ {0.03, 0.1, 0.3}`:
-    /// `(1, 0.1)` has the lowest mean error (0.1626; the grid spans
-    /// 0.1626–0.1675, so the result is insensitive to the choice) — see
+    /// `(3, 0.1)` and `(1, 0.1)` are best (mean error 0.1625 / 0.1626, AUC
+    /// 0.544 both); the whole grid spans 0.1625–0.1675, so the result is
+    /// insensitive to the choice and `β = 1` is kept — see
     /// docs/REPRODUCTION.md.
     pub weights: Weights,
     /// Weight normalisation. Default [`Weighting::ScaleFree`].
