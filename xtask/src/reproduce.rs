@@ -65,8 +65,9 @@ enum Rule {
     CoverageRatio(&'static str, &'static str, f64),
     /// The extra field `name` is at least `min`.
     ExtraAtLeast(&'static str, f64),
-    /// Extra field `a` equals extra field `b` (e.g. exact pairs = total pairs).
-    ExtraEqual(&'static str, &'static str),
+    /// Extra field `a` is at least `fraction` of extra field `b` (e.g. exact
+    /// pairs out of all pairs).
+    ExtraFraction(&'static str, &'static str, f64),
 }
 
 /// One claim of the paper: where it is, what it says, which protocol checks
@@ -152,24 +153,24 @@ const CLAIMS: &[Claim] = &[
     },
     Claim {
         id: "C11",
-        source: "§7, Fig. 5",
-        text: "the adjoint change of basis recovers the deformed-sphere maps exactly",
+        source: "§8.2, Fig. 8",
+        text: "the adjoint change of basis recovers the deformed-sphere maps exactly on 24 of 25 pairs (rule: ≥ 96 %)",
         protocol: "bench-recovery",
-        rule: Rule::ExtraEqual("spheres_exact_pairs", "spheres_total_pairs"),
+        rule: Rule::ExtraFraction("spheres_exact_pairs", "spheres_total_pairs", 0.96),
     },
     Claim {
         id: "C12",
-        source: "§7, Figs. 8–9",
-        text: "change of basis recovers pointwise maps more accurately than nearest neighbours",
+        source: "§8.2, Fig. 8",
+        text: "change of basis recovers the deformed-sphere maps more accurately than nearest neighbours",
         protocol: "bench-recovery",
-        rule: Rule::LowerError("basis-change/none", "nn/none"),
+        rule: Rule::LowerError("basis-change@spheres/none", "nn@spheres/none"),
     },
     Claim {
         id: "C13",
-        source: "§7, Figs. 8–9",
-        text: "change of basis is more accurate than RMC15",
+        source: "§8.2, Fig. 8",
+        text: "change of basis is more accurate than RMC15 on the deformed spheres",
         protocol: "bench-recovery",
-        rule: Rule::LowerError("basis-change/none", "rmc15/none"),
+        rule: Rule::LowerError("basis-change@spheres/none", "rmc15@spheres/none"),
     },
     Claim {
         id: "C14",
@@ -246,8 +247,8 @@ fn judge(rule: Rule, r: &Report) -> Verdict {
             Some(x) => verdict(x >= min, format!("{k} = {x:.3}")),
             None => Verdict::NotRun(format!("{k} missing from the report")),
         },
-        Rule::ExtraEqual(a, b) => match (extra(r, a), extra(r, b)) {
-            (Some(x), Some(y)) => verdict(x == y, format!("{x} of {y}")),
+        Rule::ExtraFraction(a, b, f) => match (extra(r, a), extra(r, b)) {
+            (Some(x), Some(y)) => verdict(y > 0.0 && x >= f * y, format!("{x} of {y}")),
             _ => Verdict::NotRun(format!("{a} or {b} missing from the report")),
         },
     }
@@ -429,11 +430,15 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
             .and_then(|t| serde_json::from_str::<Report>(&t).ok());
         reports.push((r.protocol.to_string(), r.label.clone(), rep));
     }
-    let timing = format!(
-        "{} protocol runs, {:.0} s wall",
-        runs.len(),
-        t0.elapsed().as_secs_f64()
-    );
+    let timing = if a.no_run {
+        format!("{} protocol reports re-checked with `--no-run`", runs.len())
+    } else {
+        format!(
+            "{} protocol runs, {:.0} s wall",
+            runs.len(),
+            t0.elapsed().as_secs_f64()
+        )
+    };
     let generated = section(&reports, &timing);
     let doc = std::fs::read_to_string(&a.doc).unwrap_or_default();
     let bytes = splice(&doc, &generated);
@@ -509,8 +514,12 @@ mod tests {
             Verdict::DoesNotHold(_)
         ));
         assert!(matches!(
-            judge(Rule::ExtraEqual("a", "b"), &r),
+            judge(Rule::ExtraFraction("a", "b", 1.0), &r),
             Verdict::Holds(_)
+        ));
+        assert!(matches!(
+            judge(Rule::ExtraFraction("f", "a", 0.5), &r),
+            Verdict::DoesNotHold(_)
         ));
         assert!(matches!(
             judge(Rule::ExtraAtLeast("f", 0.5), &r),

@@ -1,6 +1,8 @@
 //! Block orthonormalisation in the `A`-inner product: CGS2 against the
-//! existing basis, then CholQR2 inside the block, with a column-wise
-//! fallback (and random replacement) when the block is rank deficient.
+//! existing basis (selective: one pass, whose update is skipped when the
+//! measured coefficients are negligible), then CholQR/CholQR2 inside the
+//! block, with a column-wise fallback (and random replacement) when the
+//! block is rank deficient.
 
 use crate::mass::MassRef;
 use faer::linalg::matmul::matmul;
@@ -13,8 +15,20 @@ use rand_chacha::ChaCha8Rng;
 const DEPENDENT: f64 = 1e-10;
 /// CholQR is abandoned when `min L_jj / max L_jj` falls below this.
 const CHOLQR_MIN_RCOND: f64 = 1e-6;
+/// The second CholQR pass is skipped when the first factor has
+/// `max L_jj / min L_jj ≤` this: one pass leaves an orthogonality defect of
+/// about `ε·κ(z)²`, and the diagonal ratio of `L` estimates `κ(z)` (a lower
+/// bound; the final `ΦᵀAΦ` check in `eigsh` guards the result either way).
+const CHOLQR_ONE_PASS_COND: f64 = 10.0;
+/// After the block-Lanczos local step, the full pass against the basis
+/// computes `c = QᵀAz` and skips the update `z ← z − Qc` (and leaves `c` out
+/// of `H`) when `max_j ‖c_j‖ / ‖z_j‖_A <` this: the new block is then
+/// `A`-orthogonal to the basis up to this level, which is measured, not
+/// assumed. Measured on FAUST/SCAPE/icospheres: the ratio is 1e-15…1e-12
+/// in practice, so the second GEMM of the pass is almost always saved.
+const SKIP_UPDATE_BELOW: f64 = 1e-12;
 
-/// Workspace for [`orthonormalize_block`] (`n × b` and `b × b` buffers).
+/// Workspace for [`orthonormalize_block`] (`n × b` and `b × max_cols` buffers).
 pub(crate) struct OrthWork {
     az: Mat<f64>,
     c: Mat<f64>,
@@ -24,7 +38,7 @@ impl OrthWork {
     pub fn new(n: usize, b: usize, max_cols: usize) -> Self {
         Self {
             az: Mat::zeros(n, b),
-            c: Mat::zeros(max_cols, b),
+            c: Mat::zeros(b, max_cols),
         }
     }
 }
@@ -79,13 +93,16 @@ pub(crate) struct Known<'a> {
 
 /// `q` is `n × nb` `A`-orthonormal, `z` is `n × b`. On return
 /// `z_in = q · coef + z_out · r` with `z_out` `A`-orthonormal and
-/// `A`-orthogonal to `q`; `coef` (`nb × b`) and `r` (`b × b`, upper
-/// triangular) are overwritten. Columns found linearly dependent are
-/// replaced by random directions (with a zero diagonal in `r`); the number
-/// of replaced columns is returned.
+/// `A`-orthogonal to `q` (exactly up to rounding without `known`; with
+/// `known`, `max |q ᵀ A z_out| < 1e-12` relative, see `SKIP_UPDATE_BELOW`);
+/// `coef` (`nb × b`) and `r` (`b × b`, upper triangular) are overwritten.
+/// Columns found linearly dependent are replaced by random directions (with
+/// a zero diagonal in `r`); the number of replaced columns is returned.
 ///
 /// # Performance
-/// O(n·nb·b) for CGS2 (four skinny GEMMs), O(n·b²) for CholQR2.
+/// O(n·nb·b): with `known` usually one skinny GEMM `qᵀAz` (the update is
+/// skipped when negligible), at most four (CGS2); O(n·b²) for CholQR, whose
+/// second pass runs only when the first factor is ill-conditioned.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn orthonormalize_block(
     q: MatRef<'_, f64>,
@@ -159,16 +176,34 @@ pub(crate) fn orthonormalize_block(
             } else {
                 Vec::new()
             };
-            let mut c = work.c.as_mut().submatrix_mut(0, 0, nb, b);
+            // cᵀ = (Az)ᵀ q: with the b-row output faer's GEMM packs only the
+            // small n × b operand instead of repacking q (n × nb) every call.
+            let mut ct = work.c.as_mut().submatrix_mut(0, 0, b, nb);
             matmul(
-                c.rb_mut(),
+                ct.rb_mut(),
                 Accum::Replace,
-                q.transpose(),
-                az.as_ref(),
+                az.as_ref().transpose(),
+                q,
                 1.0,
                 par,
             );
-            matmul(z.rb_mut(), Accum::Add, q, c.as_ref(), -1.0, par);
+            let c = ct.as_ref().transpose();
+            if selective && pass == 0 {
+                let ratio = (0..b)
+                    .map(|j| {
+                        let c2: f64 = (0..nb).map(|i| c[(i, j)] * c[(i, j)]).sum();
+                        (c2 / before[j]).sqrt()
+                    })
+                    // NaN (a zero column) counts as large: keep the update.
+                    .fold(
+                        0.0,
+                        |m: f64, r| if r.is_nan() { f64::INFINITY } else { m.max(r) },
+                    );
+                if ratio < SKIP_UPDATE_BELOW {
+                    break;
+                }
+            }
+            matmul(z.rb_mut(), Accum::Add, q, c, -1.0, par);
             for j in 0..b {
                 for i in 0..nb {
                     coef[(i, j)] += c[(i, j)];
@@ -186,13 +221,14 @@ pub(crate) fn orthonormalize_block(
             }
         }
     }
-    // CholQR2 inside the block.
+    // CholQR inside the block (CholQR2 when the first pass is not
+    // well-conditioned).
     let mut rr = vec![0.0; b * b];
     for i in 0..b {
         rr[i * b + i] = 1.0;
     }
     let mut ok = true;
-    for _pass in 0..2 {
+    for pass in 0..2 {
         a.apply(az.as_mut(), z.as_ref(), par);
         let mut g = Mat::<f64>::zeros(b, b);
         matmul(
@@ -249,6 +285,9 @@ pub(crate) fn orthonormalize_block(
             }
         }
         rr = new;
+        if pass == 0 && dmax <= CHOLQR_ONE_PASS_COND * dmin {
+            break;
+        }
     }
     if ok {
         for i in 0..b {

@@ -12,6 +12,7 @@ use crate::block_orth::{orthonormalize_block, Known, OrthWork};
 use crate::mass::MassRef;
 use crate::shift_invert::ShiftInvert;
 use faer::linalg::matmul::matmul;
+use faer::reborrow::ReborrowMut;
 use faer::{Accum, Mat, MatRef, Par, Side};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -72,6 +73,7 @@ pub(crate) fn krylov_schur(
     let mut coef = Mat::<f64>::zeros(m_max + b, b);
     let mut rblk = Mat::<f64>::zeros(b, b);
     let mut mem = op.solve_buffer(b, par);
+    let mut restart_tmp = Mat::<f64>::zeros(ROW_CHUNK.min(n), m_max);
     let mut tol = prm.tol;
     let mut out = KsOutput {
         theta: vec![],
@@ -218,16 +220,18 @@ pub(crate) fn krylov_schur(
         let p = (k + (m - k) / 2).min(m - b);
         for r0 in (0..n).step_by(ROW_CHUNK) {
             let rows = ROW_CHUNK.min(n - r0);
-            let mut tmp = Mat::<f64>::zeros(rows, p);
+            let mut tmp = restart_tmp.as_mut().submatrix_mut(0, 0, rows, p);
             matmul(
-                tmp.as_mut(),
+                tmp.rb_mut(),
                 Accum::Replace,
                 v.as_ref().submatrix(r0, 0, rows, m),
                 y.as_ref().subcols(0, p),
                 1.0,
                 par,
             );
-            v.as_mut().submatrix_mut(r0, 0, rows, p).copy_from(&tmp);
+            v.as_mut()
+                .submatrix_mut(r0, 0, rows, p)
+                .copy_from(tmp.as_ref());
         }
         let resid = v.as_ref().subcols(m, b).to_owned();
         v.as_mut().subcols_mut(p, b).copy_from(&resid);
