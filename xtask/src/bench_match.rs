@@ -13,16 +13,20 @@
 //! `adjoint-zoomout` (reported as `adjoint` / `zoomout`), the same pipeline
 //! with the adjoint-coupled multi-start fit of `coupled_solve::joint`. Only the
 //! map `source → target` is evaluated (`C₁₂` in the paper), with exact
-//! geodesics on the target at farthest-point samples of the source (the
-//! paper's code evaluates on samples too; `--samples 0` evaluates every
-//! ground-truth vertex).
+//! geodesics on the target at farthest-point samples of the ground truth
+//! (the paper's code evaluates on samples too; `--samples 0` evaluates every
+//! ground-truth vertex). The samples are chosen among the ground-truth
+//! images on the target, so one set of distance rows per target shape serves
+//! every pair and method landing there; the rows are computed once (phase 2,
+//! after all maps) and kept in `--cache DIR/geodesic-rows`, keyed by the mesh
+//! content, so a rerun computes none.
 //!
 //! Direction: shape 1 / X = target, shape 2 / Y = source, so that
 //! `C₁₂ = C_{X,Y}` (`k × k`) is induced by the pointwise map `T : source →
 //! target` that is evaluated.
 
 use crate::protocol::dataset::{self, Dataset, Layout};
-use crate::protocol::geodesic_cache::{CachedGeodesic, Geodesics};
+use crate::protocol::geodesic_cache::{Geodesics, RowTable};
 use crate::protocol::pairs::select_pairs;
 use crate::protocol::report::{aggregate, peak_memory_bytes, write_report, PairResult, Report};
 use crate::protocol::{ground_truth, load_shape, CommonArgs, LoadedShape};
@@ -87,6 +91,29 @@ struct Args {
 /// One shape pair's results per `(method, refine)`.
 type PairOut = Vec<((String, String), PairResult)>;
 
+/// One shape pair's maps, before evaluation.
+struct PairMaps {
+    /// Source and target shape indices in the dataset.
+    src: usize,
+    tgt: usize,
+    /// Sampled ground-truth pairs `(source vertex, target vertex)`.
+    gt: Vec<(u32, u32)>,
+    /// The same sources' symmetric ground truth, if the dataset has one.
+    sym: Option<Vec<(u32, u32)>>,
+    /// `((method, refine), T : source → target, seconds)`.
+    maps: Vec<((String, String), PointMap, f64)>,
+}
+
+impl PairMaps {
+    /// Every ground-truth target vertex the evaluation queries.
+    fn sources(&self) -> impl Iterator<Item = u32> + '_ {
+        self.gt
+            .iter()
+            .chain(self.sym.iter().flatten())
+            .map(|&(_, x)| x)
+    }
+}
+
 fn params_for(method: Method, preset: &str) -> Result<Params> {
     let mut p = match preset {
         "scale-free" => Params::default(),
@@ -98,15 +125,18 @@ fn params_for(method: Method, preset: &str) -> Result<Params> {
     Ok(p)
 }
 
-/// Farthest-point sample indices into the ground-truth pair list, computed on
-/// the source positions of the pairs (Euclidean). Deterministic.
-fn sample_pairs(src: &LoadedShape, gt: &[(u32, u32)], n: usize) -> Vec<(u32, u32)> {
+/// Farthest-point samples of the ground-truth pair list, chosen among the
+/// **target** images `x*` (Euclidean, seeded at the first pair). The chosen
+/// `x*` therefore depend on the target shape only (for a fixed ground-truth
+/// layout), so the exact distance rows from them are shared by every pair and
+/// method landing on that target ([`RowTable`]). Deterministic.
+fn sample_pairs(tgt: &LoadedShape, gt: &[(u32, u32)], n: usize) -> Vec<(u32, u32)> {
     if n == 0 || n >= gt.len() {
         return gt.to_vec();
     }
     let pts: Vec<[f64; 3]> = gt
         .iter()
-        .map(|&(y, _)| src.mesh.positions[y as usize])
+        .map(|&(_, x)| tgt.mesh.positions[x as usize])
         .collect();
     let mut chosen = vec![0usize];
     let mut d: Vec<f64> = pts.iter().map(|p| dist2(*p, pts[0])).collect();
@@ -132,7 +162,7 @@ fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
 fn evaluate_map(
     src: &LoadedShape,
     tgt: &LoadedShape,
-    solver: &CachedGeodesic,
+    solver: &RowTable,
     map: &PointMap,
     gt: &GroundTruth,
     sym: Option<&GroundTruth>,
@@ -160,33 +190,41 @@ fn evaluate_map(
     })
 }
 
-fn run_pair(
-    args: &Args,
+/// The sampled ground truth of one pair and, if the dataset has symmetric
+/// correspondences, the symmetric images of the same source vertices.
+fn sampled_ground_truth(
     ds: &Dataset,
     src: &LoadedShape,
     tgt: &LoadedShape,
-    solver: &CachedGeodesic,
-    stages: &Mutex<BTreeMap<String, f64>>,
-) -> Result<PairOut> {
-    let k = args.k;
-    let t_gt = Instant::now();
+    samples: usize,
+) -> Result<(Vec<(u32, u32)>, Option<Vec<(u32, u32)>>)> {
     let gt_all = ground_truth(ds.layout, src, tgt)?;
-    let sampled = sample_pairs(src, &gt_all, args.samples);
-    let gt = GroundTruth::Pairs(sampled.clone());
+    let sampled = sample_pairs(tgt, &gt_all, samples);
     let sym = match (&src.vts, &tgt.sym_vts) {
         (Some(sv), Some(tsym)) => {
             let all: Vec<(u32, u32)> = mesh_io::gt_pairs_from_vts(tsym, sv)?;
             // keep the same sampled source vertices, in the same order
             let keep: std::collections::HashMap<u32, u32> = all.into_iter().collect();
-            Some(GroundTruth::Pairs(
+            Some(
                 sampled
                     .iter()
                     .map(|&(y, x)| (y, *keep.get(&y).unwrap_or(&x)))
                     .collect(),
-            ))
+            )
         }
         _ => None,
     };
+    Ok((sampled, sym))
+}
+
+fn run_pair(
+    args: &Args,
+    ds: &Dataset,
+    src: &LoadedShape,
+    tgt: &LoadedShape,
+    stages: &Mutex<BTreeMap<String, f64>>,
+) -> Result<Vec<((String, String), PointMap, f64)>> {
+    let k = args.k;
     let add = |name: &str, s: f64| {
         *stages
             .lock()
@@ -194,8 +232,6 @@ fn run_pair(
             .entry(name.into())
             .or_default() += s
     };
-    add("ground_truth", t_gt.elapsed().as_secs_f64());
-
     // Descriptors: X = target (shape 1), Y = source (shape 2).
     let t0 = Instant::now();
     let mut dopts = DescriptorOptions::default();
@@ -210,13 +246,7 @@ fn run_pair(
     let g = src.basis.project(dy.as_ref(), k);
     add("descriptors", t0.elapsed().as_secs_f64());
 
-    let mut out: PairOut = Vec::new();
-    let eval_one = |map: &PointMap, secs: f64| -> Result<PairResult> {
-        let te = Instant::now();
-        let r = evaluate_map(src, tgt, solver, map, &gt, sym.as_ref(), secs);
-        add("eval", te.elapsed().as_secs_f64());
-        r
-    };
+    let mut out = Vec::new();
     for name in &args.methods {
         let method = match name.as_str() {
             "standard" => Some(Method::Standard),
@@ -243,15 +273,12 @@ fn run_pair(
                     fmap_to_pointwise(&c12, &tgt.basis, &src.basis, Recovery::Spectral, Par::Seq)?;
                 let nn = t.elapsed().as_secs_f64();
                 add("pointwise", nn);
-                out.push(((name.clone(), "none".into()), eval_one(&pm, fit + nn)?));
+                out.push(((name.clone(), "none".into()), pm, fit + nn));
                 let t = Instant::now();
                 let icp = icp_refine(&c12, &tgt.basis, &src.basis, &IcpOptions::default())?;
                 let ti = t.elapsed().as_secs_f64();
                 add("icp", ti);
-                out.push((
-                    (name.clone(), "icp".into()),
-                    eval_one(&icp.point_map, fit + nn + ti)?,
-                ));
+                out.push(((name.clone(), "icp".into()), icp.point_map, fit + nn + ti));
             }
             None => {
                 // `zoomout`: fmap-core's pipeline (the modern reference);
@@ -275,10 +302,7 @@ fn run_pair(
                 };
                 let secs = t.elapsed().as_secs_f64();
                 add(&format!("{name}_pipeline"), secs);
-                out.push((
-                    (label.into(), "zoomout".into()),
-                    eval_one(&res.point_map, secs)?,
-                ));
+                out.push(((label.into(), "zoomout".into()), res.point_map, secs));
             }
         }
     }
@@ -342,14 +366,6 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
     } else {
         Geodesics::Heat
     });
-    let solvers: Vec<(usize, CachedGeodesic)> = needed
-        .iter()
-        .map(|&i| {
-            let s = shape(i);
-            Ok((i, CachedGeodesic::for_mesh(&s.mesh, geodesics)?))
-        })
-        .collect::<Result<_>>()?;
-    let solver = |i: usize| &solvers.iter().find(|(j, _)| *j == i).expect("solver").1;
     let stages = Mutex::new(BTreeMap::new());
     stages
         .lock()
@@ -367,15 +383,86 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
         );
         b
     };
-    let results: Vec<PairOut> = pairs
+    // Phase 1: every pair's maps (parallel over pairs).
+    let all_maps: Vec<PairMaps> = pairs
         .par_iter()
         .map(|&(s, t)| {
-            let r = run_pair(&args, &ds, shape(s), shape(t), solver(t), &stages);
+            let (src, tgt) = (shape(s), shape(t));
+            let t_gt = Instant::now();
+            let (gt, sym) = sampled_ground_truth(&ds, src, tgt, args.samples)?;
+            *stages
+                .lock()
+                .expect("stages")
+                .entry("ground_truth".into())
+                .or_default() += t_gt.elapsed().as_secs_f64();
+            let maps = run_pair(&args, &ds, src, tgt, &stages)?;
             bar.inc(1);
-            r
+            Ok(PairMaps {
+                src: s,
+                tgt: t,
+                gt,
+                sym,
+                maps,
+            })
         })
         .collect::<Result<_>>()?;
     bar.finish_and_clear();
+    // Phase 2: per target shape, the distance rows from its sampled `x*`
+    // (cached on disk), then every map landing there (parallel).
+    let mut targets: Vec<usize> = all_maps.iter().map(|p| p.tgt).collect();
+    targets.sort_unstable();
+    targets.dedup();
+    let mut results: Vec<Option<PairOut>> = vec![None; all_maps.len()];
+    let (mut rows_loaded, mut rows_computed) = (0usize, 0usize);
+    let geo_cache = args.common.cache.join("geodesic-rows");
+    for (ti, &t) in targets.iter().enumerate() {
+        let on_t: Vec<usize> = (0..all_maps.len())
+            .filter(|&p| all_maps[p].tgt == t)
+            .collect();
+        let sources: Vec<u32> = on_t.iter().flat_map(|&p| all_maps[p].sources()).collect();
+        let tgt = shape(t);
+        args.common.progress(format!(
+            "  geodesics on {} ({}/{}) …",
+            tgt.name,
+            ti + 1,
+            targets.len()
+        ));
+        let t_rows = Instant::now();
+        let (table, st) = RowTable::build(&tgt.mesh, geodesics, &sources, Some(&geo_cache))
+            .with_context(|| format!("geodesic rows on {}", tgt.name))?;
+        rows_loaded += st.loaded;
+        rows_computed += st.computed;
+        *stages
+            .lock()
+            .expect("stages")
+            .entry("geodesic_rows".into())
+            .or_default() += t_rows.elapsed().as_secs_f64();
+        let t_eval = Instant::now();
+        let jobs: Vec<(usize, usize)> = on_t
+            .iter()
+            .flat_map(|&p| (0..all_maps[p].maps.len()).map(move |m| (p, m)))
+            .collect();
+        let evaluated: Vec<(usize, (String, String), PairResult)> = jobs
+            .par_iter()
+            .map(|&(p, m)| {
+                let pm = &all_maps[p];
+                let (key, map, secs) = &pm.maps[m];
+                let gt = GroundTruth::Pairs(pm.gt.clone());
+                let sym = pm.sym.clone().map(GroundTruth::Pairs);
+                let r = evaluate_map(shape(pm.src), tgt, &table, map, &gt, sym.as_ref(), *secs)?;
+                Ok((p, key.clone(), r))
+            })
+            .collect::<Result<_>>()?;
+        for (p, key, r) in evaluated {
+            results[p].get_or_insert_with(Vec::new).push((key, r));
+        }
+        *stages
+            .lock()
+            .expect("stages")
+            .entry("eval".into())
+            .or_default() += t_eval.elapsed().as_secs_f64();
+    }
+    let results: Vec<PairOut> = results.into_iter().map(Option::unwrap_or_default).collect();
     let mut keys: Vec<(String, String)> = Vec::new();
     for r in &results {
         for (k, _) in r {
@@ -404,7 +491,8 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
             "landmarks": args.landmarks, "samples": args.samples, "weights": args.weights, "geodesics": geodesics,
             "pairs": n_pairs, "seed": args.common.seed,
             "shard": args.common.shard, "data": root.display().to_string(),
-            "pointwise": "nearest neighbours (spectral)", "icp_iterations": IcpOptions::default().max_iter,
+            "pointwise": "nearest neighbours (spectral)", "sampling": "farthest points among the target-side ground-truth images",
+            "geodesic_rows": {"loaded": rows_loaded, "computed": rows_computed, "cache": geo_cache.display().to_string()}, "icp_iterations": IcpOptions::default().max_iter,
         }),
         methods,
         stage_seconds: stages.into_inner().expect("stages"),
