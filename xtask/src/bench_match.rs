@@ -91,17 +91,23 @@ struct Args {
 /// One shape pair's results per `(method, refine)`.
 type PairOut = Vec<((String, String), PairResult)>;
 
+/// Ground-truth pairs `(source vertex, target vertex)`.
+type GtPairs = Vec<(u32, u32)>;
+
+/// `((method, refine), T : source → target, seconds)`.
+type MethodMap = ((String, String), PointMap, f64);
+
 /// One shape pair's maps, before evaluation.
 struct PairMaps {
     /// Source and target shape indices in the dataset.
     src: usize,
     tgt: usize,
-    /// Sampled ground-truth pairs `(source vertex, target vertex)`.
-    gt: Vec<(u32, u32)>,
+    /// Sampled ground-truth pairs.
+    gt: GtPairs,
     /// The same sources' symmetric ground truth, if the dataset has one.
-    sym: Option<Vec<(u32, u32)>>,
-    /// `((method, refine), T : source → target, seconds)`.
-    maps: Vec<((String, String), PointMap, f64)>,
+    sym: Option<GtPairs>,
+    /// One entry per `(method, refine)`.
+    maps: Vec<MethodMap>,
 }
 
 impl PairMaps {
@@ -197,7 +203,7 @@ fn sampled_ground_truth(
     src: &LoadedShape,
     tgt: &LoadedShape,
     samples: usize,
-) -> Result<(Vec<(u32, u32)>, Option<Vec<(u32, u32)>>)> {
+) -> Result<(GtPairs, Option<GtPairs>)> {
     let gt_all = ground_truth(ds.layout, src, tgt)?;
     let sampled = sample_pairs(tgt, &gt_all, samples);
     let sym = match (&src.vts, &tgt.sym_vts) {
@@ -223,7 +229,7 @@ fn run_pair(
     src: &LoadedShape,
     tgt: &LoadedShape,
     stages: &Mutex<BTreeMap<String, f64>>,
-) -> Result<Vec<((String, String), PointMap, f64)>> {
+) -> Result<Vec<MethodMap>> {
     let k = args.k;
     let add = |name: &str, s: f64| {
         *stages

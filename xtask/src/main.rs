@@ -9,6 +9,7 @@ mod bench_consistency;
 mod bench_eigs;
 mod bench_match;
 mod bench_recovery;
+mod bench_scale;
 mod fixtures;
 mod merge_reports;
 mod protocol;
@@ -57,6 +58,11 @@ const COMMANDS: &[(&str, &str, Cmd)] = &[
         "bench-recovery",
         "pointwise recovery: NN vs RMC15 vs change of basis (Figures 5, 8, 9)",
         bench_recovery::run,
+    ),
+    (
+        "bench-scale",
+        "default pipeline on a pair subdivided to a given size, print JSON",
+        bench_scale::run,
     ),
     (
         "reproduce",
