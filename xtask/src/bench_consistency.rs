@@ -10,7 +10,7 @@ use anyhow::{Context, Result};
 use clap::Parser;
 use consistency::figures::{write_highlight_figures, FigureOptions};
 use consistency::{
-    cycle_report, highlight_deformations, shape_difference_modes, CollectionShape,
+    cycle_report, highlight_deformations, shape_difference_modes, CollectionShape, EpsilonRule,
     HighlightOptions, InnerProduct, ShapeCollection,
 };
 use serde_json::json;
@@ -48,6 +48,19 @@ struct Args {
     /// Tile size in pixels of one rendered view.
     #[arg(long, default_value_t = 256)]
     tile: u32,
+    /// ε rule of Algorithm 1: `relative` (keep functions whose RMS relative
+    /// map inconsistency is ≤ `--tol`) or `gap` (largest spectral gap, the
+    /// old default).
+    #[arg(long, default_value = "relative")]
+    epsilon: String,
+    /// Tolerance of the `relative` ε rule.
+    #[arg(long, default_value_t = 0.1)]
+    tol: f64,
+    /// With `.vts` ground truth: build C_ij by a dense nearest-neighbour
+    /// filled pointwise map (`dense`) instead of least squares on the listed
+    /// pairs (`lsq`, default).
+    #[arg(long, default_value = "lsq")]
+    fit: String,
 }
 
 /// Angular supports of the two deformations of `mesh_gen::figure4_spheres`
@@ -76,8 +89,21 @@ fn l2_fraction(f: &[f64], mass: &[f64], inside: impl Fn(usize) -> bool) -> f64 {
     }
 }
 
+fn epsilon_rule(args: &Args) -> Result<EpsilonRule> {
+    match args.epsilon.as_str() {
+        "relative" if args.tol > 0.0 && args.tol.is_finite() => Ok(EpsilonRule::RelativeResidual {
+            tol: args.tol,
+            min_k: 10,
+        }),
+        "relative" => anyhow::bail!("--tol must be positive, got {}", args.tol),
+        "gap" => Ok(EpsilonRule::LargestGap { min_k: 10 }),
+        other => anyhow::bail!("unknown --epsilon `{other}` (relative, gap)"),
+    }
+}
+
 fn options(args: &Args) -> HighlightOptions {
     let mut o = HighlightOptions::default();
+    o.epsilon = epsilon_rule(args).unwrap_or_default();
     o.inner_product = if args.conformal {
         InnerProduct::Conformal
     } else {
@@ -167,6 +193,7 @@ fn figure4(args: &Args, cache: &BasisCache, out: &Path) -> Result<serde_json::Va
         "k": h.k,
         "epsilon": h.epsilon,
         "scores": h.scores,
+        "highlight_map_inconsistency": h.map_inconsistency,
         "wc_low_spectrum": &h.wc_spectrum[..(2 * args.m).min(h.wc_spectrum.len())],
         "function_region_fractions": function_fractions,
         "seconds_algorithm1": seconds,
@@ -216,13 +243,36 @@ fn collection(args: &Args, cache: &BasisCache, out: &Path) -> Result<serde_json:
         .iter()
         .map(|s| s.mesh.clone().expect("mesh"))
         .collect();
-    let col = ShapeCollection::from_pointwise(shapes, args.m, |i, j| match ds.layout {
-        Layout::Identity => (0..meshes[j].n_vertices() as u32).collect(),
-        Layout::Corres => consistency::manifest::dense_map_from_vts(&meshes[j], &vts[j], &vts[i]),
-    })?;
+    let mut fit = serde_json::Value::Null;
+    let col = match (ds.layout, args.fit.as_str()) {
+        (Layout::Identity, _) => ShapeCollection::from_pointwise(shapes, args.m, |_, j| {
+            (0..meshes[j].n_vertices() as u32).collect()
+        })?,
+        (Layout::Corres, "dense") => ShapeCollection::from_pointwise(shapes, args.m, |i, j| {
+            consistency::manifest::dense_map_from_vts(&meshes[j], &vts[j], &vts[i])
+        })?,
+        (Layout::Corres, "lsq") => {
+            let (col, report) = ShapeCollection::from_correspondences(
+                shapes,
+                args.m,
+                consistency::manifest::MAX_FIT_CONDITION,
+                |i, j| consistency::manifest::vts_pairs(&vts[i], &vts[j]),
+            )?;
+            fit = serde_json::to_value(&report)?;
+            col
+        }
+        (_, other) => anyhow::bail!("unknown --fit `{other}` (lsq, dense)"),
+    };
     let t0 = Instant::now();
     let h = highlight_deformations(&col, &options(args))?;
     let seconds = t0.elapsed().as_secs_f64();
+    args.common.progress(format!(
+        "  W^C: k = {} of {} (eps = {:.3e}); top scores {:?}",
+        h.k,
+        col.m,
+        h.epsilon,
+        &h.scores[..h.scores.len().min(5)]
+    ));
     let cyc = cycle_report(&col, options(args).inner_product, 2000)?;
     let mut fo = FigureOptions::default();
     fo.tile = args.tile;
@@ -249,9 +299,12 @@ fn collection(args: &Args, cache: &BasisCache, out: &Path) -> Result<serde_json:
         "k": h.k,
         "epsilon": h.epsilon,
         "scores": h.scores,
+        "highlight_map_inconsistency": h.map_inconsistency,
         "wc_low_spectrum": &h.wc_spectrum[..(2 * args.m).min(h.wc_spectrum.len())],
         "seconds_algorithm1": seconds,
         "cycle": cyc,
+        "map_fit": args.fit,
+        "fit_report": fit,
         "contact_sheet": figs.contact_sheet.display().to_string(),
     }))
 }
@@ -259,6 +312,7 @@ fn collection(args: &Args, cache: &BasisCache, out: &Path) -> Result<serde_json:
 /// Entry point; `args[0]` is the command name.
 pub fn run(args: Vec<String>) -> Result<ExitCode> {
     let args = Args::parse_from(args);
+    let rule = epsilon_rule(&args)?;
     args.common.init_threads();
     let out = args.common.out_dir("bench-consistency");
     let cache = args.common.basis_cache();
@@ -287,7 +341,7 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         dataset: coll["dataset"].as_str().unwrap_or("").to_string(),
         dataset_description: "shape collection for Algorithm 1".into(),
         n_pairs: n_shapes * n_shapes.saturating_sub(1),
-        settings: json!({"m": args.m, "conformal": args.conformal, "n_functions": args.n_functions, "epsilon_rule": "largest_gap(min_k=10)"}),
+        settings: json!({"m": args.m, "conformal": args.conformal, "n_functions": args.n_functions, "epsilon_rule": rule, "map_fit": args.fit}),
         methods: vec![],
         stage_seconds: stages,
         peak_memory_bytes: peak_memory_bytes(),

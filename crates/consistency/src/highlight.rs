@@ -10,13 +10,36 @@ use faer::{Mat, Side};
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum EpsilonRule {
-    /// Automatic: the largest gap in the low spectrum of `W^C`. Among the
-    /// smallest `m + 1` eigenvalues `μ_0 ≤ … ≤ μ_m` (normalised by the
-    /// largest eigenvalue), pick `k ∈ [min_k, m]` maximising
-    /// `μ_k − μ_{k−1}` and set `ε = μ_{k−1}`, so `F` has `k` columns. This
-    /// mechanises the paper's manual choice ("the largest value smaller
-    /// than the k-th eigenvalue at which a significant deviation from zero
-    /// occurs", §8.1).
+    /// Automatic, in a dimensionless unit (the default): keep the functions
+    /// whose **relative** map inconsistency is at most `tol`,
+    ///
+    /// ```text
+    /// Σ_{i≠j} ‖C_ij f_i − f_j‖² / Σ_{i≠j} ‖f_j‖² = μ / (n − 1) ≤ tol²
+    /// ```
+    ///
+    /// (for unit `f`, `Σ_{i≠j} ‖f_j‖² = n − 1`), i.e. `ε = tol² (n − 1)`;
+    /// `k` is clamped to `[min(min_k, m), m]`. This is the paper's "largest
+    /// value smaller than the k-th eigenvalue at which a significant
+    /// deviation from zero occurs" (§8.1) with "significant" fixed once as
+    /// an RMS transport error of `tol` (default 0.1 = 10 %), independent of
+    /// the dataset, the number of shapes and the mesh scale.
+    RelativeResidual {
+        /// RMS relative residual allowed (default 0.1).
+        tol: f64,
+        /// Smallest admissible subspace dimension (default 10).
+        min_k: usize,
+    },
+    /// The largest gap in the low spectrum of `W^C`. Among the smallest
+    /// `m + 1` eigenvalues `μ_0 ≤ … ≤ μ_m` (normalised by the largest
+    /// eigenvalue), pick `k ∈ [min_k, m]` maximising `μ_k − μ_{k−1}` and set
+    /// `ε = μ_{k−1}`, so `F` has `k` columns.
+    ///
+    /// Caveat: with truncated bases the eigenvalues rise smoothly from ≈ 0
+    /// to the inconsistent level `2n` near index `m`, so the largest step is
+    /// usually the last one and this rule keeps (almost) all of `R^m`,
+    /// including band-edge functions that are inconsistent under the maps
+    /// themselves; their `V^X` scores then dominate the highlights (seen on
+    /// TOSCA horses, k = 60 of 60, and FAUST, k = 55). Kept for comparison.
     LargestGap {
         /// Smallest admissible subspace dimension (default 10).
         min_k: usize,
@@ -29,7 +52,10 @@ pub enum EpsilonRule {
 
 impl Default for EpsilonRule {
     fn default() -> Self {
-        EpsilonRule::LargestGap { min_k: 10 }
+        EpsilonRule::RelativeResidual {
+            tol: 0.1,
+            min_k: 10,
+        }
     }
 }
 
@@ -39,7 +65,8 @@ impl Default for EpsilonRule {
 pub struct HighlightOptions {
     /// Inner product of the adjoints (default area, the paper's Algorithm 1).
     pub inner_product: InnerProduct,
-    /// ε rule (default [`EpsilonRule::LargestGap`] with `min_k = 10`).
+    /// ε rule (default [`EpsilonRule::RelativeResidual`] with `tol = 0.1`,
+    /// `min_k = 10`).
     pub epsilon: EpsilonRule,
     /// How many highlight functions to return, largest inconsistency first
     /// (default 5, as in the paper's Figure 7).
@@ -68,6 +95,11 @@ pub struct Highlights {
     /// Eigenvalues of `Fᵀ V^X F`, **descending** (the inconsistency under the
     /// adjoints of each highlight function; `k` values).
     pub scores: Vec<f64>,
+    /// `map_inconsistency[t] = (F b_t)ᵀ W^C (F b_t) ≤ ε`: how inconsistent
+    /// highlight function `t` is under the maps themselves (compare with
+    /// `scores[t]`; a highlight is informative when its score is well above
+    /// this). One value per returned function.
+    pub map_inconsistency: Vec<f64>,
     /// `coefficients[t]` is `F b_t` split per shape: `coefficients[t][i]` has
     /// the `m` spectral coefficients of highlight function `t` on shape `i`
     /// (`t < n_functions`). Unit norm over the whole collection.
@@ -113,10 +145,28 @@ pub(crate) fn sym_eig(q: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>), ConsistencyE
 }
 
 /// Chooses the subspace dimension `k` from the ascending spectrum `mu` of
-/// `W^C` by `rule`, for basis size `m`. Returns `(k, ε)`.
-pub fn choose_epsilon(mu: &[f64], m: usize, rule: EpsilonRule) -> (usize, f64) {
+/// `W^C` (`n·m` values) by `rule`, for `n` shapes and basis size `m`.
+/// Returns `(k, ε)` with `1 ≤ k ≤ mu.len()`. Cost O(m).
+///
+/// # Panics
+/// If `mu` is empty.
+pub fn choose_epsilon(mu: &[f64], n: usize, m: usize, rule: EpsilonRule) -> (usize, f64) {
     let total = mu.len();
+    assert!(total > 0, "empty spectrum");
     match rule {
+        EpsilonRule::RelativeResidual { tol, min_k } => {
+            let eps = tol * tol * n.saturating_sub(1).max(1) as f64;
+            let hi = m.clamp(1, total);
+            let lo = min_k.clamp(1, hi);
+            let k = mu.iter().take(hi).take_while(|&&v| v <= eps).count();
+            if k < lo {
+                // Fewer than `min_k` functions pass: take `min_k` and report
+                // the ε that admits them.
+                (lo, mu[lo - 1])
+            } else {
+                (k, eps)
+            }
+        }
         EpsilonRule::Fixed(eps) => {
             let k = mu.iter().take_while(|&&v| v <= eps).count().max(1);
             (k, eps)
@@ -182,7 +232,7 @@ pub fn highlight_deformations(
     };
     let wc = consistency_form(&crop(&col.maps), m);
     let (mu, vecs) = sym_eig(&wc)?;
-    let (k, epsilon) = choose_epsilon(&mu, m, opts.epsilon);
+    let (k, epsilon) = choose_epsilon(&mu, n, m, opts.epsilon);
     let f = vecs.as_ref().subcols(0, k).to_owned();
     let evals: Vec<&[f64]> = (0..n).map(|i| col.eigenvalues(i)).collect();
     let x = crop(&adjoint_table(&col.maps, &evals, opts.inner_product)?);
@@ -194,9 +244,11 @@ pub fn highlight_deformations(
     let mut scores = s.clone();
     scores.reverse();
     let mut coefficients = Vec::with_capacity(n_out);
+    let mut map_inconsistency = Vec::with_capacity(n_out);
     for t in 0..n_out {
         let col_idx = k - 1 - t;
         let bt = b.as_ref().subcols(col_idx, 1);
+        map_inconsistency.push((0..k).map(|c| bt[(c, 0)] * bt[(c, 0)] * mu[c]).sum());
         let g = &f * bt;
         // Sign rule: the entry of largest magnitude is positive.
         let mut big = 0.0f64;
@@ -223,6 +275,7 @@ pub fn highlight_deformations(
         epsilon,
         k,
         scores,
+        map_inconsistency,
         coefficients,
     })
 }

@@ -37,7 +37,7 @@ pub mod manifest;
 pub mod pairwise;
 pub mod quadratic;
 
-pub use collection::{CollectionShape, ShapeCollection};
+pub use collection::{CollectionShape, FitReport, ShapeCollection};
 pub use cycle::{cycle_report, CycleReport};
 pub use highlight::{highlight_deformations, EpsilonRule, HighlightOptions, Highlights};
 pub use latent::latent_basis;
@@ -106,6 +106,16 @@ pub enum ConsistencyError {
         path: std::path::PathBuf,
         /// What went wrong.
         message: String,
+    },
+    /// A least-squares map fit from sparse correspondences is ill-posed.
+    #[error("fitting C_{from}{to} from correspondences: {reason}")]
+    IllPosedFit {
+        /// Source shape.
+        from: usize,
+        /// Target shape.
+        to: usize,
+        /// What failed (condition number or residual).
+        reason: String,
     },
     /// The dense symmetric eigen-decomposition did not converge.
     #[error("dense symmetric eigen-decomposition failed")]

@@ -7,7 +7,7 @@
 //!   "correspondence": "identity",
 //!   "m": 60,
 //!   "inner_product": "area",
-//!   "epsilon": { "largest_gap": { "min_k": 10 } },
+//!   "epsilon": { "relative_residual": { "tol": 0.1, "min_k": 10 } },
 //!   "n_functions": 5,
 //!   "up": "y"
 //! }
@@ -17,9 +17,11 @@
 //! `"identity"` (shared connectivity: vertex `i` ↔ vertex `i`) or
 //! `{ "vts": ["a.vts", "b.vts", …] }`, one 1-based `.vts` per shape into a
 //! common index space (`A.vts[k] ↔ B.vts[k]`, TOSCA_r / SCAPE_a style).
-//! With `.vts` ground truth, vertices not listed in a shape's `.vts` take the
-//! correspondence of the nearest listed vertex of the same shape (Euclidean),
-//! so that every `T_ji` is a full pointwise map.
+//! With `.vts` ground truth the maps are fitted by area-weighted least
+//! squares on the listed pairs only
+//! ([`ShapeCollection::from_correspondences`]); no dense pointwise map is
+//! invented for the unlisted vertices ([`dense_map_from_vts`] is kept for
+//! comparison).
 
 use crate::collection::{CollectionShape, ShapeCollection};
 use crate::highlight::{EpsilonRule, HighlightOptions};
@@ -66,7 +68,7 @@ pub struct CollectionManifest {
     /// Adjoint inner product (default area).
     #[serde(default)]
     pub inner_product: InnerProduct,
-    /// ε rule (default largest gap).
+    /// ε rule (default [`EpsilonRule::RelativeResidual`], `tol = 0.1`).
     #[serde(default)]
     pub epsilon: EpsilonRule,
     /// Number of highlight functions (default 5).
@@ -174,15 +176,24 @@ pub fn load_collection(
                 let n = s.basis.n_vertices();
                 vts.push(mesh_io::read_vts(&path, Some(n)).map_err(|e| io_err(&path, e))?);
             }
-            let meshes: Vec<mesh_io::TriMesh> = shapes
-                .iter()
-                .map(|s| s.mesh.clone().expect("loaded above"))
-                .collect();
-            ShapeCollection::from_pointwise(shapes, manifest.m, |i, j| {
-                dense_map_from_vts(&meshes[j], &vts[j], &vts[i])
+            ShapeCollection::from_correspondences(shapes, manifest.m, MAX_FIT_CONDITION, |i, j| {
+                vts_pairs(&vts[i], &vts[j])
             })
+            .map(|(col, _report)| col)
         }
     }
+}
+
+/// Largest admitted condition number of the least-squares Gram matrix when
+/// fitting maps from `.vts` pairs (see
+/// [`ShapeCollection::from_correspondences`]); the TOSCA_r horses give ≈ 4.
+pub const MAX_FIT_CONDITION: f64 = 1e6;
+
+/// Corresponded vertex pairs `(x ∈ A, y ∈ B)` from two `.vts` lists into a
+/// common index space (`a_vts[k] ↔ b_vts[k]`, 0-based after reading); the
+/// shorter list bounds `k`. Cost O(K).
+pub fn vts_pairs(a_vts: &[u32], b_vts: &[u32]) -> Vec<(u32, u32)> {
+    a_vts.iter().copied().zip(b_vts.iter().copied()).collect()
 }
 
 /// The full pointwise map `T : B → A` (`target[y] = x`, one entry per vertex
