@@ -23,9 +23,10 @@
 //! are parsed straight from the bytes (SWAR digits, Clinger / Eisel–Lemire
 //! floats bit-identical to `str::parse::<f64>`, which remains the fallback
 //! for every other spelling); all other lines use the general tokenizer.
-//! [`crate::read_mesh`] streams the file through a reused 256 KiB buffer cut
-//! at line boundaries and falls back to [`parse_off`] on the whole file for
-//! any error, so results and errors are the same.
+//! [`crate::read_mesh`] streams the file through a reused buffer cut at line
+//! boundaries (decoded in parallel parts when the rayon pool has several
+//! threads) and falls back to [`parse_off`] on the whole file for any
+//! error, so results and errors are the same.
 
 use std::io::{Read, Write};
 use std::path::Path;
@@ -33,6 +34,9 @@ use std::path::Path;
 use crate::error::{Location, MeshIoError, Result};
 use crate::text::{parse_f64, parse_i64, parse_u64, show, TokenLines};
 use crate::TriMesh;
+
+#[path = "off_par.rs"]
+mod par;
 
 #[derive(Default, Clone, Copy)]
 struct Flags {
@@ -256,9 +260,25 @@ impl Body {
     fn lines(&mut self, seg: &[u8], line0: usize, h: &Head, file: &Path) -> Result<(bool, usize)> {
         let mut lines = TokenLines::with_line(seg, line0);
         let mut buf: Vec<&[u8]> = Vec::with_capacity(16);
+        let done = self.vertex_lines(&mut lines, &mut buf, h.nv, h, file)?
+            && self.face_lines(&mut lines, &mut buf, h.nf, h, file)?;
+        Ok((done, lines.line()))
+    }
+
+    /// Vertex records while `self.vi < limit` (`limit ≤ h.nv`). `Ok(true)`
+    /// once `self.vi == limit`, `Ok(false)` if the input ends first.
+    #[inline]
+    fn vertex_lines<'a>(
+        &mut self,
+        lines: &mut TokenLines<'a>,
+        buf: &mut Vec<&'a [u8]>,
+        limit: usize,
+        h: &Head,
+        file: &Path,
+    ) -> Result<bool> {
         let flags = h.flags;
         let plain = self.fast && !flags.colors && !flags.texcoords;
-        while self.vi < h.nv {
+        while self.vi < limit {
             if plain {
                 let fast = if flags.normals {
                     fast_floats::<6>(lines.rest()).map(|(v, n)| {
@@ -277,26 +297,41 @@ impl Body {
                     continue;
                 }
             }
-            if !lines.next_into(&mut buf) {
-                return Ok((false, lines.line()));
+            if !lines.next_into(buf) {
+                return Ok(false);
             }
-            self.vertex(&buf, Location::Line(lines.line()), h, file)?;
+            self.vertex(buf, Location::Line(lines.line()), h, file)?;
             self.vi += 1;
         }
-        while self.fi < h.nf {
+        Ok(true)
+    }
+
+    /// Face records while `self.fi < limit` (`limit ≤ h.nf`), indices
+    /// checked against `h.nv`. `Ok(true)` once `self.fi == limit`,
+    /// `Ok(false)` if the input ends first.
+    #[inline]
+    fn face_lines<'a>(
+        &mut self,
+        lines: &mut TokenLines<'a>,
+        buf: &mut Vec<&'a [u8]>,
+        limit: usize,
+        h: &Head,
+        file: &Path,
+    ) -> Result<bool> {
+        while self.fi < limit {
             if let Some((t, n)) = fast_tri(lines.rest(), h.nv).filter(|_| self.fast) {
                 self.faces.push(t);
                 lines.skip_line(n);
                 self.fi += 1;
                 continue;
             }
-            if !lines.next_into(&mut buf) {
-                return Ok((false, lines.line()));
+            if !lines.next_into(buf) {
+                return Ok(false);
             }
-            self.face(&buf, Location::Line(lines.line()), h, file)?;
+            self.face(buf, Location::Line(lines.line()), h, file)?;
             self.fi += 1;
         }
-        Ok((true, lines.line()))
+        Ok(true)
     }
 
     /// One tokenized vertex line (general path).
@@ -474,17 +509,23 @@ fn fast_tri(r: &[u8], nv: usize) -> Option<([u32; 3], usize)> {
 }
 
 /// Streaming reader behind [`crate::read_mesh`] for `.off` files: decodes
-/// the file through one reused 256 KiB buffer cut at line boundaries (no
-/// whole-file buffer), with exactly [`parse_off`]'s line logic. Any error,
-/// or a header longer than 64 KiB, re-reads the file and runs
+/// the file through one reused buffer cut at line boundaries (no
+/// whole-file buffer), with exactly [`parse_off`]'s line logic. With more
+/// than one thread in the current rayon pool, each (1 MiB) buffer is cut
+/// into up to `4 × threads` (≤ 8) parts decoded in parallel and merged in
+/// file order ([`par`]); with one thread, a 256 KiB buffer decoded in turn.
+/// Any error, or a header longer than 64 KiB, re-reads the file and runs
 /// [`parse_off`], so results and errors are exactly [`parse_off`]'s.
 ///
 /// # Errors
 /// As [`parse_off`], plus [`MeshIoError::Io`].
 ///
 /// # Performance
-/// O(file size), one pass; allocates the output (capacities bounded by the
-/// file size) and the buffer (grown only for a line longer than it).
+/// O(file size) work, one pass; allocates the output (capacities bounded by
+/// the file size), the buffer (grown only for a line longer than it) and
+/// per-part scratch output (≤ part bytes / 5 records, copied once). No
+/// threads of its own: parts run as `rayon::join` tasks of the caller's
+/// pool.
 pub(crate) fn read_off_path(path: &Path) -> Result<TriMesh> {
     if let Some(mesh) = stream_off(path) {
         return Ok(mesh);
@@ -493,9 +534,52 @@ pub(crate) fn read_off_path(path: &Path) -> Result<TriMesh> {
     parse_off(&data, path)
 }
 
-/// The streaming path; `None` = "use the general path".
+/// The streaming path; `None` = "use the general path". With more than one
+/// thread in the current rayon pool, each buffer is decoded in parallel parts
+/// ([`par`]); the loop itself then runs on a pool thread (`rayon::scope`), so
+/// that the parts are stolen by the pool's other threads rather than injected
+/// from outside for every buffer.
 fn stream_off(path: &Path) -> Option<TriMesh> {
-    let mut ch = crate::stream::Chunked::open(path)?;
+    let threads = rayon::current_num_threads();
+    if threads <= 1 {
+        return stream_off_with(path, PAR_OFF);
+    }
+    let split = par::Split {
+        pieces: (PIECES_PER_THREAD * threads).min(MAX_PIECES),
+        ..PAR_OFF
+    };
+    rayon::scope(|_| stream_off_with(path, split))
+}
+
+/// Parts per buffer are bounded so that the scratch output stays small.
+const MAX_PIECES: usize = 8;
+
+/// Several parts per thread: a pool thread that wakes up late steals fewer
+/// parts instead of holding up the buffer (rayon work stealing balances).
+const PIECES_PER_THREAD: usize = 4;
+
+/// Sequential split (one part) with the production part size.
+const PAR_OFF: par::Split = par::Split {
+    pieces: 1,
+    min_piece: 32 * 1024,
+    step: usize::MAX,
+    buffer: PAR_BUFFER,
+};
+
+/// Read buffer of the parallel path (L2-resident; with 2 threads, 8 parts
+/// of ~128 KiB, ~0.1 ms of decoding each). Larger than the sequential
+/// [`crate::stream::CHUNK`] so that there are fewer `rayon::join` rounds
+/// per file; its first fill costs ~256 page faults per call.
+const PAR_BUFFER: usize = 1024 * 1024;
+
+/// [`stream_off`] with an explicit split (tests use tiny parts).
+fn stream_off_with(path: &Path, split: par::Split) -> Option<TriMesh> {
+    let cap = if split.pieces > 1 {
+        split.buffer
+    } else {
+        crate::stream::CHUNK
+    };
+    let mut ch = crate::stream::Chunked::open_with(path, cap)?;
     ch.fill(64 * 1024)?;
     let head = parse_head(ch.avail(), ch.len(), path).ok()?;
     // The counts line must have ended inside what was read.
@@ -505,25 +589,45 @@ fn stream_off(path: &Path) -> Option<TriMesh> {
     ch.consume(head.body);
     let mut line = head.line;
     let mut body = Body::new(&head);
+    let mut scratch = par::Scratch::new();
     loop {
         ch.fill_more()?;
         let avail = ch.avail();
-        let seg = if ch.at_eof() {
-            avail.len()
+        // At most `split.step` bytes per step if a line ends in them.
+        let lim = avail.len().min(split.step);
+        let seg = if ch.at_eof() && lim == avail.len() {
+            lim
         } else {
-            match avail.iter().rposition(|&b| b == b'\n') {
+            let first_after = || {
+                avail[lim..]
+                    .iter()
+                    .position(|&b| b == b'\n')
+                    .map(|k| lim + k)
+            };
+            match avail[..lim]
+                .iter()
+                .rposition(|&b| b == b'\n')
+                .or_else(first_after)
+            {
                 Some(k) => k + 1,
+                None if ch.at_eof() => avail.len(),
                 None => continue, // a line longer than the buffer: grow
             }
         };
-        let (done, l) = body.lines(&avail[..seg], line, &head, path).ok()?;
+        let last = ch.at_eof() && seg == avail.len();
+        let done = if split.pieces > 1 {
+            par::decode(&mut body, &avail[..seg], &head, path, split, &mut scratch)?
+        } else {
+            let (done, l) = body.lines(&avail[..seg], line, &head, path).ok()?;
+            line = l;
+            done
+        };
         if done {
             return Some(body.finish());
         }
-        if ch.at_eof() {
+        if last {
             return None; // truncated: parse_off reports it
         }
-        line = l;
         ch.consume(seg);
     }
 }
@@ -660,7 +764,64 @@ mod fast_path_tests {
                 s.is_ok()
             ),
         }
+        par_agrees(&p, &g)?;
         Ok(g.is_ok())
+    }
+
+    /// A rayon pool with a single thread (parallel parts run in turn).
+    fn one_thread_pool() -> &'static rayon::ThreadPool {
+        static POOL: std::sync::OnceLock<rayon::ThreadPool> = std::sync::OnceLock::new();
+        POOL.get_or_init(|| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(1)
+                .build()
+                .unwrap()
+        })
+    }
+
+    /// The parallel streaming decoder with tiny parts (every line boundary
+    /// is a candidate cut) gives the general path's mesh bit for bit, or
+    /// `None` exactly when the general path fails (the caller then reports
+    /// `parse_off`'s error, checked in [`agree`]); in the global pool and in
+    /// a one-thread pool.
+    fn par_agrees(p: &Path, g: &Result<TriMesh>) -> std::result::Result<(), TestCaseError> {
+        let tiny = |pieces, step| par::Split {
+            pieces,
+            min_piece: 1,
+            step,
+            buffer: 4096,
+        };
+        // Small steps (97, 211, 61, 150 bytes) start parts in the face
+        // section too.
+        let runs = [
+            stream_off_with(p, tiny(2, usize::MAX)),
+            stream_off_with(p, tiny(3, usize::MAX)),
+            stream_off_with(p, tiny(8, usize::MAX)),
+            stream_off_with(p, tiny(2, 97)),
+            stream_off_with(p, tiny(3, 211)),
+            stream_off_with(p, tiny(1, 61)),
+            one_thread_pool().install(|| stream_off_with(p, tiny(4, 150))),
+            one_thread_pool().install(|| stream_off(p)),
+        ];
+        for (i, r) in runs.iter().enumerate() {
+            match (g, r) {
+                (Ok(g), Some(r)) => {
+                    prop_assert_eq!(bits(g), bits(r), "run {}", i);
+                    prop_assert_eq!(&g.faces, &r.faces, "run {}", i);
+                    prop_assert_eq!(&g.colors, &r.colors, "run {}", i);
+                    prop_assert_eq!(&g.normals.is_some(), &r.normals.is_some());
+                }
+                (Err(_), None) => {}
+                _ => prop_assert!(
+                    false,
+                    "run {}: general ok {} / parallel {}",
+                    i,
+                    g.is_ok(),
+                    r.is_some()
+                ),
+            }
+        }
+        Ok(())
     }
 
     /// Number spellings the fast path must get right or hand over.
@@ -742,8 +903,113 @@ mod fast_path_tests {
         })
     }
 
+    /// Any-dialect OFF file for the parallel decoder: `OFF`/`NOFF`/`COFF`/
+    /// `CNOFF`, integer or float colors (3 or 4 components), comment and
+    /// blank lines anywhere, CRLF, polygons with face colors, header counts
+    /// that sometimes exceed or undercut the lines present, a trailing line
+    /// after the last face; in a third of the files one line is replaced by
+    /// a bad one (bad number, color count, index, vertex count).
+    fn dialect_file() -> impl Strategy<Value = String> {
+        let good_num = prop_oneof![
+            1 => any::<f64>().prop_map(|x| format!("{x}")),
+            3 => any::<f64>().prop_map(|x| format!("{x:?}")),
+            3 => (-1e3..1e3f64).prop_map(|x| format!("{x}")),
+            1 => (-1e3..1e3f64).prop_map(|x| format!("{x:e}")),
+            1 => (-1e3..1e3f64).prop_map(|x| format!("{x:.20}")),
+            1 => (-9i32..99).prop_map(|x| x.to_string()),
+        ];
+        let color = prop_oneof![
+            3 => proptest::collection::vec(0u32..300, 3..5)
+                .prop_map(|c| c.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(" ")),
+            1 => proptest::collection::vec(0.0..1.2f64, 3..5)
+                .prop_map(|c| c.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(" ")),
+        ];
+        let filler = prop_oneof![
+            8 => Just(""), 1 => Just("\n"), 1 => Just("# comment 3 0 1 2\n"),
+            1 => Just("  \t\r\n"), 1 => Just("\r\n\r\n"),
+        ];
+        let eol = prop_oneof![4 => Just("\n"), 2 => Just("\r\n"), 1 => Just(" # c\r\n")];
+        let bad_line = prop_oneof![
+            Just("1e 0 0"),
+            Just("0 0"),
+            Just("0 0 x 1 2 3 4 5 6"),
+            Just("2 0 1"),
+            Just("3 0 1 99999"),
+            Just("3 0 -1 2"),
+            Just("4 0 1 2"),
+            Just("0 0 0 1 2"),
+        ];
+        let count_delta = prop_oneof![6 => Just(0i64), 1 => -2i64..3];
+        (1usize..40, 0usize..4, count_delta.clone(), count_delta).prop_flat_map(
+            move |(nv, kind, dv, df)| {
+                let (normals, colors) = (kind & 1 == 1, kind & 2 == 2);
+                let vline = (
+                    proptest::collection::vec(good_num.clone(), if normals { 6 } else { 3 }),
+                    color.clone(),
+                    filler.clone(),
+                    eol.clone(),
+                );
+                let face = (
+                    prop_oneof![6 => Just(3usize), 2 => 4usize..7],
+                    proptest::collection::vec(0..nv as u64, 6),
+                    prop_oneof![4 => Just(""), 1 => Just(" 255 0 0"), 1 => Just(" 0.5")],
+                    filler.clone(),
+                    eol.clone(),
+                );
+                let corrupt = prop_oneof![
+                    2 => Just(None),
+                    1 => (0..nv + 40, bad_line.clone()).prop_map(Some),
+                ];
+                (
+                    proptest::collection::vec(vline, nv),
+                    proptest::collection::vec(face, 0..40),
+                    filler.clone(),
+                    corrupt,
+                )
+                    .prop_map(move |(vs, fs, tail, corrupt)| {
+                        let kw = ["OFF", "NOFF", "COFF", "CNOFF"][kind];
+                        let cv = (nv as i64 + dv).max(0);
+                        let cf = (fs.len() as i64 + df).max(0);
+                        let mut body: Vec<String> = Vec::new();
+                        for (nums, c, fill, e) in vs {
+                            let mut l = nums.join(" ");
+                            if colors {
+                                l.push(' ');
+                                l.push_str(&c);
+                            }
+                            body.push(format!("{fill}{l}{e}"));
+                        }
+                        for (k, idx, fc, fill, e) in fs {
+                            let mut l = k.to_string();
+                            for v in idx.iter().take(k) {
+                                l.push(' ');
+                                l.push_str(&v.to_string());
+                            }
+                            body.push(format!("{fill}{l}{fc}{e}"));
+                        }
+                        if let Some((i, bad)) = corrupt {
+                            if let Some(l) = body.get_mut(i) {
+                                *l = format!("{bad}\n");
+                            }
+                        }
+                        format!(
+                            "{kw}\r\n# counts next\n{cv} {cf} 0\n{}{tail}3 0 0 0\n",
+                            body.concat()
+                        )
+                    })
+            },
+        )
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(256))]
+
+        #[test]
+        fn parallel_streaming_equals_the_general_path(f in dialect_file(), cut in 0usize..40) {
+            agree(f.as_bytes())?;
+            let b = f.as_bytes();
+            agree(&b[..b.len() - cut.min(b.len())])?;
+        }
 
         #[test]
         fn fast_paths_and_streaming_equal_the_general_path(f in off_file(), cut in 0usize..50) {

@@ -38,6 +38,11 @@ impl Chunked {
     /// Opens a regular file. `None` for anything else (pipes, `/proc` files
     /// whose metadata length is meaningless) or on I/O errors.
     pub(crate) fn open(path: &Path) -> Option<Chunked> {
+        Chunked::open_with(path, CHUNK)
+    }
+
+    /// [`Chunked::open`] with a buffer of `cap` bytes (at least 1).
+    pub(crate) fn open_with(path: &Path, cap: usize) -> Option<Chunked> {
         let file = File::open(path).ok()?;
         let meta = file.metadata().ok()?;
         if !meta.is_file() {
@@ -45,7 +50,7 @@ impl Chunked {
         }
         Some(Chunked {
             file,
-            buf: vec![0u8; CHUNK],
+            buf: vec![0u8; cap.max(1)],
             start: 0,
             end: 0,
             eof: false,
