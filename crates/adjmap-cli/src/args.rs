@@ -189,6 +189,11 @@ pub struct EvalArgs {
     /// Ground truth.
     #[command(flatten)]
     pub gt: GtArgs,
+    /// Symmetric ground truth of TGT (`TGT.sym.vts`, 1-based, same template
+    /// order as the second `--gt-vts` file): adds the symmetric error, the
+    /// symmetry-tolerant error and the flip verdict. Needs `--gt-vts`.
+    #[arg(long)]
+    pub sym_vts: Option<PathBuf>,
     /// Accuracy curve output (`.svg` or `.png`).
     #[arg(long)]
     pub plot: Option<PathBuf>,

@@ -555,3 +555,61 @@ fn transfer_carries_texture_coordinates_with_a_material() {
         "{err}"
     );
 }
+
+#[test]
+fn eval_with_symmetric_ground_truth_reports_flips() {
+    // Ground truth through a template: SRC.vts = TGT.vts = 1..n (identity);
+    // the "symmetric" ground truth is the reversed vertex order. A map equal
+    // to the symmetric ground truth is far from the direct one: flipped.
+    let tmp = TempDir::new().unwrap();
+    let n = N_TINY;
+    let write = |name: &str, v: Vec<usize>| {
+        let p = tmp.path().join(name);
+        std::fs::write(&p, v.iter().map(|i| format!("{i}\n")).collect::<String>()).unwrap();
+        p
+    };
+    let s_vts = write("s.vts", (1..=n).collect());
+    let t_vts = write("t.vts", (1..=n).collect());
+    let t_sym = write("t.sym.vts", (1..=n).rev().collect());
+    let swapped = write("swapped.txt", (0..n).rev().collect());
+    let run = |map: &Path| {
+        let o = adjmap(&tmp.path().join("cache"))
+            .arg("eval")
+            .arg(map)
+            .arg("--src")
+            .arg(fixture("faust/tr_reg_000.off"))
+            .arg("--tgt")
+            .arg(fixture("faust/tr_reg_001.off"))
+            .arg("--gt-vts")
+            .arg(&s_vts)
+            .arg(&t_vts)
+            .arg("--sym-vts")
+            .arg(&t_sym)
+            .args(["--samples", "100", "--json"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        stdout_json(&o)
+    };
+    let e = run(&swapped);
+    assert!(e["mean_geodesic_error"].as_f64().unwrap() > 0.1);
+    assert!(e["mean_symmetric_error"].as_f64().unwrap() < 1e-12);
+    assert_eq!(e["flipped"], true);
+    let e = run(&identity_map(tmp.path(), n));
+    assert!(e["mean_geodesic_error"].as_f64().unwrap() < 1e-12);
+    assert_eq!(e["flipped"], false);
+    // --sym-vts without --gt-vts is a usage error
+    let o = adjmap(&tmp.path().join("cache"))
+        .arg("eval")
+        .arg(&swapped)
+        .arg("--src")
+        .arg(fixture("faust/tr_reg_000.off"))
+        .arg("--tgt")
+        .arg(fixture("faust/tr_reg_001.off"))
+        .arg("--gt-identity")
+        .arg("--sym-vts")
+        .arg(&t_sym)
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+}

@@ -2,8 +2,8 @@
 //! evaluation protocol (mean geodesic error in units of √area(TGT), accuracy
 //! curve, coverage, bijectivity) on any map `SRC → TGT`.
 
-use anyhow::{bail, Result};
-use fmap_core::eval::{self, EvalInput};
+use anyhow::{bail, Context, Result};
+use fmap_core::eval::{self, EvalInput, GroundTruth};
 use serde_json::json;
 use std::process::ExitCode;
 
@@ -20,13 +20,36 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
     let Some(gt) = common::ground_truth(&a.gt, n_src, n_tgt)? else {
         bail!("no ground truth: pass --gt MAPFILE or --gt-vts SRC.vts TGT.vts");
     };
+    let sym = match (&a.sym_vts, &a.gt.gt_vts) {
+        (Some(sp), Some(v)) => {
+            let s = mesh_io::read_vts(&v[0], Some(n_src))?;
+            let t = mesh_io::read_vts(sp, Some(n_tgt)).with_context(|| {
+                format!(
+                    "{}: symmetric ground truth (1-based .vts into TGT)",
+                    sp.display()
+                )
+            })?;
+            if s.len() != t.len() {
+                bail!(
+                    "{} has {} entries but {} has {}; the symmetric .vts must list the same template vertices",
+                    sp.display(),
+                    t.len(),
+                    v[0].display(),
+                    s.len()
+                );
+            }
+            Some(GroundTruth::from_index_lists(&s, &t)?)
+        }
+        (Some(_), None) => bail!("--sym-vts needs --gt-vts SRC.vts TGT.vts (same template order)"),
+        (None, _) => None,
+    };
     let pb = common::spinner(cli, "evaluating (exact geodesics on TGT)");
     let input = EvalInput {
         mesh_x: &tgt,
         mesh_y: &src,
         map: &map,
         gt: &gt,
-        sym_gt: None,
+        sym_gt: sym.as_ref(),
         back_map: None,
     };
     let r = eval::evaluate(&input, &eval_params(a.gt.samples, n_src, common::par(cli)))?;
@@ -54,6 +77,16 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
             "AUC {:.4}, coverage {:.4}, bijectivity {:.4}, smoothness {:.4}",
             r.auc, r.coverage, r.bijectivity, r.smoothness
         );
+        if let (Some(ms), Some(mt), Some(f)) = (
+            r.mean_symmetric_error,
+            r.mean_symmetry_tolerant_error,
+            r.flipped,
+        ) {
+            println!(
+                "symmetric ground truth: error {ms:.4}, symmetry-tolerant error {mt:.4}, flipped: {}",
+                if f { "yes" } else { "no" }
+            );
+        }
         if let Some(p) = &a.plot {
             println!("accuracy curve: {}", p.display());
         }
