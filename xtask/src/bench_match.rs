@@ -86,6 +86,11 @@ struct Args {
     /// (α, β, γ) = (0.01, 5000, 1.13) or authors (the MATLAB code's).
     #[arg(long, default_value = "scale-free")]
     weights: String,
+    /// The paper's Figure 10: drop the terms that favour diagonal maps (the
+    /// Laplacian commutativity α of the standard and adjoint energies, the
+    /// off-diagonal penalty of ERGB16); the adjoint coupling β, γ stays.
+    #[arg(long)]
+    no_diagonality: bool,
 }
 
 /// One shape pair's results per `(method, refine)`.
@@ -269,7 +274,14 @@ fn run_pair(
                     g.as_ref(),
                     &tgt.basis.eigenvalues[..k],
                     &src.basis.eigenvalues[..k],
-                    &params_for(m, &args.weights)?,
+                    &{
+                        let mut p = params_for(m, &args.weights)?;
+                        if args.no_diagonality {
+                            p.weights.alpha = 0.0;
+                            p.ergb16_diagonality = false;
+                        }
+                        p
+                    },
                 )
                 .with_context(|| format!("{name} on {} → {}", src.name, tgt.name))?;
                 let fit = t.elapsed().as_secs_f64();
@@ -495,6 +507,7 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
         settings: json!({
             "k": args.k, "k_basis": k_basis, "wks_energies": args.wks, "subsample": args.subsample,
             "landmarks": args.landmarks, "samples": args.samples, "weights": args.weights, "geodesics": geodesics,
+            "no_diagonality": args.no_diagonality,
             "pairs": n_pairs, "seed": args.common.seed,
             "shard": args.common.shard, "data": root.display().to_string(),
             "pointwise": "nearest neighbours (spectral)", "sampling": "farthest points among the target-side ground-truth images",

@@ -29,6 +29,7 @@ use crate::params::{Effective, Params};
 use crate::problem::{commutator_weights, PairData};
 use crate::standard::solve_one_direction;
 use crate::CoupledError;
+use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef};
 
 /// Result of [`solve_ergb16`].
@@ -50,6 +51,26 @@ pub struct Ergb16Output {
 fn procrustes(m: MatRef<'_, f64>) -> Result<Mat<f64>, CoupledError> {
     let svd = m.svd().map_err(|_| CoupledError::Svd)?;
     Ok(svd.U() * svd.V().transpose())
+}
+
+/// Minimum-norm least squares `C = G F⁺` of `C F = G` (`F`: k₁ × q,
+/// `G`: k₂ × q), computed as `G Fᵀ (F Fᵀ + εI)⁻¹` with `ε = 1e-12·tr(F Fᵀ)/k₁`.
+/// Cost O(k₁²q + k₁³).
+fn min_norm_solution(f: MatRef<'_, f64>, g: MatRef<'_, f64>) -> Result<Mat<f64>, CoupledError> {
+    let k1 = f.nrows();
+    let mut s = f * f.transpose();
+    let tr: f64 = (0..k1).map(|i| s[(i, i)]).sum();
+    let eps = 1e-12 * tr.max(f64::MIN_POSITIVE) / k1.max(1) as f64;
+    for i in 0..k1 {
+        s[(i, i)] += eps;
+    }
+    let llt = s
+        .llt(faer::Side::Lower)
+        .map_err(|_| CoupledError::Singular {
+            what: "F Fᵀ + εI (ERGB16 initialisation)",
+        })?;
+    // C = G Fᵀ S⁻¹  ⇔  Cᵀ = S⁻¹ F Gᵀ (S symmetric)
+    Ok(llt.solve(f * g.transpose()).transpose().to_owned())
 }
 
 /// ERGB16 energy at `(C₁₂, C₂₁)` with diagonality weight `alpha`.
@@ -111,10 +132,24 @@ pub fn solve_ergb16(
     let gf = data.g * data.f.transpose();
     let fg = gf.transpose().to_owned();
 
-    let init = |a, b, la: &[f64], lb: &[f64]| -> Result<Mat<f64>, CoupledError> {
-        match solve_one_direction(a, b, la, lb, eff.weights.alpha) {
-            Ok((c, _)) => procrustes(c.as_ref()),
-            Err(_) => Ok(Mat::identity(k, k)),
+    // Initialisation: the polar factor of the one-directional least squares
+    // with the diagonality weight in use. Without diagonality (α = 0, the
+    // paper's Figure 10) `F Fᵀ` is singular for fewer descriptors than basis
+    // functions, so the minimum-norm solution `G F⁺` (ridge 1e-12·tr(F Fᵀ)/k)
+    // is used; any non-finite or failed solve falls back to the identity.
+    let init = |a: MatRef<'_, f64>,
+                b: MatRef<'_, f64>,
+                la: &[f64],
+                lb: &[f64]|
+     -> Result<Mat<f64>, CoupledError> {
+        let c = if alpha > 0.0 {
+            solve_one_direction(a, b, la, lb, alpha).map(|(c, _)| c)
+        } else {
+            min_norm_solution(a, b)
+        };
+        match c {
+            Ok(c) if c.is_all_finite() => procrustes(c.as_ref()),
+            _ => Ok(Mat::identity(k, k)),
         }
     };
     let mut c12 = init(data.f, data.g, l1, l2)?;
