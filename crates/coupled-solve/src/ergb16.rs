@@ -48,9 +48,46 @@ pub struct Ergb16Output {
     pub relative_gradient: f64,
 }
 
+/// Orthogonal polar factor `U Vᵀ` of `m = U Σ Vᵀ` (the Procrustes solution
+/// `argmax_{C ∈ O(k)} ⟨C, m⟩`). faer's SVD can report non-convergence on
+/// some well-scaled matrices near the end of a long MM run (seen on FAUST
+/// 017 → 001 without diagonality after ~3000 sweeps); then the scaled Newton
+/// iteration `X ← ½(γX + (γX)⁻ᵀ)` (Higham 1986) gives the same factor for a
+/// nonsingular `m`, and its orthogonality is checked (`‖XᵀX − I‖ ≤ 1e-10`).
 fn procrustes(m: MatRef<'_, f64>) -> Result<Mat<f64>, CoupledError> {
-    let svd = m.svd().map_err(|_| CoupledError::Svd)?;
-    Ok(svd.U() * svd.V().transpose())
+    if let Ok(svd) = m.svd() {
+        return Ok(svd.U() * svd.V().transpose());
+    }
+    polar_newton(m).ok_or(CoupledError::Svd)
+}
+
+fn polar_newton(m: MatRef<'_, f64>) -> Option<Mat<f64>> {
+    use faer::linalg::solvers::DenseSolveCore;
+    let k = m.nrows();
+    if k != m.ncols() || !m.is_all_finite() {
+        return None;
+    }
+    let mut x = m.to_owned();
+    for _ in 0..100 {
+        let inv = x.partial_piv_lu().inverse();
+        if !inv.is_all_finite() {
+            return None;
+        }
+        let (nx, ni) = (x.norm_l2(), inv.norm_l2());
+        let g = if nx > 0.0 && ni > 0.0 {
+            (ni / nx).sqrt()
+        } else {
+            1.0
+        };
+        let next = faer::Scale(0.5 * g) * &x + faer::Scale(0.5 / g) * inv.transpose();
+        let delta = (&next - &x).norm_l2() / next.norm_l2().max(f64::MIN_POSITIVE);
+        x = next;
+        if delta < 1e-15 {
+            break;
+        }
+    }
+    let err = (x.transpose() * &x - Mat::<f64>::identity(k, k)).norm_l2();
+    (err <= 1e-10).then_some(x)
 }
 
 /// Minimum-norm least squares `C = G F⁺` of `C F = G` (`F`: k₁ × q,
@@ -196,4 +233,30 @@ pub fn solve_ergb16(
         energy,
         relative_gradient: if den > 0.0 { num / den } else { 0.0 },
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn newton_polar_factor_equals_the_svd_one() {
+        // deterministic, well-conditioned, non-symmetric
+        let k = 12;
+        let m = Mat::<f64>::from_fn(k, k, |i, j| {
+            let x = ((i * 31 + j * 17) % 23) as f64 / 23.0 - 0.5;
+            x + if i == j { 3.0 } else { 0.0 }
+        });
+        let svd = m.svd().unwrap();
+        let want = svd.U() * svd.V().transpose();
+        let got = polar_newton(m.as_ref()).unwrap();
+        assert!(
+            (&got - &want).norm_l2() < 1e-12,
+            "{}",
+            (&got - &want).norm_l2()
+        );
+        // singular input has no polar factor by this route
+        let z = Mat::<f64>::zeros(k, k);
+        assert!(polar_newton(z.as_ref()).is_none());
+    }
 }
