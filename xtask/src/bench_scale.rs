@@ -57,6 +57,9 @@ struct Args {
     eval_samples: usize,
 }
 
+/// Largest subdivided mesh accepted (faces per mesh): ~2.4M vertices, ~17 GB.
+const MAX_FACES: u128 = 5_000_000;
+
 fn find_mesh(dir: &std::path::Path, stem: &str) -> Result<PathBuf> {
     for ext in ["off", "ply", "obj"] {
         let p = dir.join(format!("{stem}.{ext}"));
@@ -98,6 +101,14 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         "{src_name} and {tgt_name} must share their connectivity (identity ground truth)"
     );
     let load = t.elapsed().as_secs_f64();
+    // m² faces per face: refuse sizes that cannot fit (bases and the
+    // full-resolution search need ~7 KB per vertex, about 3.5 KB per face).
+    let faces = (args.subdivide.max(1) as u128).pow(2) * src0.n_faces() as u128;
+    anyhow::ensure!(
+        faces <= MAX_FACES,
+        "--subdivide {} would give {faces} faces per mesh (limit {MAX_FACES})",
+        args.subdivide
+    );
     let t = Instant::now();
     let src = mesh_gen::subdivide(&src0, args.subdivide);
     let tgt = mesh_gen::subdivide(&tgt0, args.subdivide);
