@@ -572,14 +572,19 @@ fn eval_with_symmetric_ground_truth_reports_flips() {
     let t_vts = write("t.vts", (1..=n).collect());
     let t_sym = write("t.sym.vts", (1..=n).rev().collect());
     let swapped = write("swapped.txt", (0..n).rev().collect());
-    let run = |map: &Path| {
-        let o = adjmap(&tmp.path().join("cache"))
-            .arg("eval")
+    // `adjmap eval MAP` on the tiny FAUST pair 000 → 001.
+    let eval = |map: &Path| {
+        let mut c = adjmap(&tmp.path().join("cache"));
+        c.arg("eval")
             .arg(map)
             .arg("--src")
             .arg(fixture("faust/tr_reg_000.off"))
             .arg("--tgt")
-            .arg(fixture("faust/tr_reg_001.off"))
+            .arg(fixture("faust/tr_reg_001.off"));
+        c
+    };
+    let run = |map: &Path| {
+        let o = eval(map)
             .arg("--gt-vts")
             .arg(&s_vts)
             .arg(&t_vts)
@@ -599,13 +604,7 @@ fn eval_with_symmetric_ground_truth_reports_flips() {
     assert!(e["mean_geodesic_error"].as_f64().unwrap() < 1e-12);
     assert_eq!(e["flipped"], false);
     // --sym-vts without --gt-vts is a usage error
-    let o = adjmap(&tmp.path().join("cache"))
-        .arg("eval")
-        .arg(&swapped)
-        .arg("--src")
-        .arg(fixture("faust/tr_reg_000.off"))
-        .arg("--tgt")
-        .arg(fixture("faust/tr_reg_001.off"))
+    let o = eval(&swapped)
         .arg("--gt-identity")
         .arg("--sym-vts")
         .arg(&t_sym)

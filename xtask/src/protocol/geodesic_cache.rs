@@ -17,6 +17,23 @@ pub enum Geodesics {
     Heat,
 }
 
+/// The entries `targets` of a distance row (typed error for an index past
+/// the row).
+fn pick_targets(row: &[f64], targets: &[u32]) -> Result<Vec<f64>, FmapError> {
+    targets
+        .iter()
+        .map(|&t| {
+            row.get(t as usize)
+                .copied()
+                .ok_or(FmapError::IndexOutOfRange {
+                    what: "geodesic target",
+                    index: t as usize,
+                    bound: row.len(),
+                })
+        })
+        .collect()
+}
+
 /// A distance solver that memoises single-source rows. Evaluation queries
 /// one source (a ground-truth target vertex) at a time; the sampled protocol
 /// uses the same sources for every method and every pair with this target,
@@ -65,21 +82,7 @@ impl DistanceSolver for CachedGeodesic {
         targets: &[u32],
     ) -> Result<Vec<f64>, FmapError> {
         match sources {
-            [s] => {
-                let row = self.row(*s)?;
-                targets
-                    .iter()
-                    .map(|&t| {
-                        row.get(t as usize)
-                            .copied()
-                            .ok_or(FmapError::IndexOutOfRange {
-                                what: "geodesic target",
-                                index: t as usize,
-                                bound: self.n,
-                            })
-                    })
-                    .collect()
-            }
+            [s] => pick_targets(&self.row(*s)?, targets),
             _ => self.inner.distances_to_targets(sources, targets),
         }
     }
@@ -290,19 +293,7 @@ impl DistanceSolver for RowTable {
                 what: "RowTable answers single-source queries only",
             });
         };
-        let row = self.row(*s)?;
-        targets
-            .iter()
-            .map(|&t| {
-                row.get(t as usize)
-                    .copied()
-                    .ok_or(FmapError::IndexOutOfRange {
-                        what: "geodesic target",
-                        index: t as usize,
-                        bound: self.n,
-                    })
-            })
-            .collect()
+        pick_targets(self.row(*s)?, targets)
     }
 }
 
