@@ -45,19 +45,7 @@ impl ShapeCollection {
         m: usize,
         mut map: impl FnMut(usize, usize) -> Mat<f64>,
     ) -> Result<Self, ConsistencyError> {
-        let n = shapes.len();
-        if n < 2 {
-            return Err(ConsistencyError::TooFewShapes(n));
-        }
-        for (i, s) in shapes.iter().enumerate() {
-            if s.basis.k() < m {
-                return Err(ConsistencyError::BasisTooSmall {
-                    shape: i,
-                    have: s.basis.k(),
-                    need: m,
-                });
-            }
-        }
+        let n = check_shapes(&shapes, m)?;
         let mut maps = Vec::with_capacity(n);
         for i in 0..n {
             let mut row = Vec::with_capacity(n);
@@ -163,19 +151,7 @@ impl ShapeCollection {
         max_condition: f64,
         mut pairs: impl FnMut(usize, usize) -> Vec<(u32, u32)>,
     ) -> Result<(Self, FitReport), ConsistencyError> {
-        let n = shapes.len();
-        if n < 2 {
-            return Err(ConsistencyError::TooFewShapes(n));
-        }
-        for (i, s) in shapes.iter().enumerate() {
-            if s.basis.k() < m {
-                return Err(ConsistencyError::BasisTooSmall {
-                    shape: i,
-                    have: s.basis.k(),
-                    need: m,
-                });
-            }
-        }
+        let n = check_shapes(&shapes, m)?;
         let mut cache: Vec<Vec<Option<Mat<f64>>>> = vec![vec![None; n]; n];
         let mut report = FitReport {
             condition: vec![vec![1.0; n]; n],
@@ -339,4 +315,23 @@ pub(crate) fn least_squares_map(
         relative_residual: fit_res,
         covered_area: covered / total_area,
     })
+}
+
+/// At least two shapes, each with at least `m` basis functions; returns
+/// the number of shapes.
+fn check_shapes(shapes: &[CollectionShape], m: usize) -> Result<usize, ConsistencyError> {
+    let n = shapes.len();
+    if n < 2 {
+        return Err(ConsistencyError::TooFewShapes(n));
+    }
+    for (i, s) in shapes.iter().enumerate() {
+        if s.basis.k() < m {
+            return Err(ConsistencyError::BasisTooSmall {
+                shape: i,
+                have: s.basis.k(),
+                need: m,
+            });
+        }
+    }
+    Ok(n)
 }
