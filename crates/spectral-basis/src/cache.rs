@@ -44,6 +44,22 @@ impl Fnv1a64 {
     pub fn write_u64(&mut self, v: u64) {
         self.write(&v.to_le_bytes());
     }
+    /// Feeds a mesh's content: vertex count, every coordinate's bits, face
+    /// count, every corner index (little endian). Cost O(n + f).
+    pub fn write_mesh(&mut self, mesh: &TriMesh) {
+        self.write_u64(mesh.positions.len() as u64);
+        for p in &mesh.positions {
+            for c in p {
+                self.write_u64(c.to_bits());
+            }
+        }
+        self.write_u64(mesh.faces.len() as u64);
+        for f in &mesh.faces {
+            for v in f {
+                self.write(&v.to_le_bytes());
+            }
+        }
+    }
     /// The hash value.
     pub fn finish(&self) -> u64 {
         self.0
@@ -56,18 +72,7 @@ pub fn cache_key(mesh: &TriMesh, k: usize, opts: &BasisOptions) -> u64 {
     h.write(b"spectral-basis/");
     h.write(env!("CARGO_PKG_VERSION").as_bytes());
     h.write_u64(FORMAT as u64);
-    h.write_u64(mesh.positions.len() as u64);
-    for p in &mesh.positions {
-        for c in p {
-            h.write_u64(c.to_bits());
-        }
-    }
-    h.write_u64(mesh.faces.len() as u64);
-    for f in &mesh.faces {
-        for v in f {
-            h.write(&v.to_le_bytes());
-        }
-    }
+    h.write_mesh(mesh);
     h.write_u64(k as u64);
     h.write_u64(match opts.mass {
         MassKind::Lumped => 1,

@@ -122,18 +122,7 @@ fn rows_key(mesh: &mesh_io::TriMesh, kind: Geodesics) -> u64 {
         Geodesics::Exact => 1,
         Geodesics::Heat => 2,
     });
-    h.write_u64(mesh.positions.len() as u64);
-    for p in &mesh.positions {
-        for c in p {
-            h.write_u64(c.to_bits());
-        }
-    }
-    h.write_u64(mesh.faces.len() as u64);
-    for f in &mesh.faces {
-        for v in f {
-            h.write(&v.to_le_bytes());
-        }
-    }
+    h.write_mesh(mesh);
     h.finish()
 }
 
