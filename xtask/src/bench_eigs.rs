@@ -45,9 +45,9 @@ struct Args {
     /// Relative residual tolerance.
     #[arg(long, default_value_t = 1e-10)]
     tol: f64,
-    /// Block size.
-    #[arg(long, default_value_t = 8)]
-    block: usize,
+    /// Block size (default: automatic, see `BasisOptions::block_size`).
+    #[arg(long)]
+    block: Option<usize>,
     /// Krylov basis size (default 2k+32).
     #[arg(long)]
     ncv: Option<usize>,

@@ -94,7 +94,7 @@ pub fn cache_key(mesh: &TriMesh, k: usize, opts: &BasisOptions) -> u64 {
             h.write_u64(c.to_bits());
         }
     }
-    h.write_u64(opts.block_size as u64);
+    h.write_u64(opts.block_size.map_or(0, |b| b as u64 + 1));
     h.write_u64(opts.ncv.map_or(u64::MAX, |v| v as u64));
     h.write_u64(opts.seed);
     h.write_u64(opts.dense_threshold as u64);

@@ -5,11 +5,11 @@ use crate::dense::eigs_dense_general;
 use crate::error::SpectralError;
 use crate::krylov_schur::{krylov_schur, KsParams};
 use crate::mass::MassRef;
-use crate::options::BasisOptions;
+use crate::options::{BasisOptions, AUTO_BLOCK_SMALL_K};
 use crate::report::ConvergenceReport;
 use crate::shift_invert::ShiftInvert;
 use crate::sign_rule::{apply_sign_rule, SignFix};
-use crate::verify::{check_pairs, orthonormality_error};
+use crate::verify::{check_pairs, orthonormality_error, PairCheck};
 use faer::sparse::SparseColMat;
 use faer::Mat;
 use std::time::Instant;
@@ -124,44 +124,60 @@ pub fn eigsh(
         });
     }
     let lambda_floor = 1.0 / area;
-    let b = opts.block_size.max(1);
-    let ncv = opts
-        .ncv
-        .unwrap_or((2 * k + 32).max(k + 4 * b))
-        .max(k + 2 * b)
-        .min(n.saturating_sub(b));
+    let auto_block = opts.block_size.is_none();
+    let mut b = opts
+        .block_size
+        .unwrap_or(if k <= AUTO_BLOCK_SMALL_K { 4 } else { 8 })
+        .max(1);
+    let ncv_for = |b: usize| {
+        opts.ncv
+            .unwrap_or((2 * k + 32).max(k + 4 * b))
+            .max(k + 2 * b)
+            .min(n.saturating_sub(b))
+    };
     let mut report = ConvergenceReport {
         n,
         k,
         block_size: b,
-        ncv,
+        ncv: ncv_for(b),
         ..Default::default()
     };
     let par = opts.par;
 
-    let (theta_or_lambda, mut phi) = if n <= opts.dense_threshold || ncv < k + 2 * b {
+    if n <= opts.dense_threshold || report.ncv < k + 2 * b {
         report.method = "dense".into();
         let t0 = Instant::now();
-        let (vals, vecs) = eigs_dense_general(w, a, k)?;
+        let (_, mut phi) = eigs_dense_general(w, a, k)?;
         report.iteration_seconds = t0.elapsed().as_secs_f64();
-        (vals, vecs)
-    } else {
-        report.method = "krylov-schur".into();
-        let t0 = Instant::now();
-        let sigma0 = opts.shift.sigma(area, k);
-        let op = ShiftInvert::new(w.as_ref(), a, sigma0, MAX_SHIFT_RETRIES, par)?;
-        report.factorization_seconds = t0.elapsed().as_secs_f64();
-        report.sigma = op.sigma;
-        report.failed_shifts = op.failed_shifts.clone();
-        report.retries = op.failed_shifts.len();
-        if report.retries > 0 {
-            report.warnings.push(format!(
-                "Cholesky of W - sigma*A failed for sigma in {:?} (W indefinite?); used sigma = {:e}; \
-                 eigenvalues below sigma, if any, are not found",
-                op.failed_shifts, op.sigma
-            ));
+        return finish(w, a, &weights, lambda_floor, &mut phi, opts, report, None);
+    }
+    report.method = "krylov-schur".into();
+    let t0 = Instant::now();
+    let sigma0 = opts.shift.sigma(area, k);
+    let op = ShiftInvert::new(w.as_ref(), a, sigma0, MAX_SHIFT_RETRIES, par)?;
+    report.factorization_seconds = t0.elapsed().as_secs_f64();
+    report.sigma = op.sigma;
+    report.failed_shifts = op.failed_shifts.clone();
+    report.retries = op.failed_shifts.len();
+    if report.retries > 0 {
+        report.warnings.push(format!(
+            "Cholesky of W - sigma*A failed for sigma in {:?} (W indefinite?); used sigma = {:e}; \
+             eigenvalues below sigma, if any, are not found",
+            op.failed_shifts, op.sigma
+        ));
+    }
+    let t1 = Instant::now();
+    loop {
+        let ncv = ncv_for(b);
+        if ncv < k + 2 * b {
+            // The grown block no longer fits the Krylov basis: solve densely.
+            report.method = "dense".into();
+            let (_, mut phi) = eigs_dense_general(w, a, k)?;
+            report.iteration_seconds = t1.elapsed().as_secs_f64();
+            return finish(w, a, &weights, lambda_floor, &mut phi, opts, report, None);
         }
-        let t1 = Instant::now();
+        report.block_size = b;
+        report.ncv = ncv;
         let prm = KsParams {
             k,
             block: b,
@@ -170,45 +186,99 @@ pub fn eigsh(
             max_restarts: opts.max_restarts,
             seed: opts.seed,
             par,
+            multiplet_limit: auto_block.then_some(b),
         };
+        // Acceptance = polish (one inverse-iteration + Rayleigh–Ritz step in
+        // the original pencil) followed by the explicit residual check of
+        // the polished vectors; the accepted vectors and their check go
+        // straight to `finish`.
         let mut worst = f64::INFINITY;
         let mut nconv_true = 0;
+        let mut accepted: Option<(Mat<f64>, PairCheck)> = None;
+        let mut polish_seconds = 0.0;
+        let mut polish_failed = false;
         let res = krylov_schur(&op, a, &prm, |_theta, phi| {
-            let chk = check_pairs(w.as_ref(), a, phi, lambda_floor, par);
+            let mut cand = phi.to_owned();
+            if opts.polish {
+                let t2 = Instant::now();
+                if !crate::polish::polish(&op, w.as_ref(), a, &mut cand, par) {
+                    polish_failed = true;
+                }
+                polish_seconds += t2.elapsed().as_secs_f64();
+            }
+            let chk = check_pairs(w.as_ref(), a, cand.as_ref(), lambda_floor, par);
             worst = chk.relative.iter().cloned().fold(0.0, f64::max);
             nconv_true = chk.relative.iter().filter(|r| **r <= opts.tol).count();
-            worst <= opts.tol
+            let ok = worst <= opts.tol;
+            if ok {
+                accepted = Some((cand, chk));
+            }
+            ok
         });
-        report.iteration_seconds = t1.elapsed().as_secs_f64();
+        report.restarts += res.as_ref().map_or(0, |o| o.restarts);
         match res {
             Ok(out) => {
-                report.restarts = out.restarts;
-                report.iterations = out.iterations;
-                report.n_solves = out.n_solves;
-                report.solve_seconds = out.timings[0];
-                report.orthogonalization_seconds = out.timings[1];
-                report.rayleigh_ritz_seconds = out.timings[2];
-                report.restart_seconds = out.timings[3];
+                report.iterations += out.iterations;
+                report.n_solves += out.n_solves;
+                report.solve_seconds += out.timings[0];
+                report.orthogonalization_seconds += out.timings[1];
+                report.rayleigh_ritz_seconds += (out.timings[2] - polish_seconds).max(0.0);
+                report.restart_seconds += out.timings[3];
+                report.polish_seconds += polish_seconds;
+                if polish_failed {
+                    report
+                        .warnings
+                        .push("polishing step skipped (projected mass not SPD)".into());
+                }
                 if out.replaced_columns > 0 {
                     report.warnings.push(format!(
                         "{} Krylov directions were linearly dependent and replaced by random ones",
                         out.replaced_columns
                     ));
                 }
-                let lam = out.theta.iter().map(|t| op.sigma + 1.0 / t).collect();
-                let mut vecs = out.vectors;
-                if opts.polish {
-                    let t2 = Instant::now();
-                    if !crate::polish::polish(&op, w.as_ref(), a, &mut vecs, par) {
-                        report
-                            .warnings
-                            .push("polishing step skipped (projected mass not SPD)".into());
+                let Some((mut phi, chk)) = accepted else {
+                    return Err(SpectralError::NotConverged {
+                        requested: k,
+                        converged: nconv_true,
+                        max_residual: worst,
+                    });
+                };
+                report.iteration_seconds = t1.elapsed().as_secs_f64();
+                if !auto_block {
+                    // Ascending λ ↔ descending θ = 1/(λ − σ).
+                    let mut theta: Vec<f64> =
+                        chk.lambda.iter().map(|l| 1.0 / (l - op.sigma)).collect();
+                    theta.sort_by(|x, y| y.total_cmp(x));
+                    let cluster = crate::krylov_schur::hiding_cluster(&theta, |_| true, k);
+                    if cluster >= b {
+                        report.warnings.push(format!(
+                            "an eigenvalue of multiplicity >= {cluster} was found with the fixed \
+                             block size {b}: copies beyond {b} may be missing (use the automatic \
+                             block size)"
+                        ));
                     }
-                    report.polish_seconds = t2.elapsed().as_secs_f64();
                 }
-                (lam, vecs)
+                return finish(
+                    w,
+                    a,
+                    &weights,
+                    lambda_floor,
+                    &mut phi,
+                    opts,
+                    report,
+                    Some(chk),
+                );
             }
             Err(fail) => {
+                if let Some(size) = fail.multiplet {
+                    let grown = (2 * b).max(2 * size);
+                    report.warnings.push(format!(
+                        "a converged cluster of {size} equal eigenvalues reached the block size \
+                         {b}: re-solved with block size {grown}"
+                    ));
+                    b = grown;
+                    continue;
+                }
                 let max_residual = if worst.is_finite() {
                     worst
                 } else {
@@ -225,12 +295,11 @@ pub fn eigsh(
                 });
             }
         }
-    };
-    let _ = theta_or_lambda;
-    finish(w, a, &weights, lambda_floor, &mut phi, opts, report)
+    }
 }
 
 /// Shared tail: Rayleigh quotients, sort, sign rule, final checks.
+#[allow(clippy::too_many_arguments)]
 fn finish(
     w: &SparseColMat<usize, f64>,
     a: MassRef<'_>,
@@ -239,10 +308,12 @@ fn finish(
     phi: &mut Mat<f64>,
     opts: &BasisOptions,
     mut report: ConvergenceReport,
+    checked: Option<PairCheck>,
 ) -> Result<EigResult, SpectralError> {
     let t0 = Instant::now();
     let par = opts.par;
-    let chk = check_pairs(w.as_ref(), a, phi.as_ref(), lambda_floor, par);
+    let chk =
+        checked.unwrap_or_else(|| check_pairs(w.as_ref(), a, phi.as_ref(), lambda_floor, par));
     let k = phi.ncols();
     let mut order: Vec<usize> = (0..k).collect();
     order.sort_by(|&i, &j| chk.lambda[i].total_cmp(&chk.lambda[j]));

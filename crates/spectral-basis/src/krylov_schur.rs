@@ -26,6 +26,9 @@ pub(crate) struct KsParams {
     pub max_restarts: usize,
     pub seed: u64,
     pub par: Par,
+    /// Stop early (with [`KsFailure::multiplet`]) as soon as this many
+    /// converged Ritz values are numerically equal (`None`: never).
+    pub multiplet_limit: Option<usize>,
 }
 
 /// Iteration result: Ritz values `θ` (descending) and `A`-orthonormal Ritz
@@ -47,6 +50,42 @@ pub(crate) struct KsOutput {
 pub(crate) struct KsFailure {
     pub converged: usize,
     pub max_estimate: f64,
+    /// Size of the converged cluster that reached `multiplet_limit`.
+    pub multiplet: Option<usize>,
+}
+
+/// Relative gap below which two converged Ritz values count as one
+/// repeated eigenvalue. Converged values (`est ≤ 1e-10`) are accurate to
+/// ~`est²` relative; real meshes separate distinct eigenvalues by far more.
+pub(crate) const MULTIPLET_RTOL: f64 = 1e-9;
+
+/// Size of the largest converged cluster that could be hiding further
+/// copies *inside* the wanted set: a run of consecutive (descending)
+/// converged Ritz values within [`MULTIPLET_RTOL`] of their neighbours that
+/// ends before position `k − 1`. (A cluster reaching position `k − 1` fills
+/// every remaining wanted slot with the same eigenvalue, so missing copies
+/// would not change the result.) Returns 0 when there is none (single
+/// values do not count).
+pub(crate) fn hiding_cluster(theta: &[f64], converged: impl Fn(usize) -> bool, k: usize) -> usize {
+    let mut best = 0;
+    let mut run = 0;
+    for j in 0..theta.len() {
+        if !converged(j) {
+            run = 0;
+            continue;
+        }
+        let joins = j > 0
+            && run > 0
+            && (theta[j - 1] - theta[j]).abs() <= MULTIPLET_RTOL * theta[j - 1].abs();
+        run = if joins { run + 1 } else { 1 };
+        let ends_here = j + 1 == theta.len()
+            || !converged(j + 1)
+            || (theta[j] - theta[j + 1]).abs() > MULTIPLET_RTOL * theta[j].abs();
+        if ends_here && j + 1 < k && run >= 2 {
+            best = best.max(run);
+        }
+    }
+    best
 }
 
 /// Row-chunk size for the in-place restart product `V ← V Y`.
@@ -159,6 +198,7 @@ pub(crate) fn krylov_schur(
         let evd = hm.self_adjoint_eigen(Side::Lower).map_err(|_| KsFailure {
             converged: 0,
             max_estimate: f64::INFINITY,
+            multiplet: None,
         })?;
         let s = evd.S().column_vector();
         let u = evd.U();
@@ -188,6 +228,16 @@ pub(crate) fn krylov_schur(
         last_conv = nconv;
         last_estimate = est[..k].iter().cloned().fold(0.0, f64::max);
         out.timings[2] += t_rr.elapsed().as_secs_f64();
+        if let Some(limit) = prm.multiplet_limit {
+            let cluster = hiding_cluster(&theta, |j| est[j] <= tol, k);
+            if cluster >= limit {
+                return Err(KsFailure {
+                    converged: nconv,
+                    max_estimate: last_estimate,
+                    multiplet: Some(cluster),
+                });
+            }
+        }
         if nconv == k {
             let t_acc = clock();
             let mut phi = Mat::<f64>::zeros(n, k);
@@ -250,5 +300,27 @@ pub(crate) fn krylov_schur(
     Err(KsFailure {
         converged: last_conv,
         max_estimate: last_estimate,
+        multiplet: None,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::hiding_cluster;
+
+    #[test]
+    fn hiding_cluster_counts_only_clusters_inside_the_wanted_set() {
+        let theta = [10.0, 5.0, 5.0 * (1.0 + 1e-12), 5.0, 5.0, 3.0, 2.0];
+        let all = |_: usize| true;
+        // The 4-fold cluster ends at position 4; with k = 7 the wanted
+        // values 3 and 2 after it could be displaced by a missing copy.
+        assert_eq!(hiding_cluster(&theta, all, 7), 4);
+        // With k = 5 the cluster fills the last wanted slot: harmless.
+        assert_eq!(hiding_cluster(&theta, all, 5), 0);
+        // An unconverged member splits the run.
+        assert_eq!(hiding_cluster(&theta, |j| j != 2, 7), 2);
+        // Distinct values (relative gap 1e-6) are not a cluster.
+        let distinct = [4.0, 4.0 * (1.0 - 1e-6), 1.0];
+        assert_eq!(hiding_cluster(&distinct, all, 3), 0);
+    }
 }

@@ -66,6 +66,7 @@ pub mod mass;
 pub mod options;
 mod polish;
 pub mod report;
+mod row_solve;
 mod shift_invert;
 pub mod sign_rule;
 mod verify;

@@ -51,6 +51,9 @@ impl ShiftRule {
     }
 }
 
+/// Largest `k` for which the automatic block size is 4 (8 above).
+pub const AUTO_BLOCK_SMALL_K: usize = 120;
+
 /// Settings of [`crate::compute_basis`] and [`crate::eigsh`].
 ///
 /// All fields have documented defaults (`BasisOptions::default()`).
@@ -81,9 +84,15 @@ pub struct BasisOptions {
     /// [`ShiftRule::WeylScaled`]`(0.05)`.
     pub shift: ShiftRule,
     /// Block size `b` of the block Krylov iteration (columns per operator
-    /// application). Default `8`. Must be at least the largest eigenvalue
-    /// multiplicity one wants resolved robustly.
-    pub block_size: usize,
+    /// application). Default `None` = automatic: `b = 4` for
+    /// `k ≤` [`AUTO_BLOCK_SMALL_K`], `8` above (the faster choice on real
+    /// meshes, see `docs/BENCHMARKS.md`), and whenever a converged cluster
+    /// of numerically equal eigenvalues reaches `b` members (a block method
+    /// resolves at most `b` copies of an exactly repeated eigenvalue), the
+    /// solve restarts with `b ← max(2b, 2·cluster)` and says so in the
+    /// report's warnings. `Some(b)` fixes `b`; a cluster reaching it is then
+    /// only reported as a warning.
+    pub block_size: Option<usize>,
     /// Number of Krylov basis vectors `ncv` before a restart; `None` means
     /// `max(2k + 32, k + 4b)`, capped by `n`. Default `None`.
     pub ncv: Option<usize>,
@@ -108,7 +117,7 @@ impl Default for BasisOptions {
             tol: 1e-10,
             max_restarts: 100,
             shift: ShiftRule::default(),
-            block_size: 8,
+            block_size: None,
             ncv: None,
             par: Par::Seq,
             seed: 0x5EED,
@@ -139,9 +148,9 @@ impl BasisOptions {
         self.shift = shift;
         self
     }
-    /// Sets [`BasisOptions::block_size`].
+    /// Sets [`BasisOptions::block_size`] to a fixed `b`.
     pub fn with_block_size(mut self, b: usize) -> Self {
-        self.block_size = b;
+        self.block_size = Some(b);
         self
     }
     /// Sets [`BasisOptions::seed`].

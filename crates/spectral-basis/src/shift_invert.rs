@@ -2,9 +2,12 @@
 //!
 //! `S` is self-adjoint in the `A`-inner product; its eigenvalues are
 //! `θ = 1 / (λ − σ)`, so the largest `θ` belong to the smallest `λ ≥ σ`.
+//! faer computes the factor (AMD, simplicial or supernodal); the solves run
+//! on an unpacked copy with the row-major kernels of [`crate::row_solve`].
 
 use crate::error::SpectralError;
 use crate::mass::MassRef;
+use crate::row_solve::{CscFactor, RowScratch};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltRegularization;
 use faer::reborrow::ReborrowMut;
@@ -19,6 +22,7 @@ use faer::{Conj, MatMut, MatRef, Par, Side};
 /// chooses) and the shift that was finally used.
 pub(crate) struct ShiftInvert {
     symbolic: SymbolicCholesky<usize>,
+    /// faer's numeric factor; emptied once `csc` holds the unpacked copy.
     values: Vec<f64>,
     /// The shift `σ` actually factorised.
     pub sigma: f64,
@@ -26,15 +30,46 @@ pub(crate) struct ShiftInvert {
     pub failed_shifts: Vec<f64>,
     /// Dimension.
     n: usize,
+    /// The same factor unpacked for the row-major multi-RHS kernels
+    /// (`None` only when it does not fit `u32` indices: faer's solve is used).
+    csc: Option<CscFactor>,
+}
+
+/// Workspace for [`ShiftInvert::apply`] / [`ShiftInvert::solve_in_place`].
+pub(crate) struct SolveWork {
+    mem: Option<MemBuffer>,
+    rows: RowScratch,
 }
 
 /// `K = W − σA` with both triangles (entries of `W` plus `−σ A`).
-fn shifted_matrix(
+/// Cost O(nnz(W)) when `A` is diagonal and every column of `W` stores its
+/// diagonal entry once (the pattern is reused); otherwise the union of
+/// both patterns is assembled from triplets (O(nnz log nnz)).
+pub(crate) fn shifted_matrix(
     w: SparseColMatRef<'_, usize, f64>,
     a: MassRef<'_>,
     sigma: f64,
 ) -> SparseColMat<usize, f64> {
     let n = w.nrows();
+    if let MassRef::Diagonal(d) = a {
+        let diag_pos: Option<Vec<usize>> = (0..n)
+            .map(|j| {
+                let rows = w.symbolic().row_idx_of_col_raw(j);
+                let mut hits = rows.iter().enumerate().filter(|(_, r)| **r == j);
+                match (hits.next(), hits.next()) {
+                    (Some((p, _)), None) => Some(w.symbolic().col_range(j).start + p),
+                    _ => None,
+                }
+            })
+            .collect();
+        if let (Some(pos), Ok(sym)) = (diag_pos, w.symbolic().to_owned()) {
+            let mut vals = w.val().to_vec();
+            for (j, p) in pos.into_iter().enumerate() {
+                vals[p] -= sigma * d[j];
+            }
+            return SparseColMat::new(sym, vals);
+        }
+    }
     let mut trip = Vec::with_capacity(w.compute_nnz() + n);
     for j in 0..n {
         for (r, v) in w
@@ -113,12 +148,18 @@ impl ShiftInvert {
                 )
                 .is_ok();
             if ok {
+                let csc = CscFactor::from_faer(&symbolic, &values);
+                if csc.is_some() {
+                    // The unpacked copy replaces faer's values (peak memory).
+                    values = Vec::new();
+                }
                 return Ok(Self {
                     symbolic,
                     values,
                     sigma,
                     failed_shifts: failed,
                     n,
+                    csc,
                 });
             }
             failed.push(sigma);
@@ -131,33 +172,58 @@ impl ShiftInvert {
         Err(SpectralError::FactorizationFailed { last_sigma: sigma })
     }
 
-    /// Scratch for solving with `m` right-hand sides.
-    pub fn solve_buffer(&self, m: usize, par: Par) -> MemBuffer {
-        MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(m, par))
+    /// Scratch for solving with up to `m` right-hand sides at a time.
+    pub fn solve_buffer(&self, m: usize, par: Par) -> SolveWork {
+        match &self.csc {
+            Some(_) => SolveWork {
+                mem: None,
+                rows: RowScratch::default(),
+            },
+            None => SolveWork {
+                mem: Some(MemBuffer::new(
+                    self.symbolic.solve_in_place_scratch::<f64>(m, par),
+                )),
+                rows: RowScratch::default(),
+            },
+        }
     }
 
-    /// `out = S x = (W − σA)⁻¹ (A x)` for a block `x` (`n × m`), one
-    /// multi-right-hand-side solve. `ax` is a caller-provided `n × m` workspace.
+    /// `out = S x = (W − σA)⁻¹ (A x)` for a block `x` (`n × m`).
+    /// Cost: O(n·m) for a diagonal `A` (fused into the solve's gather) or
+    /// O(nnz(A)·m), plus O(nnz(L)·m) for the solve.
     pub fn apply(
         &self,
         a: MassRef<'_>,
         mut out: MatMut<'_, f64>,
         x: MatRef<'_, f64>,
-        mem: &mut MemBuffer,
+        work: &mut SolveWork,
         par: Par,
     ) {
         debug_assert_eq!(x.nrows(), self.n);
-        a.apply(out.rb_mut(), x, par);
-        self.solve_in_place(out, mem, par);
+        match (&self.csc, a) {
+            (Some(f), MassRef::Diagonal(d)) => {
+                out.copy_from(x);
+                f.solve_cols(out, Some(d), &mut work.rows);
+            }
+            _ => {
+                a.apply(out.rb_mut(), x, par);
+                self.solve_in_place(out, work, par);
+            }
+        }
     }
 
-    /// `rhs ← (W − σA)⁻¹ rhs` in place.
-    pub fn solve_in_place(&self, rhs: MatMut<'_, f64>, mem: &mut MemBuffer, par: Par) {
-        LltRef::<'_, usize, f64>::new(&self.symbolic, &self.values).solve_in_place_with_conj(
-            Conj::No,
-            rhs,
-            par,
-            MemStack::new(mem),
-        );
+    /// `rhs ← (W − σA)⁻¹ rhs` in place (`n × m`).
+    pub fn solve_in_place(&self, rhs: MatMut<'_, f64>, work: &mut SolveWork, par: Par) {
+        match (&self.csc, &mut work.mem) {
+            (Some(f), _) => f.solve_cols(rhs, None, &mut work.rows),
+            (None, mem) => {
+                let m = rhs.ncols();
+                let mem = mem.get_or_insert_with(|| {
+                    MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(m, par))
+                });
+                LltRef::<'_, usize, f64>::new(&self.symbolic, &self.values)
+                    .solve_in_place_with_conj(Conj::No, rhs, par, MemStack::new(mem))
+            }
+        }
     }
 }

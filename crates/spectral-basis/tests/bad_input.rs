@@ -31,7 +31,18 @@ fn two_components_have_two_zero_eigenvalues() {
     let (basis, report) = compute_basis(&mesh, 12, &BasisOptions::default()).unwrap();
     assert_eq!(report.connected_components, Some(2));
     assert_eq!(report.near_zero_eigenvalues, 2);
-    assert!(report.warnings.is_empty(), "{:?}", report.warnings);
+    // The automatic block size starts at 4, sees four converged copies of
+    // the 6-fold l = 1 eigenvalue (which could hide more) and re-solves
+    // with 8; nothing else is worth a warning.
+    assert!(
+        report
+            .warnings
+            .iter()
+            .all(|w| w.contains("re-solved with block size 8")),
+        "{:?}",
+        report.warnings
+    );
+    assert_eq!(report.block_size, 8);
     assert!(basis.eigenvalues[0].abs() < 1e-9 && basis.eigenvalues[1].abs() < 1e-9);
     // the l = 1 triplet appears twice (once per sphere): a 6-fold multiplet
     for i in 2..8 {

@@ -10,7 +10,7 @@ fn compare(mesh: &mesh_io::TriMesh, k: usize, block: usize) {
     let mass = dec_operators::lumped_mass(mesh);
     let mut opts = BasisOptions::default();
     opts.dense_threshold = 0; // force the sparse path
-    opts.block_size = block;
+    opts.block_size = Some(block);
     let ours = eigsh(&w, MassRef::Diagonal(&mass), k, &opts).unwrap();
     assert_eq!(ours.report.method, "krylov-schur");
     let reference = eigs_dense(&w.to_dense(), &mass, k + 1);
