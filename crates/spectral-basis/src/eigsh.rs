@@ -194,24 +194,27 @@ pub fn eigsh(
         // straight to `finish`.
         let mut worst = f64::INFINITY;
         let mut nconv_true = 0;
-        let mut accepted: Option<(Mat<f64>, PairCheck)> = None;
+        let mut accepted: Option<PairCheck> = None;
         let mut polish_seconds = 0.0;
         let mut polish_failed = false;
         let res = krylov_schur(&op, a, &prm, |_theta, phi| {
-            let mut cand = phi.to_owned();
             if opts.polish {
                 let t2 = Instant::now();
-                if !crate::polish::polish(&op, w.as_ref(), a, &mut cand, par) {
-                    polish_failed = true;
-                }
+                let ok = crate::polish::polish(&op, w.as_ref(), a, phi, par);
                 polish_seconds += t2.elapsed().as_secs_f64();
+                if !ok {
+                    // `phi` now holds the inverse-iteration images: reject
+                    // and let the iteration go on.
+                    polish_failed = true;
+                    return false;
+                }
             }
-            let chk = check_pairs(w.as_ref(), a, cand.as_ref(), lambda_floor, par);
+            let chk = check_pairs(w.as_ref(), a, phi.as_ref(), lambda_floor, par);
             worst = chk.relative.iter().cloned().fold(0.0, f64::max);
             nconv_true = chk.relative.iter().filter(|r| **r <= opts.tol).count();
             let ok = worst <= opts.tol;
             if ok {
-                accepted = Some((cand, chk));
+                accepted = Some(chk);
             }
             ok
         });
@@ -226,9 +229,10 @@ pub fn eigsh(
                 report.restart_seconds += out.timings[3];
                 report.polish_seconds += polish_seconds;
                 if polish_failed {
-                    report
-                        .warnings
-                        .push("polishing step skipped (projected mass not SPD)".into());
+                    report.warnings.push(
+                        "a polishing step failed (projected mass not SPD); the iteration went on"
+                            .into(),
+                    );
                 }
                 if out.replaced_columns > 0 {
                     report.warnings.push(format!(
@@ -236,7 +240,8 @@ pub fn eigsh(
                         out.replaced_columns
                     ));
                 }
-                let Some((mut phi, chk)) = accepted else {
+                let mut phi = out.vectors;
+                let Some(chk) = accepted else {
                     return Err(SpectralError::NotConverged {
                         requested: k,
                         converged: nconv_true,

@@ -13,7 +13,7 @@ use crate::mass::MassRef;
 use crate::shift_invert::ShiftInvert;
 use faer::linalg::matmul::matmul;
 use faer::reborrow::ReborrowMut;
-use faer::{Accum, Mat, MatRef, Par, Side};
+use faer::{Accum, Mat, Par, Side};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -54,6 +54,47 @@ pub(crate) struct KsFailure {
     pub multiplet: Option<usize>,
 }
 
+/// Convergence level (Krylov residual estimate) of the Ritz values that
+/// the early multiplet probe compares: Ritz values are accurate to about
+/// the square of it, far inside [`MULTIPLET_RTOL`].
+const PROBE_TOL: f64 = 1e-6;
+
+/// Ritz pairs of the symmetrised `H[0..m, 0..m]`: values `θ` descending,
+/// vectors `Y` (`m × m`), `BY` (`b × m`, `B = H[m..m+b, 0..m]`) and the
+/// relative residual estimates `‖(BY)_j‖ / |θ_j|`. `None` if the dense
+/// eigensolver fails. Cost O(m³).
+struct Ritz {
+    theta: Vec<f64>,
+    y: Mat<f64>,
+    by: Mat<f64>,
+    est: Vec<f64>,
+}
+
+fn ritz(h: &Mat<f64>, m: usize, b: usize) -> Option<Ritz> {
+    let hm = Mat::<f64>::from_fn(m, m, |i, j| 0.5 * (h[(i, j)] + h[(j, i)]));
+    let evd = hm.self_adjoint_eigen(Side::Lower).ok()?;
+    let s = evd.S().column_vector();
+    let u = evd.U();
+    let theta: Vec<f64> = (0..m).map(|i| s[m - 1 - i]).collect();
+    let y = Mat::<f64>::from_fn(m, m, |i, j| u[(i, m - 1 - j)]);
+    let mut by = Mat::<f64>::zeros(b, m);
+    matmul(
+        by.as_mut(),
+        Accum::Replace,
+        h.as_ref().submatrix(m, 0, b, m),
+        y.as_ref(),
+        1.0,
+        Par::Seq,
+    );
+    let est = (0..m)
+        .map(|j| {
+            let s2: f64 = (0..b).map(|i| by[(i, j)] * by[(i, j)]).sum();
+            s2.sqrt() / theta[j].abs().max(f64::MIN_POSITIVE)
+        })
+        .collect();
+    Some(Ritz { theta, y, by, est })
+}
+
 /// Relative gap below which two converged Ritz values count as one
 /// repeated eigenvalue. Converged values (`est ≤ 1e-10`) are accurate to
 /// ~`est²` relative; real meshes separate distinct eigenvalues by far more.
@@ -91,14 +132,15 @@ pub(crate) fn hiding_cluster(theta: &[f64], converged: impl Fn(usize) -> bool, k
 /// Row-chunk size for the in-place restart product `V ← V Y`.
 const ROW_CHUNK: usize = 2048;
 
-/// Runs the iteration. `accept(θ, Φ)` performs the a-posteriori check of a
+/// Runs the iteration. `accept(θ, Φ)` (which may modify `Φ`, e.g. polish
+/// it; the accepted `Φ` is returned) performs the a-posteriori check of a
 /// candidate result and returns `true` to stop; otherwise the Krylov
 /// tolerance is tightened by 100× and the iteration continues.
 pub(crate) fn krylov_schur(
     op: &ShiftInvert,
     a: MassRef<'_>,
     prm: &KsParams,
-    mut accept: impl FnMut(&[f64], MatRef<'_, f64>) -> bool,
+    mut accept: impl FnMut(&[f64], &mut Mat<f64>) -> bool,
 ) -> Result<KsOutput, KsFailure> {
     let n = a.n();
     let (k, b, par) = (prm.k, prm.block, prm.par);
@@ -147,6 +189,8 @@ pub(crate) fn krylov_schur(
     // expanded: None for the very first block.
     let mut couple_start: Option<usize> = None;
     let (mut e, mut nb) = (0usize, b);
+    // Basis size of the multiplet probe: the first multiple of b ≥ m_max/3.
+    let probe_at = (m_max / 3).div_ceil(b) * b;
     let mut last_estimate;
     let mut last_conv;
 
@@ -190,40 +234,35 @@ pub(crate) fn krylov_schur(
             out.timings[1] += t1.elapsed().as_secs_f64();
             e += b;
             nb += b;
+            // Multiplet probe: a third into the first cycle, look for a
+            // cluster of loosely converged equal Ritz values that already
+            // fills the block (cheap: an e × e eigenproblem), so that a
+            // re-solve with a larger block wastes a third of a cycle, not
+            // a whole one.
+            if let (Some(limit), 0, true) = (prm.multiplet_limit, out.restarts, e == probe_at) {
+                let t_p = clock();
+                if let Some(r) = ritz(&h, e, b) {
+                    let cluster = hiding_cluster(&r.theta, |j| r.est[j] <= PROBE_TOL, k);
+                    out.timings[2] += t_p.elapsed().as_secs_f64();
+                    if cluster >= limit {
+                        return Err(KsFailure {
+                            converged: 0,
+                            max_estimate: f64::INFINITY,
+                            multiplet: Some(cluster),
+                        });
+                    }
+                }
+            }
         }
         let m = e;
         let t_rr = clock();
-        // Rayleigh–Ritz on the symmetrised H_m.
-        let hm = Mat::<f64>::from_fn(m, m, |i, j| 0.5 * (h[(i, j)] + h[(j, i)]));
-        let evd = hm.self_adjoint_eigen(Side::Lower).map_err(|_| KsFailure {
-            converged: 0,
-            max_estimate: f64::INFINITY,
-            multiplet: None,
-        })?;
-        let s = evd.S().column_vector();
-        let u = evd.U();
-        // Descending θ.
-        let theta: Vec<f64> = (0..m).map(|i| s[m - 1 - i]).collect();
-        let y = Mat::<f64>::from_fn(m, m, |i, j| u[(i, m - 1 - j)]);
-        let bmat = h.as_ref().submatrix(m, 0, b, m).to_owned();
-        let mut by = Mat::<f64>::zeros(b, m);
-        matmul(
-            by.as_mut(),
-            Accum::Replace,
-            bmat.as_ref(),
-            y.as_ref(),
-            1.0,
-            Par::Seq,
-        );
-        let est: Vec<f64> = (0..m)
-            .map(|j| {
-                let mut s2 = 0.0;
-                for i in 0..b {
-                    s2 += by[(i, j)] * by[(i, j)];
-                }
-                s2.sqrt() / theta[j].abs().max(f64::MIN_POSITIVE)
-            })
-            .collect();
+        let Some(Ritz { theta, y, by, est }) = ritz(&h, m, b) else {
+            return Err(KsFailure {
+                converged: 0,
+                max_estimate: f64::INFINITY,
+                multiplet: None,
+            });
+        };
         let nconv = (0..k).filter(|&j| est[j] <= tol).count();
         last_conv = nconv;
         last_estimate = est[..k].iter().cloned().fold(0.0, f64::max);
@@ -249,7 +288,7 @@ pub(crate) fn krylov_schur(
                 1.0,
                 par,
             );
-            let ok = accept(&theta[..k], phi.as_ref());
+            let ok = accept(&theta[..k], &mut phi);
             out.timings[2] += t_acc.elapsed().as_secs_f64();
             if ok {
                 out.theta = theta[..k].to_vec();

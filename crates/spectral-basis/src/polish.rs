@@ -17,9 +17,11 @@ use faer::reborrow::ReborrowMut;
 use faer::sparse::SparseColMatRef;
 use faer::{Accum, Mat, Par, Side};
 
-/// Replaces `phi` (`n × k`) by the polished vectors; returns `false` (and
-/// leaves `phi` unchanged) if the small projected problem is not SPD.
-/// Cost: one `k`-column solve, three O(n·k²) products.
+/// Replaces `phi` (`n × k`) by the polished vectors, in place; returns
+/// `false` if the small projected problem is not SPD, in which case `phi`
+/// holds the inverse-iteration images `X` (callers then reject it).
+/// Cost: one `k`-column solve, three O(n·k²) products; extra memory
+/// O(n·32 + k²) (the caller's `n × k` block is reused for `X`).
 pub(crate) fn polish(
     op: &ShiftInvert,
     w: SparseColMatRef<'_, usize, f64>,
@@ -28,10 +30,10 @@ pub(crate) fn polish(
     par: Par,
 ) -> bool {
     let (n, k) = (phi.nrows(), phi.ncols());
-    let mut x = Mat::<f64>::zeros(n, k);
-    let mut mem = op.solve_buffer(k, par);
-    op.apply(a, x.as_mut(), phi.as_ref(), &mut mem, par);
+    let mut mem = op.solve_buffer(k.min(8), par);
+    op.apply_in_place(a, phi.as_mut(), &mut mem, par);
     drop(mem);
+    let x = &*phi;
     // XᵀWX and XᵀAX by column chunks (workspace n·CHUNK).
     const CHUNK: usize = 32;
     let mut t = Mat::<f64>::zeros(n, CHUNK.min(k));
@@ -83,13 +85,21 @@ pub(crate) fn polish(
     };
     let mut y = evd.U().to_owned();
     solve_upper_triangular_in_place(l.transpose(), y.as_mut(), Par::Seq);
-    matmul(
-        phi.as_mut(),
-        Accum::Replace,
-        x.as_ref(),
-        y.as_ref(),
-        1.0,
-        par,
-    );
+    // Φ ← X Y in place, by row chunks.
+    const ROWS: usize = 1024;
+    let mut tmp = Mat::<f64>::zeros(ROWS.min(n), k);
+    for r0 in (0..n).step_by(ROWS) {
+        let rows = ROWS.min(n - r0);
+        let mut t = tmp.as_mut().subrows_mut(0, rows);
+        matmul(
+            t.rb_mut(),
+            Accum::Replace,
+            phi.as_ref().subrows(r0, rows),
+            y.as_ref(),
+            1.0,
+            par,
+        );
+        phi.as_mut().subrows_mut(r0, rows).copy_from(t.as_ref());
+    }
     true
 }

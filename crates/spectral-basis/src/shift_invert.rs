@@ -212,6 +212,32 @@ impl ShiftInvert {
         }
     }
 
+    /// `x ← S x = (W − σA)⁻¹ (A x)` in place (`n × m`); extra memory
+    /// O(n) for a diagonal `A`, `n × 8` otherwise.
+    pub fn apply_in_place(
+        &self,
+        a: MassRef<'_>,
+        mut x: MatMut<'_, f64>,
+        work: &mut SolveWork,
+        par: Par,
+    ) {
+        match (&self.csc, a) {
+            (Some(f), MassRef::Diagonal(d)) => f.solve_cols(x, Some(d), &mut work.rows),
+            _ => {
+                const CHUNK: usize = 8;
+                let m = x.ncols();
+                let mut tmp = faer::Mat::<f64>::zeros(self.n, CHUNK.min(m));
+                for c0 in (0..m).step_by(CHUNK) {
+                    let w = CHUNK.min(m - c0);
+                    let mut t = tmp.as_mut().subcols_mut(0, w);
+                    a.apply(t.rb_mut(), x.as_ref().subcols(c0, w), par);
+                    self.solve_in_place(t.rb_mut(), work, par);
+                    x.rb_mut().subcols_mut(c0, w).copy_from(t.as_ref());
+                }
+            }
+        }
+    }
+
     /// `rhs ← (W − σA)⁻¹ rhs` in place (`n × m`).
     pub fn solve_in_place(&self, rhs: MatMut<'_, f64>, work: &mut SolveWork, par: Par) {
         match (&self.csc, &mut work.mem) {
