@@ -118,11 +118,26 @@ pub(crate) fn orthonormalize_block(
     let (n, b) = (z.nrows(), z.ncols());
     let nb = q.ncols();
     let az = &mut work.az;
-    a.apply(az.as_mut(), z.as_ref(), par);
-    let norms0: Vec<f64> = col_dots(z.as_ref(), az.as_ref())
-        .into_iter()
-        .map(|s| s.max(0.0).sqrt())
-        .collect();
+    // `az_fresh`: `az == A z` for the current `z` (saves re-applying `A`).
+    let mut az_fresh = false;
+    let norms0: Vec<f64> = match a {
+        // Fused `Σ a_i z_i²`: no pass writing `A z`.
+        MassRef::Diagonal(d) => (0..b)
+            .map(|j| {
+                let zc = z.as_ref().col(j);
+                let s: f64 = d.iter().enumerate().map(|(i, di)| di * zc[i] * zc[i]).sum();
+                s.max(0.0).sqrt()
+            })
+            .collect(),
+        MassRef::Sparse(_) => {
+            a.apply(az.as_mut(), z.as_ref(), par);
+            az_fresh = true;
+            col_dots(z.as_ref(), az.as_ref())
+                .into_iter()
+                .map(|s| s.max(0.0).sqrt())
+                .collect()
+        }
+    };
     coef.fill(0.0);
     r.fill(0.0);
     // With known coefficients: the local block-Lanczos step first, then one
@@ -147,7 +162,9 @@ pub(crate) fn orthonormalize_block(
             }
         }
         let qe = q.subcols(kn.end, b);
-        a.apply(az.as_mut(), z.as_ref(), par);
+        if len > 0 || !az_fresh {
+            a.apply(az.as_mut(), z.as_ref(), par);
+        }
         let mut d = Mat::<f64>::zeros(b, b);
         matmul(
             d.as_mut(),
@@ -164,12 +181,14 @@ pub(crate) fn orthonormalize_block(
             }
         }
         a.apply(az.as_mut(), z.as_ref(), par);
+        az_fresh = true;
     }
     // CGS2 against q.
     if nb > 0 {
         for pass in 0..2 {
-            if pass > 0 {
+            if !az_fresh {
                 a.apply(az.as_mut(), z.as_ref(), par);
+                az_fresh = true;
             }
             let before = if selective {
                 col_dots(z.as_ref(), az.as_ref())
@@ -204,6 +223,7 @@ pub(crate) fn orthonormalize_block(
                 }
             }
             matmul(z.rb_mut(), Accum::Add, q, c, -1.0, par);
+            az_fresh = false;
             for j in 0..b {
                 for i in 0..nb {
                     coef[(i, j)] += c[(i, j)];
@@ -229,7 +249,10 @@ pub(crate) fn orthonormalize_block(
     }
     let mut ok = true;
     for pass in 0..2 {
-        a.apply(az.as_mut(), z.as_ref(), par);
+        if !az_fresh {
+            a.apply(az.as_mut(), z.as_ref(), par);
+        }
+        az_fresh = false;
         let mut g = Mat::<f64>::zeros(b, b);
         matmul(
             g.as_mut(),

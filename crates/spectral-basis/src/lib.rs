@@ -14,10 +14,14 @@
 //! (use faer's dense EVD on small problems).
 //!
 //! # Method
-//! Shift-invert with faer's sparse Cholesky (AMD ordering, supernodal) of
-//! `W − σA`, and block Krylov–Schur (block size `b = 8`, `ncv ≈ 2k + 32`,
+//! Shift-invert with faer's sparse Cholesky (AMD ordering, simplicial or
+//! supernodal) of `W − σA`, solved by row-major multi-right-hand-side
+//! kernels, and block Krylov–Schur (block size `b = 4` for `k ≤ 120`, `8`
+//! above, grown when a converged multiplet fills the block; `ncv ≈ 2k + 32`,
 //! CGS2 + CholQR2 orthogonalisation in the `A`-inner product, thick restart)
-//! on `S = (W − σA)⁻¹A`, whose eigenvalues are `θ = 1/(λ − σ)`. Using the
+//! on `S = (W − σA)⁻¹A`, whose eigenvalues are `θ = 1/(λ − σ)`. A candidate
+//! result is polished (one inverse-iteration + Rayleigh–Ritz step in the
+//! original pencil) and then checked against the residual tolerance. Using the
 //! `A`-inner product for both diagonal and sparse `A` means one code path;
 //! for a diagonal `A` it is equivalent to iterating on
 //! `A^{1/2}(W − σA)⁻¹A^{1/2}`.

@@ -8,8 +8,11 @@
 //!
 //! Why not faer's solve: faer 0.24's simplicial solve walks four
 //! column-major right-hand sides at a time with scalar arithmetic; for the
-//! 8-column blocks of the Krylov iteration this kernel is ~2–3× faster on
-//! FAUST-sized factors (see `docs/BENCHMARKS.md`). The factor itself is
+//! 8-column blocks of the Krylov iteration this kernel was measured 1.5×
+//! (FAUST, 6.9k vertices), 2.0× (SCAPE, 12.5k) and 1.3× (TOSCA cat0, 28k,
+//! supernodal factor) faster (see `docs/BENCHMARKS.md`). Splitting a block
+//! over two threads was tried and gained nothing on the 2-core machine
+//! (cat0, k = 60: solves 0.117 s → 0.121 s), so the kernels are sequential. The factor itself is
 //! faer's (AMD ordering, simplicial or supernodal); supernodes are unpacked
 //! to columns once after the numeric factorisation.
 //!
