@@ -29,9 +29,13 @@ proptest! {
         let params = raw(10f64.powf(la), 10f64.powf(lb), 10f64.powf(lg));
         let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
         let eff = params.effective(&data).unwrap();
-        let (c12, c21, info) = solve_adjoint_coupled(&data, &eff, 1e-10, 20_000).unwrap();
+        // The solution error is bounded by κ · (relative residual); with
+        // weights down to 1e-4 and one descriptor κ reaches ~1e3, so the
+        // residual tolerance is 1e-11 (PCG stagnates near 2e-12) for a 1e-7
+        // solution check.
+        let (c12, c21, info) = solve_adjoint_coupled(&data, &eff, 1e-11, 20_000).unwrap();
         let (d12, d21) = solve_adjoint_dense(&data, &eff).unwrap();
-        prop_assert!(info.relative_residual <= 1e-10);
+        prop_assert!(info.relative_residual <= 1e-11);
         prop_assert!(rel(&c12, &d12) < 1e-7, "C12 {}", rel(&c12, &d12));
         prop_assert!(rel(&c21, &d21) < 1e-7, "C21 {}", rel(&c21, &d21));
         // energy at the dense optimum equals the reported one

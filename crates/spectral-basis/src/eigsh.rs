@@ -218,16 +218,23 @@ pub fn eigsh(
             }
             ok
         });
-        report.restarts += res.as_ref().map_or(0, |o| o.restarts);
+        {
+            // Work of this attempt, including an abandoned one.
+            let spent = match &res {
+                Ok(out) => out,
+                Err(fail) => &fail.spent,
+            };
+            report.restarts += spent.restarts;
+            report.iterations += spent.iterations;
+            report.n_solves += spent.n_solves;
+            report.solve_seconds += spent.timings[0];
+            report.orthogonalization_seconds += spent.timings[1];
+            report.rayleigh_ritz_seconds += (spent.timings[2] - polish_seconds).max(0.0);
+            report.restart_seconds += spent.timings[3];
+            report.polish_seconds += polish_seconds;
+        }
         match res {
             Ok(out) => {
-                report.iterations += out.iterations;
-                report.n_solves += out.n_solves;
-                report.solve_seconds += out.timings[0];
-                report.orthogonalization_seconds += out.timings[1];
-                report.rayleigh_ritz_seconds += (out.timings[2] - polish_seconds).max(0.0);
-                report.restart_seconds += out.timings[3];
-                report.polish_seconds += polish_seconds;
                 if polish_failed {
                     report.warnings.push(
                         "a polishing step failed (projected mass not SPD); the iteration went on"

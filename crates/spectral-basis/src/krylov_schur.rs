@@ -52,6 +52,8 @@ pub(crate) struct KsFailure {
     pub max_estimate: f64,
     /// Size of the converged cluster that reached `multiplet_limit`.
     pub multiplet: Option<usize>,
+    /// The work done before stopping (counters and timings; no vectors).
+    pub spent: Box<KsOutput>,
 }
 
 /// Convergence level (Krylov residual estimate) of the Ritz values that
@@ -249,6 +251,7 @@ pub(crate) fn krylov_schur(
                             converged: 0,
                             max_estimate: f64::INFINITY,
                             multiplet: Some(cluster),
+                            spent: Box::new(out),
                         });
                     }
                 }
@@ -261,6 +264,7 @@ pub(crate) fn krylov_schur(
                 converged: 0,
                 max_estimate: f64::INFINITY,
                 multiplet: None,
+                spent: Box::new(out),
             });
         };
         let nconv = (0..k).filter(|&j| est[j] <= tol).count();
@@ -274,6 +278,7 @@ pub(crate) fn krylov_schur(
                     converged: nconv,
                     max_estimate: last_estimate,
                     multiplet: Some(cluster),
+                    spent: Box::new(out),
                 });
             }
         }
@@ -340,6 +345,7 @@ pub(crate) fn krylov_schur(
         converged: last_conv,
         max_estimate: last_estimate,
         multiplet: None,
+        spent: Box::new(out),
     })
 }
 

@@ -15,7 +15,9 @@ pub struct ConvergenceReport {
     pub n: usize,
     /// Number of eigenpairs `k`.
     pub k: usize,
-    /// Block size `b`.
+    /// Block size `b` of the accepted attempt (see
+    /// [`crate::BasisOptions::block_size`]; earlier attempts are named in
+    /// `warnings`).
     pub block_size: usize,
     /// Krylov basis size before a restart (`ncv`).
     pub ncv: usize,
@@ -25,7 +27,8 @@ pub struct ConvergenceReport {
     pub failed_shifts: Vec<f64>,
     /// Number of factorisation retries (`failed_shifts.len()`).
     pub retries: usize,
-    /// Thick restarts performed.
+    /// Thick restarts performed (all attempts; likewise `iterations`,
+    /// `n_solves` and the timings below).
     pub restarts: usize,
     /// Block expansion steps (each one multi-RHS solve with `b` columns).
     pub iterations: usize,
