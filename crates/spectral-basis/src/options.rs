@@ -87,8 +87,10 @@ pub struct BasisOptions {
     /// application). Default `None` = automatic: `b = 4` for
     /// `k ≤` [`AUTO_BLOCK_SMALL_K`], `8` above (the faster choice on real
     /// meshes, see `docs/BENCHMARKS.md`), and whenever a converged cluster
-    /// of numerically equal eigenvalues reaches `b` members (a block method
-    /// resolves at most `b` copies of an exactly repeated eigenvalue), the
+    /// of numerically equal eigenvalues reaches `b` members (in exact
+    /// arithmetic a block method finds at most `b` copies of a repeated
+    /// eigenvalue; rounding usually supplies the others, but nothing
+    /// guarantees it), the
     /// solve restarts with `b ← max(2b, 2·cluster)` and says so in the
     /// report's warnings. `Some(b)` fixes `b`; a cluster reaching it is then
     /// only reported as a warning.
