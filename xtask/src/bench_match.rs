@@ -3,7 +3,7 @@
 //!
 //! For every pair `(source, target)`: 20 WKS descriptors (100 energies, every
 //! 5th), maps of size `k × k` (default 60), then
-//! - `standard` — the one-directional least squares of [OBCS*12],
+//! - `standard` — the one-directional least squares of \[OBCS*12\],
 //! - `ergb16` — Coupled Functional Maps (Eynard et al. 2016),
 //! - `adjoint` — the paper's adjoint-regularised bidirectional problem,
 //!

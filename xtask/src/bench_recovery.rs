@@ -1,5 +1,5 @@
 //! `cargo xtask bench-recovery`: pointwise map recovery from a functional
-//! map (paper §7–8.2, Figures 5, 8, 9): nearest neighbours [OBCS*12], RMC15
+//! map (paper §7–8.2, Figures 5, 8, 9): nearest neighbours \[OBCS*12\], RMC15
 //! and the adjoint-driven change of basis, from ground-truth-induced `C`.
 //!
 //! - Always: the paper's deformed-sphere set (`mesh_gen::deformed_spheres`,

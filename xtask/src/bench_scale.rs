@@ -8,7 +8,7 @@
 //! ```
 //! The pair (default `tr_reg_000 → tr_reg_001` of `--data`, or the built-in
 //! `fixtures/full/faust` pair 003 → 017) shares its connectivity, and both
-//! meshes are split into `M²` triangles per face ([`mesh_gen::subdivide`]),
+//! meshes are split into `M²` triangles per face ([`mesh_gen::subdivide()`]),
 //! which keeps the connectivity shared: the ground truth is the identity at
 //! every size. Map direction: `T : source → target` (the pipeline's
 //! `X = target`, `Y = source`). Reported per stage: the two bases, the

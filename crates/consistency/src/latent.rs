@@ -1,4 +1,4 @@
-//! A consistent latent basis for the collection ([WHG13], [HWG14]).
+//! A consistent latent basis for the collection (\[WHG13\], \[HWG14\]).
 
 use crate::collection::ShapeCollection;
 use crate::highlight::sym_eig;

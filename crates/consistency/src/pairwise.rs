@@ -1,5 +1,5 @@
 //! The pairwise baselines of Section 6.1: eigenfunctions of shape difference
-//! operators ([ROA*13], [OBCCG13]).
+//! operators (\[ROA*13\], \[OBCCG13\]).
 
 use crate::collection::ShapeCollection;
 use crate::highlight::sym_eig;
@@ -21,7 +21,7 @@ pub struct ShapeDifferenceModes {
 /// Eigen-decomposition of the shape difference `D_{i,j}` with base shape `S_i`,
 /// for the map `C_ij : L²(S_i) → L²(S_j)` of the collection.
 ///
-/// - Area ([ROA*13]): `D^A = C_ijᵀ C_ij`, defined by
+/// - Area (\[ROA*13\]): `D^A = C_ijᵀ C_ij`, defined by
 ///   `h_i(f, D g) = h_j(C f, C g)` in the A-orthonormal LB basis.
 /// - Conformal: `D^C = Δ_i⁺ C_ijᵀ Δ_j C_ij`, from the H¹ inner products
 ///   `fᵀ Δ g`; it is self-adjoint for `Δ_i`, so we decompose the symmetric

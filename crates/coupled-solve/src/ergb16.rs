@@ -1,4 +1,4 @@
-//! Baseline: Coupled Functional Maps [ERGB16] (Eynard, Rodolà, Glashoff,
+//! Baseline: Coupled Functional Maps \[ERGB16\] (Eynard, Rodolà, Glashoff,
 //! Bronstein, 3DV 2016), implemented from the description in Huang &
 //! Ovsjanikov §5 (no public code exists). See `docs/ERGB16.md`.
 //!

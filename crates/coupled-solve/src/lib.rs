@@ -1,6 +1,6 @@
 //! `coupled-solve`: bidirectional functional-map estimation with adjoint
 //! regularisation (Huang & Ovsjanikov, SGP 2017, §5), the Coupled
-//! Functional Maps baseline [ERGB16] and the standard one-directional
+//! Functional Maps baseline \[ERGB16\] and the standard one-directional
 //! pipeline, behind one entry point [`estimate_pair`].
 //!
 //! # Direction convention

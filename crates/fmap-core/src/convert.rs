@@ -121,7 +121,7 @@ pub(crate) fn gather_rows(m: MatRef<'_, f64>, rows: &[u32]) -> Mat<f64> {
 /// How [`fmap_to_pointwise`] compares the two spectral embeddings.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Recovery {
-    /// [OBCS*12]: for each row of `Φ_Y` (`n_Y × k_Y`) find the nearest row of
+    /// \[OBCS*12\]: for each row of `Φ_Y` (`n_Y × k_Y`) find the nearest row of
     /// `Φ_X Cᵀ` (`n_X × k_Y`). Compares heat kernels of vanishing time:
     /// `C` applied to the delta at `x` against the delta at `y`.
     #[default]

@@ -1,5 +1,5 @@
 //! Reduced operators used as commutativity constraints: multiplication by a
-//! descriptor ([NO17]) and the orientation-aware operator of Ren et al. 2018.
+//! descriptor (\[NO17\]) and the orientation-aware operator of Ren et al. 2018.
 //!
 //! All are `k × k` matrices acting on spectral coefficients of one shape.
 

@@ -1,4 +1,4 @@
-//! Non-isometric pairs of the paper's Figure 9 style: NN [OBCS*12], RMC15 and
+//! Non-isometric pairs of the paper's Figure 9 style: NN \[OBCS*12\], RMC15 and
 //! the change of basis (Section 7) side by side, from ground-truth-induced
 //! `60 × 60` maps with 40 columns of `C̃` in the search.
 //!

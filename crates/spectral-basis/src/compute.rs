@@ -1,4 +1,4 @@
-//! [`compute_basis`]: mesh → cotangent `W`, mass `A` → [`eigsh`] → [`LbBasis`].
+//! [`compute_basis`]: mesh → cotangent `W`, mass `A` → [`eigsh()`] → [`LbBasis`].
 
 use crate::basis::LbBasis;
 use crate::components::count_components;
@@ -58,7 +58,7 @@ pub(crate) fn validate_mesh(mesh: &TriMesh) -> Result<(), SpectralError> {
 
 /// The first `k` Laplace–Beltrami eigenpairs of a triangle mesh:
 /// `W φ = λ A φ` with the cotangent stiffness `W`
-/// ([`dec_operators::cotan_laplacian`], PSD) and the mass `A` chosen by
+/// ([`dec_operators::cotan_laplacian()`], PSD) and the mass `A` chosen by
 /// `opts.mass`.
 ///
 /// Returns the basis (`Φ`: `n_vertices × k`, `ΦᵀAΦ = I`, eigenvalues
@@ -69,10 +69,10 @@ pub(crate) fn validate_mesh(mesh: &TriMesh) -> Result<(), SpectralError> {
 /// # Errors
 /// [`SpectralError::EmptyMesh`], [`SpectralError::NonFinite`],
 /// [`SpectralError::BadFaceIndex`], [`SpectralError::SingularMass`] (a vertex
-/// in no face of positive area), plus everything [`eigsh`] returns.
+/// in no face of positive area), plus everything [`eigsh()`] returns.
 ///
 /// # Performance
-/// Assembly O(n_faces); see [`eigsh`] for the solve.
+/// Assembly O(n_faces); see [`eigsh()`] for the solve.
 ///
 /// # Example
 /// ```

@@ -16,7 +16,7 @@ use faer::{Mat, Par, Side};
 ///
 /// Reduction: `T = A^{-1/2} W A^{-1/2}`, `φ = A^{-1/2} u`. Signs follow the
 /// crate's rule ([`crate::sign_rule`]: third moment `Σ a_i φ_i³ > 0`, else
-/// largest entry positive), the same as [`crate::eigsh`].
+/// largest entry positive), the same as [`crate::eigsh()`].
 ///
 /// # Panics
 /// If sizes mismatch, `k > n`, or the dense EVD fails (non-finite input).

@@ -1,4 +1,4 @@
-//! [`eigsh`]: the `k` smallest eigenpairs of `W φ = λ A φ` for sparse
+//! [`eigsh()`]: the `k` smallest eigenpairs of `W φ = λ A φ` for sparse
 //! symmetric `W` and SPD `A`.
 
 use crate::dense::eigs_dense_general;
@@ -21,7 +21,7 @@ pub const NEAR_ZERO: f64 = 1e-6;
 /// How many times the shift is multiplied by 10 when `W − σA` fails to factor.
 pub const MAX_SHIFT_RETRIES: usize = 4;
 
-/// Eigenpairs from [`eigsh`].
+/// Eigenpairs from [`eigsh()`].
 #[derive(Clone, Debug)]
 pub struct EigResult {
     /// `λ_0 ≤ … ≤ λ_{k−1}` (Rayleigh quotients of the returned vectors).

@@ -2,7 +2,7 @@
 //!
 //! # Scope
 //! - [`compute_basis`]: the first `k` eigenpairs of the cotangent
-//!   Laplacian of a [`mesh_io::TriMesh`], and [`eigsh`], the same solver for
+//!   Laplacian of a [`mesh_io::TriMesh`], and [`eigsh()`], the same solver for
 //!   any sparse symmetric `W` and SPD `A` (diagonal fast path or sparse).
 //! - [`dense::eigs_dense`]: the O(n³) dense reference (tests, tiny meshes).
 //! - [`BasisCache`]: an on-disk cache of bases keyed by a stable hash of

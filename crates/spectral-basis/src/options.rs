@@ -54,7 +54,7 @@ impl ShiftRule {
 /// Largest `k` for which the automatic block size is 4 (8 above).
 pub const AUTO_BLOCK_SMALL_K: usize = 120;
 
-/// Settings of [`crate::compute_basis`] and [`crate::eigsh`].
+/// Settings of [`crate::compute_basis`] and [`crate::eigsh()`].
 ///
 /// All fields have documented defaults (`BasisOptions::default()`).
 /// The struct is `#[non_exhaustive]`: outside this crate, struct literals
@@ -71,7 +71,7 @@ pub const AUTO_BLOCK_SMALL_K: usize = 120;
 #[non_exhaustive]
 pub struct BasisOptions {
     /// Mass matrix kind. Default [`MassKind::Lumped`]. Ignored by
-    /// [`crate::eigsh`] (which takes `A` explicitly).
+    /// [`crate::eigsh()`] (which takes `A` explicitly).
     pub mass: MassKind,
     /// Tolerance on the scale-free relative residual
     /// `ρ_i = ‖Wφ_i − λ_i Aφ_i‖₂ / (‖Aφ_i‖₂ · λ_ref)`, `λ_ref = max(|λ_{k−1}|, 1/area)`

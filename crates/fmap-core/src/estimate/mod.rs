@@ -7,7 +7,7 @@
 //! ```text
 //! E(C) = ½ w_d' ‖C F − G‖²                      descriptor preservation
 //!      + ½ w_l' Σ_ij d_ij C_ij²,  d_ij ∝ (μ_i − λ_j)²   = ‖Δ_Y C − C Δ_X‖² (scaled)
-//!      + ½ w_c' Σ_p ‖C D_p − E_p C‖²            descriptor commutativity [NO17]
+//!      + ½ w_c' Σ_p ‖C D_p − E_p C‖²            descriptor commutativity \[NO17\]
 //!      + ½ w_o' Σ_q ‖C O_q − P_q C‖²            orientation (Ren et al. 2018)
 //! ```
 //! The primed weights are the user weights after the [`WeightPreset`]'s

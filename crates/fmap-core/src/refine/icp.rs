@@ -1,4 +1,4 @@
-//! Spectral ICP [OBCS*12].
+//! Spectral ICP \[OBCS*12\].
 
 use crate::convert::{fmap_to_pointwise, pointwise_to_fmap, Recovery};
 use crate::error::FmapError;

@@ -1,4 +1,4 @@
-//! Shape-difference operators [ROA*13] as first-class values.
+//! Shape-difference operators \[ROA*13\] as first-class values.
 //!
 //! For `C = C_{X,Y} : L²(X) → L²(Y)` (`k_Y × k_X`) in LB bases with
 //! `Φᵀ A Φ = I` (paper Section 3.1, with M = X, N = Y):
