@@ -78,7 +78,7 @@ pub enum MethodArg {
     /// The paper's adjoint-regularised bidirectional estimate (§5) inside the
     /// orientation-aware pipeline (WKS, orientation term, flip check).
     Adjoint,
-    /// One-directional least squares \[OBCS*12\] in the same pipeline
+    /// One-directional least squares (OBCS*12) in the same pipeline
     /// (= `fmap_core::match_shapes`).
     #[value(alias = "pipeline")]
     Standard,
@@ -110,7 +110,7 @@ pub enum RefineArg {
 /// Pointwise recovery.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RecoveryArg {
-    /// Nearest neighbours in the spectral embedding \[OBCS*12\].
+    /// Nearest neighbours in the spectral embedding (OBCS*12).
     Nn,
     /// The paper's Section 7 basis change (adjoint estimate + PSD fit).
     BasisChange,
