@@ -241,6 +241,37 @@ pub fn read_field(path: &Path, n: usize) -> Result<Vec<f64>> {
     Ok(v)
 }
 
+/// Reads a pair of 1-based `.vts` files listing the same template vertices
+/// in SRC (`sp`) and in TGT (`tp`), with the file and its role in every
+/// error; `tgt_role` names what `tp` is ("target ground truth", "symmetric
+/// ground truth").
+pub fn read_vts_pair(
+    sp: &Path,
+    tp: &Path,
+    n_src: usize,
+    n_tgt: usize,
+    tgt_role: &str,
+) -> Result<(Vec<u32>, Vec<u32>)> {
+    let s = mesh_io::read_vts(sp, Some(n_src)).with_context(|| {
+        format!(
+            "{}: source ground truth (1-based .vts into SRC)",
+            sp.display()
+        )
+    })?;
+    let t = mesh_io::read_vts(tp, Some(n_tgt))
+        .with_context(|| format!("{}: {tgt_role} (1-based .vts into TGT)", tp.display()))?;
+    if s.len() != t.len() {
+        bail!(
+            "{} has {} entries but {} has {}; both .vts files must list the same template vertices",
+            sp.display(),
+            s.len(),
+            tp.display(),
+            t.len()
+        );
+    }
+    Ok((s, t))
+}
+
 /// Ground truth for the map SRC → TGT (pairs `(src, tgt)`), if requested.
 pub fn ground_truth(gt: &GtArgs, n_src: usize, n_tgt: usize) -> Result<Option<GroundTruth>> {
     if let Some(p) = &gt.gt {
@@ -263,28 +294,7 @@ pub fn ground_truth(gt: &GtArgs, n_src: usize, n_tgt: usize) -> Result<Option<Gr
         return Ok(Some(GroundTruth::Dense((0..n_src as u32).collect())));
     }
     if let Some(v) = &gt.gt_vts {
-        let (sp, tp) = (&v[0], &v[1]);
-        let s = mesh_io::read_vts(sp, Some(n_src)).with_context(|| {
-            format!(
-                "{}: source ground truth (1-based .vts into SRC)",
-                sp.display()
-            )
-        })?;
-        let t = mesh_io::read_vts(tp, Some(n_tgt)).with_context(|| {
-            format!(
-                "{}: target ground truth (1-based .vts into TGT)",
-                tp.display()
-            )
-        })?;
-        if s.len() != t.len() {
-            bail!(
-                "{} has {} entries but {} has {}; both .vts files must list the same template vertices",
-                sp.display(),
-                s.len(),
-                tp.display(),
-                t.len()
-            );
-        }
+        let (s, t) = read_vts_pair(&v[0], &v[1], n_src, n_tgt, "target ground truth")?;
         return Ok(Some(GroundTruth::from_index_lists(&s, &t)?));
     }
     Ok(None)

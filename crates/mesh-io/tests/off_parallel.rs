@@ -5,9 +5,11 @@
 //! The shared-data check runs with
 //! `cargo test -p mesh-io --test off_parallel -- --ignored`.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use mesh_io::{parse_off, read_mesh, TriMesh};
+
+mod common;
 
 fn pool(n: usize) -> rayon::ThreadPool {
     rayon::ThreadPoolBuilder::new()
@@ -142,31 +144,16 @@ fn parallel_streaming_equals_sequential_on_large_files() {
     }
 }
 
-fn off_files(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            off_files(&p, out);
-        } else if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("off")) {
-            out.push(p);
-        }
-    }
-}
-
 #[test]
 #[ignore = "needs ../shared data"]
 fn shared_off_files_agree_across_pool_sizes() {
-    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
-    if !d.is_dir() {
+    let Some(d) = common::shared_data_dir() else {
         eprintln!("shared data missing: skipped");
         return;
-    }
-    let mut files = Vec::new();
-    off_files(&d, &mut files);
+    };
+    let files = common::files_under(&d, &|p: &Path| {
+        p.extension().is_some_and(|e| e.eq_ignore_ascii_case("off"))
+    });
     assert!(files.len() >= 100, "found {}", files.len());
     for f in &files {
         check(f).unwrap_or_else(|e| panic!("{e}"));

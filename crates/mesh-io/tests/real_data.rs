@@ -1,37 +1,18 @@
 //! Checks on the shared benchmark meshes (not shipped; skipped when absent).
 //! Run with `cargo test -p mesh-io --test real_data -- --ignored`.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-fn data_dir() -> Option<PathBuf> {
-    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
-    d.is_dir().then_some(d)
-}
-
-fn meshes(dir: &Path, out: &mut Vec<PathBuf>) {
-    let mut entries: Vec<_> = std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    entries.sort();
-    for p in entries {
-        if p.is_dir() {
-            meshes(&p, out);
-        } else if mesh_io::MeshFormat::from_path(&p).is_ok() {
-            out.push(p);
-        }
-    }
-}
+mod common;
 
 #[test]
 #[ignore = "needs ../shared data"]
 fn every_shared_mesh_loads_strictly_and_validates() {
-    let Some(d) = data_dir() else {
+    let Some(d) = common::shared_data_dir() else {
         eprintln!("shared data missing: skipped");
         return;
     };
-    let mut files = Vec::new();
-    meshes(&d, &mut files);
+    let files = common::files_under(&d, &|p: &Path| mesh_io::MeshFormat::from_path(p).is_ok());
     assert!(files.len() >= 116, "found {}", files.len());
     for f in &files {
         let m = mesh_io::read_mesh_strict(f).unwrap_or_else(|e| panic!("{e}"));
@@ -58,7 +39,9 @@ fn every_shared_mesh_loads_strictly_and_validates() {
 #[test]
 #[ignore = "needs ../shared data"]
 fn faust_r_vts_ground_truth() {
-    let Some(d) = data_dir() else { return };
+    let Some(d) = common::shared_data_dir() else {
+        return;
+    };
     let dir = d.join("FAUST_r/vtx_5k");
     let a = mesh_io::read_mesh(dir.join("tr_reg_000.off")).unwrap();
     let b = mesh_io::read_mesh(dir.join("tr_reg_001.off")).unwrap();
@@ -101,7 +84,9 @@ fn faust_r_vts_ground_truth() {
 #[test]
 #[ignore = "needs ../shared data"]
 fn lion2cat_is_zero_based_into_cat() {
-    let Some(d) = data_dir() else { return };
+    let Some(d) = common::shared_data_dir() else {
+        return;
+    };
     let dir = d.join("pyFM_cat_lion");
     let cat = mesh_io::read_mesh(dir.join("cat-00.off")).unwrap();
     let lion = mesh_io::read_mesh(dir.join("lion-00.off")).unwrap();

@@ -2,7 +2,7 @@
 //! evaluation protocol (mean geodesic error in units of √area(TGT), accuracy
 //! curve, coverage, bijectivity) on any map `SRC → TGT`.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use fmap_core::eval::{self, EvalInput, GroundTruth};
 use serde_json::json;
 use std::process::ExitCode;
@@ -22,22 +22,7 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
     };
     let sym = match (&a.sym_vts, &a.gt.gt_vts) {
         (Some(sp), Some(v)) => {
-            let s = mesh_io::read_vts(&v[0], Some(n_src))?;
-            let t = mesh_io::read_vts(sp, Some(n_tgt)).with_context(|| {
-                format!(
-                    "{}: symmetric ground truth (1-based .vts into TGT)",
-                    sp.display()
-                )
-            })?;
-            if s.len() != t.len() {
-                bail!(
-                    "{} has {} entries but {} has {}; the symmetric .vts must list the same template vertices",
-                    sp.display(),
-                    t.len(),
-                    v[0].display(),
-                    s.len()
-                );
-            }
+            let (s, t) = common::read_vts_pair(&v[0], sp, n_src, n_tgt, "symmetric ground truth")?;
             Some(GroundTruth::from_index_lists(&s, &t)?)
         }
         (Some(_), None) => bail!("--sym-vts needs --gt-vts SRC.vts TGT.vts (same template order)"),

@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 use mesh_io::TriMesh;
+use std::path::{Path, PathBuf};
 
 /// `n × m` grid of quads on [0,1]², split into 2·n·m CCW triangles (normal +z).
 pub fn grid(n: u32, m: u32) -> TriMesh {
@@ -75,4 +76,30 @@ pub fn octahedron() -> TriMesh {
 pub fn assert_names(e: &mesh_io::MeshIoError, name: &str) {
     let s = e.to_string();
     assert!(s.contains(name), "error `{s}` does not name `{name}`");
+}
+
+/// `../shared/data` next to the workspace, if present (real-data tests skip
+/// themselves otherwise).
+pub fn shared_data_dir() -> Option<PathBuf> {
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
+    d.is_dir().then_some(d)
+}
+
+/// Every file under `dir` (recursively, sorted by path) for which `keep`
+/// holds.
+pub fn files_under(dir: &Path, keep: &dyn Fn(&Path) -> bool) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    let mut entries: Vec<_> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            out.extend(files_under(&p, keep));
+        } else if keep(&p) {
+            out.push(p);
+        }
+    }
+    out
 }
