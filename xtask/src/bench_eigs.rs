@@ -260,6 +260,6 @@ pub fn run(args: Vec<String>) -> anyhow::Result<ExitCode> {
     if let Some(s) = scipy {
         obj["scipy"] = s;
     }
-    println!("{}", serde_json::to_string(&obj)?);
+    crate::print_stdout_line(&serde_json::to_string(&obj)?)?;
     Ok(ExitCode::SUCCESS)
 }

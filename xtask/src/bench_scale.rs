@@ -180,6 +180,6 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         "fraction_exact_vertices": exact,
         "zoomout_residual": res.zoomout_residual,
     });
-    println!("{}", serde_json::to_string_pretty(&out)?);
+    crate::print_stdout_line(&serde_json::to_string_pretty(&out)?)?;
     Ok(ExitCode::SUCCESS)
 }

@@ -110,3 +110,14 @@ fn usage() {
         eprintln!("  {name:<14} {help}");
     }
 }
+
+/// Writes one line to stdout. A closed pipe (`xtask bench-eigs … | head`)
+/// ends the output quietly instead of panicking like `println!`.
+pub(crate) fn print_stdout_line(line: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match writeln!(out, "{line}").and_then(|()| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => Ok(r?),
+    }
+}

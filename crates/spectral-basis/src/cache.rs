@@ -21,6 +21,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 /// File-format version; bump when [`CachedBasis`] changes.
 const FORMAT: u32 = 1;
+/// Solver revision, part of the key; bump when the same mesh and options
+/// give different bits (2: mid-cycle convergence checks and the Krylov
+/// tolerance `KRYLOV_TOL_FACTOR · tol`).
+const SOLVER_REVISION: u64 = 2;
 
 /// 64-bit FNV-1a (stable across Rust versions and platforms).
 #[derive(Clone, Copy, Debug)]
@@ -72,6 +76,7 @@ pub fn cache_key(mesh: &TriMesh, k: usize, opts: &BasisOptions) -> u64 {
     h.write(b"spectral-basis/");
     h.write(env!("CARGO_PKG_VERSION").as_bytes());
     h.write_u64(FORMAT as u64);
+    h.write_u64(SOLVER_REVISION);
     h.write_mesh(mesh);
     h.write_u64(k as u64);
     h.write_u64(match opts.mass {

@@ -18,6 +18,20 @@ use std::time::Instant;
 pub const ORTHONORMALITY_TOL: f64 = 1e-10;
 /// Eigenvalues with `|λ| ≤ NEAR_ZERO · (1/area)` count as zero.
 pub const NEAR_ZERO: f64 = 1e-6;
+/// The Krylov iteration stops expanding once every wanted Ritz estimate
+/// `‖Sφ − θφ‖_A / |θ|` is below `max(KRYLOV_TOL_FACTOR · opts.tol,`
+/// [`KRYLOV_TOL_MIN`]`)`; the polished vectors are then checked against
+/// `opts.tol` itself. Why tighter: polishing removes the high-frequency
+/// rounding error but the final residual still follows the Krylov
+/// estimate (SCAPE mesh000, k = 60: estimates 1e-11 → max residual 2.4e-10,
+/// 1e-14 → 2.8e-11; scipy/ARPACK, which iterates to machine precision,
+/// 2.7e-10). With the default `opts.tol = 1e-10` the estimates go to 1e-14,
+/// and the residuals on the FAUST/SCAPE/TOSCA and sphere benchmarks are at
+/// or below ARPACK's (`docs/BENCHMARKS.md`); mid-cycle convergence checks
+/// keep the extra accuracy cheap.
+pub const KRYLOV_TOL_FACTOR: f64 = 1e-4;
+/// Floor of the Krylov tolerance (the estimates bottom out near 1e-16).
+pub const KRYLOV_TOL_MIN: f64 = 1e-14;
 /// How many times the shift is multiplied by 10 when `W − σA` fails to factor.
 pub const MAX_SHIFT_RETRIES: usize = 4;
 
@@ -182,7 +196,7 @@ pub fn eigsh(
             k,
             block: b,
             ncv,
-            tol: opts.tol,
+            tol: (KRYLOV_TOL_FACTOR * opts.tol).max(KRYLOV_TOL_MIN),
             max_restarts: opts.max_restarts,
             seed: opts.seed,
             par,

@@ -7,13 +7,19 @@
 //! `S V_m = V_m H_m + V_{m:m+b} B`, `H_m = V_mᵀ A S V_m` (symmetric),
 //! `B = H[m..m+b, 0..m]`. A restart keeps `p` Ritz vectors `U = V_m Y_p`,
 //! giving `S U = U Θ_p + V_{m:m+b} (B Y_p)` — the Krylov–Schur form.
+//!
+//! Convergence is checked at the end of every cycle and, from the third
+//! cycle on, also mid-cycle at the iteration where the worst wanted
+//! estimate is predicted to meet the tolerance ([`next_check`]): the last
+//! pairs often converge a few blocks into a cycle, and each check costs
+//! only an `m × m` eigenproblem.
 
 use crate::block_orth::{orthonormalize_block, Known, OrthWork};
 use crate::mass::MassRef;
 use crate::shift_invert::ShiftInvert;
 use faer::linalg::matmul::matmul;
 use faer::reborrow::ReborrowMut;
-use faer::{Accum, Mat, Par, Side};
+use faer::{Accum, Mat, MatRef, Par, Side};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -40,6 +46,11 @@ pub(crate) struct KsOutput {
     pub iterations: usize,
     pub n_solves: usize,
     pub replaced_columns: usize,
+    /// Rayleigh–Ritz convergence checks (end of cycle and mid-cycle).
+    pub checks: usize,
+    /// Converged count and worst wanted estimate at the last check
+    /// (`(0, ∞)` before the first).
+    pub last: (usize, f64),
     /// Seconds in operator applications (solves), orthogonalisation,
     /// Rayleigh–Ritz + checks, and restarts.
     pub timings: [f64; 4],
@@ -131,8 +142,140 @@ pub(crate) fn hiding_cluster(theta: &[f64], converged: impl Fn(usize) -> bool, k
     best
 }
 
+/// Convergence of the wanted Ritz pairs of one Rayleigh–Ritz step: how many
+/// meet `tol`, the largest estimate among the wanted ones, and the size of
+/// a converged cluster that reaches `limit` (see [`hiding_cluster`]).
+fn assess(r: &Ritz, k: usize, tol: f64, limit: Option<usize>) -> (usize, f64, Option<usize>) {
+    let nconv = (0..k).filter(|&j| r.est[j] <= tol).count();
+    let worst = r.est[..k].iter().cloned().fold(0.0, f64::max);
+    let cluster = limit.and_then(|l| {
+        let c = hiding_cluster(&r.theta, |j| r.est[j] <= tol, k);
+        (c >= l).then_some(c)
+    });
+    (nconv, worst, cluster)
+}
+
+/// Forms the candidate `Φ = V_m Y_k` (`n × k`) and hands it to `accept`;
+/// the (possibly modified) `Φ` if accepted. Cost O(n·m·k) plus `accept`.
+fn try_accept(
+    v: MatRef<'_, f64>,
+    r: &Ritz,
+    m: usize,
+    k: usize,
+    accept: &mut impl FnMut(&[f64], &mut Mat<f64>) -> bool,
+    par: Par,
+) -> Option<Mat<f64>> {
+    let mut phi = Mat::<f64>::zeros(v.nrows(), k);
+    matmul(
+        phi.as_mut(),
+        Accum::Replace,
+        v.subcols(0, m),
+        r.y.as_ref().subcols(0, k),
+        1.0,
+        par,
+    );
+    accept(&r.theta[..k], &mut phi).then_some(phi)
+}
+
+/// How much faster than the last observed rate the estimates are assumed
+/// to fall when the next mid-cycle check is scheduled: within a restarted
+/// cycle convergence accelerates (FAUST tr_reg_000, k = 60: the worst
+/// estimate falls 0.94 e-folds per iteration over cycle 2 and 1.43 over
+/// cycle 3), so the plain log-linear extrapolation checks too late.
+const RATE_ACCELERATION: f64 = 1.5;
+
+/// Iteration count at which the next mid-cycle convergence check runs:
+/// log-linear extrapolation of the worst wanted estimate through the last
+/// two checks `(iteration, estimate)` to `tol / 2`, with the rate scaled by
+/// [`RATE_ACCELERATION`], at least one iteration ahead. `None` (no
+/// mid-cycle check; the end-of-cycle check still runs) with fewer than two
+/// checks or when the estimates did not decrease. Cost O(1).
+fn next_check(history: &[(usize, f64)], tol: f64) -> Option<usize> {
+    let [.., (i1, w1), (i2, w2)] = *history else {
+        return None;
+    };
+    if !(w1 > 0.0 && w2 > 0.0 && w2 < w1 && i2 > i1) {
+        return None;
+    }
+    let slope = RATE_ACCELERATION * (w2.ln() - w1.ln()) / (i2 - i1) as f64;
+    let ahead = ((0.5 * tol).ln() - w2.ln()) / slope;
+    Some(i2 + (ahead.ceil().max(1.0) as usize))
+}
+
 /// Row-chunk size for the in-place restart product `V ← V Y`.
 const ROW_CHUNK: usize = 2048;
+
+/// Outcome of one convergence check ([`check`]).
+enum Check {
+    /// A candidate passed `accept`: `out.theta` and `out.vectors` are set.
+    Accepted,
+    /// A converged cluster of this size reached the multiplet limit.
+    Multiplet(usize),
+    /// The tolerance was tightened below 1e-17 without an accepted result.
+    Exhausted,
+    /// The dense eigensolver failed on `H`.
+    EvdFailed,
+    /// Not converged, or the candidate was rejected (the tolerance is then
+    /// 100× tighter): the Ritz pairs, for a restart.
+    NotYet(Ritz),
+}
+
+/// One Rayleigh–Ritz convergence check on `H[0..m, 0..m]` (end of a cycle
+/// or mid-cycle): updates the counters and the estimate history in `out`,
+/// and hands the candidate to `accept` when all wanted pairs meet `tol`.
+/// Cost O(m³) plus, when converged, O(n·m·k) and `accept`.
+#[allow(clippy::too_many_arguments)]
+fn check(
+    h: &Mat<f64>,
+    v: MatRef<'_, f64>,
+    m: usize,
+    tol: &mut f64,
+    prm: &KsParams,
+    out: &mut KsOutput,
+    history: &mut Vec<(usize, f64)>,
+    accept: &mut impl FnMut(&[f64], &mut Mat<f64>) -> bool,
+) -> Check {
+    let (b, k) = (prm.block, prm.k);
+    let t0 = std::time::Instant::now();
+    let Some(r) = ritz(h, m, b) else {
+        return Check::EvdFailed;
+    };
+    let (nconv, worst, cluster) = assess(&r, k, *tol, prm.multiplet_limit);
+    out.last = (nconv, worst);
+    out.checks += 1;
+    history.push((out.iterations, worst));
+    if let Some(size) = cluster {
+        out.timings[2] += t0.elapsed().as_secs_f64();
+        return Check::Multiplet(size);
+    }
+    if nconv == k {
+        let phi = try_accept(v, &r, m, k, accept, prm.par);
+        out.timings[2] += t0.elapsed().as_secs_f64();
+        if let Some(phi) = phi {
+            out.theta = r.theta[..k].to_vec();
+            out.vectors = phi;
+            return Check::Accepted;
+        }
+        *tol *= 1e-2;
+        if *tol < 1e-17 {
+            return Check::Exhausted;
+        }
+    }
+    out.timings[2] += t0.elapsed().as_secs_f64();
+    Check::NotYet(r)
+}
+
+/// The failure value after the work in `out` (counters, timings, the
+/// convergence of the last check).
+fn failure(out: KsOutput, multiplet: Option<usize>) -> KsFailure {
+    let (converged, max_estimate) = out.last;
+    KsFailure {
+        converged,
+        max_estimate,
+        multiplet,
+        spent: Box::new(out),
+    }
+}
 
 /// Runs the iteration. `accept(θ, Φ)` (which may modify `Φ`, e.g. polish
 /// it; the accepted `Φ` is returned) performs the a-posteriori check of a
@@ -165,6 +308,8 @@ pub(crate) fn krylov_schur(
         iterations: 0,
         n_solves: 0,
         replaced_columns: 0,
+        checks: 0,
+        last: (0, f64::INFINITY),
         timings: [0.0; 4],
     };
     let clock = std::time::Instant::now;
@@ -193,118 +338,99 @@ pub(crate) fn krylov_schur(
     let (mut e, mut nb) = (0usize, b);
     // Basis size of the multiplet probe: the first multiple of b ≥ m_max/3.
     let probe_at = (m_max / 3).div_ceil(b) * b;
-    let mut last_estimate;
-    let mut last_conv;
+    // (iteration, worst wanted estimate) at every Rayleigh–Ritz check, and
+    // the iteration of the next mid-cycle check (none in the first cycle).
+    let mut history: Vec<(usize, f64)> = Vec::new();
+    let mut check_at: Option<usize> = None;
 
     loop {
-        // Expand the basis block by block.
-        while nb <= m_max {
-            let t0 = clock();
-            op.apply(a, zblk.as_mut(), v.as_ref().subcols(e, b), &mut mem, par);
-            let t1 = clock();
-            out.timings[0] += (t1 - t0).as_secs_f64();
-            out.iterations += 1;
-            out.n_solves += b;
-            let known_coef = couple_start.map(|cs| {
-                h.as_ref()
-                    .submatrix(e, cs, b, e - cs)
-                    .transpose()
-                    .to_owned()
-            });
-            let known = couple_start.zip(known_coef.as_ref()).map(|(cs, c)| Known {
-                start: cs,
-                end: e,
-                coef: c.as_ref(),
-            });
-            out.replaced_columns += orthonormalize_block(
-                v.as_ref().subcols(0, nb),
-                zblk.as_mut(),
-                a,
-                &mut work,
-                coef.as_mut().subrows_mut(0, nb),
-                rblk.as_mut(),
-                &mut rng,
-                known,
-                par,
-            );
-            couple_start = Some(e);
-            h.as_mut()
-                .submatrix_mut(0, e, nb, b)
-                .copy_from(coef.as_ref().subrows(0, nb));
-            h.as_mut().submatrix_mut(nb, e, b, b).copy_from(&rblk);
-            v.as_mut().subcols_mut(nb, b).copy_from(&zblk);
-            out.timings[1] += t1.elapsed().as_secs_f64();
-            e += b;
-            nb += b;
-            // Multiplet probe: a third into the first cycle, look for a
-            // cluster of loosely converged equal Ritz values that already
-            // fills the block (cheap: an e × e eigenproblem), so that a
-            // re-solve with a larger block wastes a third of a cycle, not
-            // a whole one.
-            if let (Some(limit), 0, true) = (prm.multiplet_limit, out.restarts, e == probe_at) {
-                let t_p = clock();
-                if let Some(r) = ritz(&h, e, b) {
-                    let cluster = hiding_cluster(&r.theta, |j| r.est[j] <= PROBE_TOL, k);
-                    out.timings[2] += t_p.elapsed().as_secs_f64();
-                    if cluster >= limit {
-                        return Err(KsFailure {
-                            converged: 0,
-                            max_estimate: f64::INFINITY,
-                            multiplet: Some(cluster),
-                            spent: Box::new(out),
-                        });
-                    }
+        // Expand the basis by one block.
+        let t0 = clock();
+        op.apply(a, zblk.as_mut(), v.as_ref().subcols(e, b), &mut mem, par);
+        let t1 = clock();
+        out.timings[0] += (t1 - t0).as_secs_f64();
+        out.iterations += 1;
+        out.n_solves += b;
+        let known_coef = couple_start.map(|cs| {
+            h.as_ref()
+                .submatrix(e, cs, b, e - cs)
+                .transpose()
+                .to_owned()
+        });
+        let known = couple_start.zip(known_coef.as_ref()).map(|(cs, c)| Known {
+            start: cs,
+            end: e,
+            coef: c.as_ref(),
+        });
+        out.replaced_columns += orthonormalize_block(
+            v.as_ref().subcols(0, nb),
+            zblk.as_mut(),
+            a,
+            &mut work,
+            coef.as_mut().subrows_mut(0, nb),
+            rblk.as_mut(),
+            &mut rng,
+            known,
+            par,
+        );
+        couple_start = Some(e);
+        h.as_mut()
+            .submatrix_mut(0, e, nb, b)
+            .copy_from(coef.as_ref().subrows(0, nb));
+        h.as_mut().submatrix_mut(nb, e, b, b).copy_from(&rblk);
+        v.as_mut().subcols_mut(nb, b).copy_from(&zblk);
+        out.timings[1] += t1.elapsed().as_secs_f64();
+        e += b;
+        nb += b;
+        // Multiplet probe: a third into the first cycle, look for a
+        // cluster of loosely converged equal Ritz values that already
+        // fills the block (cheap: an e × e eigenproblem), so that a
+        // re-solve with a larger block wastes a third of a cycle, not
+        // a whole one.
+        if let (Some(limit), 0, true) = (prm.multiplet_limit, out.restarts, e == probe_at) {
+            let t_p = clock();
+            if let Some(r) = ritz(&h, e, b) {
+                let cluster = hiding_cluster(&r.theta, |j| r.est[j] <= PROBE_TOL, k);
+                out.timings[2] += t_p.elapsed().as_secs_f64();
+                if cluster >= limit {
+                    return Err(failure(out, Some(cluster)));
                 }
             }
         }
+        // Convergence check at the end of every cycle (the basis is full)
+        // and mid-cycle at the iteration where the estimates are predicted
+        // to meet `tol` (saves the rest of a cycle once the last wanted
+        // pairs converge).
+        let cycle_end = nb > m_max;
+        if !cycle_end && check_at != Some(out.iterations) {
+            continue;
+        }
         let m = e;
-        let t_rr = clock();
-        let Some(Ritz { theta, y, by, est }) = ritz(&h, m, b) else {
-            return Err(KsFailure {
-                converged: 0,
-                max_estimate: f64::INFINITY,
-                multiplet: None,
-                spent: Box::new(out),
-            });
+        let r = match check(
+            &h,
+            v.as_ref(),
+            m,
+            &mut tol,
+            prm,
+            &mut out,
+            &mut history,
+            &mut accept,
+        ) {
+            Check::Accepted => return Ok(out),
+            Check::Multiplet(size) => return Err(failure(out, Some(size))),
+            Check::Exhausted => break,
+            Check::EvdFailed if cycle_end => return Err(failure(out, None)),
+            Check::EvdFailed => {
+                check_at = None;
+                continue;
+            }
+            Check::NotYet(r) => r,
         };
-        let nconv = (0..k).filter(|&j| est[j] <= tol).count();
-        last_conv = nconv;
-        last_estimate = est[..k].iter().cloned().fold(0.0, f64::max);
-        out.timings[2] += t_rr.elapsed().as_secs_f64();
-        if let Some(limit) = prm.multiplet_limit {
-            let cluster = hiding_cluster(&theta, |j| est[j] <= tol, k);
-            if cluster >= limit {
-                return Err(KsFailure {
-                    converged: nconv,
-                    max_estimate: last_estimate,
-                    multiplet: Some(cluster),
-                    spent: Box::new(out),
-                });
-            }
+        if !cycle_end {
+            check_at = next_check(&history, tol);
+            continue;
         }
-        if nconv == k {
-            let t_acc = clock();
-            let mut phi = Mat::<f64>::zeros(n, k);
-            matmul(
-                phi.as_mut(),
-                Accum::Replace,
-                v.as_ref().subcols(0, m),
-                y.as_ref().subcols(0, k),
-                1.0,
-                par,
-            );
-            let ok = accept(&theta[..k], &mut phi);
-            out.timings[2] += t_acc.elapsed().as_secs_f64();
-            if ok {
-                out.theta = theta[..k].to_vec();
-                out.vectors = phi;
-                return Ok(out);
-            }
-            tol *= 1e-2;
-            if tol < 1e-17 {
-                break;
-            }
-        }
+        let Ritz { theta, y, by, .. } = r;
         if out.restarts >= prm.max_restarts {
             break;
         }
@@ -339,19 +465,32 @@ pub(crate) fn krylov_schur(
         e = p;
         nb = p + b;
         couple_start = Some(0);
+        check_at = next_check(&history, tol);
         out.timings[3] += t_rs.elapsed().as_secs_f64();
     }
-    Err(KsFailure {
-        converged: last_conv,
-        max_estimate: last_estimate,
-        multiplet: None,
-        spent: Box::new(out),
-    })
+    Err(failure(out, None))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::hiding_cluster;
+    use super::{hiding_cluster, next_check, RATE_ACCELERATION};
+
+    #[test]
+    fn next_check_extrapolates_the_accelerated_rate() {
+        // No prediction from fewer than two checks or without progress.
+        assert_eq!(next_check(&[], 1e-14), None);
+        assert_eq!(next_check(&[(38, 1e-3)], 1e-14), None);
+        assert_eq!(next_check(&[(38, 1e-3), (49, 1e-3)], 1e-14), None);
+        assert_eq!(next_check(&[(38, 1e-6), (49, 1e-3)], 1e-14), None);
+        // 1e-3 → 1e-8 over 10 iterations: 1.15 e-folds per iteration,
+        // ×1.5; from 1e-8 to 5e-15 needs ln(2e6) = 14.5 e-folds → 9 more.
+        let rate = RATE_ACCELERATION * (1e5f64).ln() / 10.0;
+        let expect = 50 + ((1e-8f64 / 5e-15).ln() / rate).ceil() as usize;
+        assert_eq!(next_check(&[(40, 1e-3), (50, 1e-8)], 1e-14), Some(expect));
+        assert_eq!(expect, 59);
+        // Already below the target: the very next iteration.
+        assert_eq!(next_check(&[(40, 1e-3), (50, 1e-16)], 1e-14), Some(51));
+    }
 
     #[test]
     fn hiding_cluster_counts_only_clusters_inside_the_wanted_set() {

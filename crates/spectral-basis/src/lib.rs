@@ -73,6 +73,7 @@ pub mod report;
 mod row_solve;
 mod shift_invert;
 pub mod sign_rule;
+mod sparse_mul;
 mod verify;
 
 pub use basis::LbBasis;

@@ -43,14 +43,7 @@ pub(crate) fn polish(
         let m = CHUNK.min(k - j0);
         let xc = x.as_ref().subcols(j0, m);
         let mut tc = t.as_mut().subcols_mut(0, m);
-        faer::sparse::linalg::matmul::sparse_dense_matmul(
-            tc.rb_mut(),
-            Accum::Replace,
-            w,
-            xc,
-            1.0,
-            par,
-        );
+        crate::sparse_mul::csc_mul_dense(w, xc, tc.rb_mut());
         matmul(
             gw.as_mut().subcols_mut(j0, m),
             Accum::Replace,

@@ -166,18 +166,14 @@ impl CscFactor {
 
     fn solve_block<const B: usize>(
         &self,
-        mut x: MatMut<'_, f64>,
+        x: MatMut<'_, f64>,
         scale: Option<&[f64]>,
         rows: &mut Vec<[f64; B]>,
     ) {
         rows.resize(self.n, [0.0; B]);
         gather::<B>(x.as_ref(), &self.fwd, scale, rows);
         self.arch.dispatch(SolveOp::<B> { f: self, rows });
-        for (l, mut col) in x.rb_mut().col_iter_mut().enumerate() {
-            for (i, &src) in self.fwd.iter().enumerate() {
-                col[src] = rows[i][l];
-            }
-        }
+        scatter::<B>(rows, &self.fwd, x);
     }
 }
 
@@ -209,25 +205,64 @@ impl<const B: usize> pulp::WithSimd for SolveOp<'_, B> {
     }
 }
 
-/// `rows[i][l] = s_{fwd[i]} · x[fwd[i], l]`.
+/// `rows[i][l] = s_{fwd[i]} · x[fwd[i], l]`: one pass over the permutation
+/// for all `B` columns (each `fwd[i]` is read once).
 fn gather<const B: usize>(
     x: MatRef<'_, f64>,
     fwd: &[usize],
     scale: Option<&[f64]>,
     rows: &mut [[f64; B]],
 ) {
-    for l in 0..B {
-        let col = x.col(l);
-        match scale {
-            Some(s) => {
-                for (row, &src) in rows.iter_mut().zip(fwd) {
-                    row[l] = s[src] * col[src];
+    let slices: Option<Vec<&[f64]>> = (0..B)
+        .map(|l| x.col(l).try_as_col_major().map(|c| c.as_slice()))
+        .collect();
+    let Some(cols) = slices else {
+        // Strided columns (not produced by this crate's callers).
+        for (row, &src) in rows.iter_mut().zip(fwd) {
+            let f = scale.map_or(1.0, |s| s[src]);
+            for (l, v) in row.iter_mut().enumerate() {
+                *v = f * x[(src, l)];
+            }
+        }
+        return;
+    };
+    let cols: [&[f64]; B] = std::array::from_fn(|l| cols[l]);
+    match scale {
+        Some(s) => {
+            for (row, &src) in rows.iter_mut().zip(fwd) {
+                let f = s[src];
+                for l in 0..B {
+                    row[l] = f * cols[l][src];
                 }
             }
-            None => {
-                for (row, &src) in rows.iter_mut().zip(fwd) {
-                    row[l] = col[src];
+        }
+        None => {
+            for (row, &src) in rows.iter_mut().zip(fwd) {
+                for l in 0..B {
+                    row[l] = cols[l][src];
                 }
+            }
+        }
+    }
+}
+
+/// `x[fwd[i], l] = rows[i][l]` (inverse of [`gather`] without scaling).
+fn scatter<const B: usize>(rows: &[[f64; B]], fwd: &[usize], mut x: MatMut<'_, f64>) {
+    if (0..B).all(|l| x.as_ref().col(l).try_as_col_major().is_some()) {
+        let mut cols: Vec<&mut [f64]> = x
+            .rb_mut()
+            .col_iter_mut()
+            .filter_map(|c| c.try_as_col_major_mut().map(|c| c.as_slice_mut()))
+            .collect();
+        for (row, &src) in rows.iter().zip(fwd) {
+            for (l, col) in cols.iter_mut().enumerate() {
+                col[src] = row[l];
+            }
+        }
+    } else {
+        for (row, &src) in rows.iter().zip(fwd) {
+            for (l, v) in row.iter().enumerate() {
+                x[(src, l)] = *v;
             }
         }
     }

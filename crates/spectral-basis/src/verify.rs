@@ -38,14 +38,7 @@ pub(crate) fn check_pairs(
         if jj == 0 {
             let m = CHUNK.min(k - j);
             let blk = phi.subcols(j, m);
-            faer::sparse::linalg::matmul::sparse_dense_matmul(
-                wp.as_mut().subcols_mut(0, m),
-                Accum::Replace,
-                w,
-                blk,
-                1.0,
-                par,
-            );
+            crate::sparse_mul::csc_mul_dense(w, blk, wp.as_mut().subcols_mut(0, m));
             a.apply(ap.as_mut().subcols_mut(0, m), blk, par);
         }
         let (p, wc, ac) = (phi.col(j), wp.col(jj), ap.col(jj));
