@@ -23,8 +23,9 @@ use std::sync::atomic::{AtomicU64, Ordering};
 const FORMAT: u32 = 1;
 /// Solver revision, part of the key; bump when the same mesh and options
 /// give different bits (2: mid-cycle convergence checks and the Krylov
-/// tolerance `KRYLOV_TOL_FACTOR · tol`).
-const SOLVER_REVISION: u64 = 2;
+/// tolerance `KRYLOV_TOL_FACTOR · tol`; 3: dense eigensolves with the
+/// options' parallelism, supernodal factor).
+const SOLVER_REVISION: u64 = 3;
 
 /// 64-bit FNV-1a (stable across Rust versions and platforms).
 #[derive(Clone, Copy, Debug)]

@@ -4,11 +4,42 @@ use crate::basis::LbBasis;
 use crate::error::SpectralError;
 use crate::mass::MassRef;
 use crate::sign_rule::apply_sign_rule;
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
 use faer::sparse::SparseColMat;
-use faer::{Mat, Par, Side};
+use faer::{Mat, MatRef, Par};
+
+/// Eigen-decomposition of a symmetric `h` (`n × n`, lower triangle read)
+/// with the given parallelism (faer's `Mat::self_adjoint_eigen` uses the
+/// global setting, all cores by default, and spawns rayon's pool on first
+/// use): eigenvalues ascending and the eigenvectors as the columns of an
+/// `n × n` matrix. `None` if the EVD fails (non-finite input). Cost O(n³).
+pub(crate) fn sym_eig(h: MatRef<'_, f64>, par: Par) -> Option<(Vec<f64>, Mat<f64>)> {
+    let n = h.nrows();
+    let mut s = Diag::<f64>::zeros(n);
+    let mut u = Mat::<f64>::zeros(n, n);
+    let mut mem = MemBuffer::new(self_adjoint_evd_scratch::<f64>(
+        n,
+        ComputeEigenvectors::Yes,
+        par,
+        Default::default(),
+    ));
+    self_adjoint_evd(
+        h,
+        s.as_mut(),
+        Some(u.as_mut()),
+        par,
+        MemStack::new(&mut mem),
+        Default::default(),
+    )
+    .ok()?;
+    let vals = s.column_vector();
+    Some(((0..n).map(|i| vals[i]).collect(), u))
+}
 
 /// Solves `W φ = λ A φ` densely for a diagonal `A` and returns the smallest
 /// `k` eigenpairs, A-orthonormal. Cost O(n³) time, O(n²) memory: use only for
@@ -26,11 +57,7 @@ pub fn eigs_dense(w: &Mat<f64>, mass: &[f64], k: usize) -> LbBasis {
     assert!(k <= n);
     let s: Vec<f64> = mass.iter().map(|m| 1.0 / m.sqrt()).collect();
     let t = Mat::<f64>::from_fn(n, n, |i, j| s[i] * 0.5 * (w[(i, j)] + w[(j, i)]) * s[j]);
-    let evd = t
-        .self_adjoint_eigen(Side::Lower)
-        .expect("dense EVD converges");
-    let vals = evd.S().column_vector();
-    let u = evd.U();
+    let (vals, u) = sym_eig(t.as_ref(), Par::Seq).expect("dense EVD converges");
     let mut vectors = Mat::<f64>::from_fn(n, k, |i, j| s[i] * u[(i, j)]);
     apply_sign_rule(&mut vectors, mass);
     LbBasis {
@@ -38,6 +65,31 @@ pub fn eigs_dense(w: &Mat<f64>, mass: &[f64], k: usize) -> LbBasis {
         vectors,
         mass: mass.to_vec(),
     }
+}
+
+/// Cholesky factor `L` (lower triangular, upper part zero) of a symmetric
+/// positive definite `a` (`n × n`, lower triangle read), with the given
+/// parallelism; `None` if `a` is not numerically SPD. Cost O(n³/3).
+pub(crate) fn llt_lower(mut a: Mat<f64>, par: Par) -> Option<Mat<f64>> {
+    use faer::linalg::cholesky::llt::factor::{
+        cholesky_in_place, cholesky_in_place_scratch, LltRegularization,
+    };
+    let n = a.nrows();
+    let mut mem = MemBuffer::new(cholesky_in_place_scratch::<f64>(n, par, Default::default()));
+    cholesky_in_place(
+        a.as_mut(),
+        LltRegularization::default(),
+        par,
+        MemStack::new(&mut mem),
+        Default::default(),
+    )
+    .ok()?;
+    for j in 0..n {
+        for i in 0..j {
+            a[(i, j)] = 0.0;
+        }
+    }
+    Some(a)
 }
 
 /// Dense generalised solve for sparse `W` and diagonal or sparse `A`
@@ -60,11 +112,7 @@ pub fn eigs_dense_general(
         MassRef::Diagonal(d) => {
             let s: Vec<f64> = d.iter().map(|m| 1.0 / m.sqrt()).collect();
             let t = Mat::<f64>::from_fn(n, n, |i, j| s[i] * wd[(i, j)] * s[j]);
-            let evd = t
-                .self_adjoint_eigen(Side::Lower)
-                .map_err(|_| SpectralError::DenseEvd)?;
-            let vals = evd.S().column_vector();
-            let u = evd.U();
+            let (vals, u) = sym_eig(t.as_ref(), Par::Seq).ok_or(SpectralError::DenseEvd)?;
             Ok((
                 (0..k).map(|j| vals[j]).collect(),
                 Mat::from_fn(n, k, |i, j| s[i] * u[(i, j)]),
@@ -73,23 +121,18 @@ pub fn eigs_dense_general(
         MassRef::Sparse(am) => {
             let ad = am.to_dense();
             let ad = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (ad[(i, j)] + ad[(j, i)]));
-            let llt = ad
-                .llt(Side::Lower)
-                .map_err(|_| SpectralError::SingularMass {
-                    vertex: 0,
-                    mass: f64::NAN,
-                })?;
-            let l = llt.L();
+            let l = llt_lower(ad, Par::Seq).ok_or(SpectralError::SingularMass {
+                vertex: 0,
+                mass: f64::NAN,
+            })?;
+            let l = l.as_ref();
             let mut x = wd.clone();
             solve_lower_triangular_in_place(l, x.as_mut(), Par::Seq);
             let mut c = x.transpose().to_owned();
             solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);
             let c = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
-            let evd = c
-                .self_adjoint_eigen(Side::Lower)
-                .map_err(|_| SpectralError::DenseEvd)?;
-            let vals = evd.S().column_vector();
-            let mut phi = evd.U().subcols(0, k).to_owned();
+            let (vals, u) = sym_eig(c.as_ref(), Par::Seq).ok_or(SpectralError::DenseEvd)?;
+            let mut phi = u.subcols(0, k).to_owned();
             solve_upper_triangular_in_place(l.transpose(), phi.as_mut(), Par::Seq);
             Ok(((0..k).map(|j| vals[j]).collect(), phi))
         }

@@ -343,14 +343,14 @@ fn finish(
     let k = phi.ncols();
     let mut order: Vec<usize> = (0..k).collect();
     order.sort_by(|&i, &j| chk.lambda[i].total_cmp(&chk.lambda[j]));
-    let mut sorted = Mat::<f64>::from_fn(phi.nrows(), k, |i, j| phi[(i, order[j])]);
-    let fixes = apply_sign_rule(&mut sorted, weights);
+    permute_cols_in_place(phi, &order);
+    let fixes = apply_sign_rule(phi, weights);
     report.sign_fallbacks = fixes.iter().filter(|f| **f == SignFix::MaxEntry).count();
     let eigenvalues: Vec<f64> = order.iter().map(|&i| chk.lambda[i]).collect();
     report.residuals = order.iter().map(|&i| chk.residuals[i]).collect();
     report.max_residual = report.residuals.iter().cloned().fold(0.0, f64::max);
     report.max_relative_residual = chk.relative.iter().cloned().fold(0.0, f64::max);
-    report.orthonormality_error = orthonormality_error(a, sorted.as_ref(), par);
+    report.orthonormality_error = orthonormality_error(a, phi.as_ref(), par);
     report.near_zero_eigenvalues = eigenvalues
         .iter()
         .filter(|l| l.abs() <= NEAR_ZERO * lambda_floor)
@@ -368,10 +368,53 @@ fn finish(
             deviation: report.orthonormality_error,
         });
     }
-    *phi = sorted;
     Ok(EigResult {
         eigenvalues,
         vectors: std::mem::replace(phi, Mat::zeros(0, 0)),
         report,
     })
+}
+
+/// Column `j` of `phi` becomes the old column `order[j]` (`order` a
+/// permutation of `0..k`), by at most `k − 1` column swaps (no `n × k`
+/// copy; the common identity order costs nothing).
+fn permute_cols_in_place(phi: &mut Mat<f64>, order: &[usize]) {
+    // `at[c]`: current position of old column `c`; `held[p]`: old column
+    // now at position `p`.
+    let mut at: Vec<usize> = (0..order.len()).collect();
+    let mut held = at.clone();
+    for (j, &want) in order.iter().enumerate() {
+        let pos = at[want];
+        if pos != j {
+            faer::perm::swap_cols_idx(phi.as_mut(), j, pos);
+            let moved = held[j];
+            held.swap(j, pos);
+            at[want] = j;
+            at[moved] = pos;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::permute_cols_in_place;
+    use faer::Mat;
+
+    #[test]
+    fn column_permutation_in_place_matches_a_gather() {
+        let orders: [&[usize]; 5] = [
+            &[0, 1, 2, 3, 4, 5],
+            &[5, 4, 3, 2, 1, 0],
+            &[1, 2, 0, 4, 5, 3],
+            &[3, 0, 5, 1, 2, 4],
+            &[2, 5, 1, 0, 3, 4],
+        ];
+        for order in orders {
+            let orig = Mat::<f64>::from_fn(4, 6, |i, j| (10 * j + i) as f64);
+            let mut phi = orig.clone();
+            permute_cols_in_place(&mut phi, order);
+            let expect = Mat::<f64>::from_fn(4, 6, |i, j| orig[(i, order[j])]);
+            assert_eq!(phi, expect, "order {order:?}");
+        }
+    }
 }

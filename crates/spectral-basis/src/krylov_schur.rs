@@ -19,7 +19,7 @@ use crate::mass::MassRef;
 use crate::shift_invert::ShiftInvert;
 use faer::linalg::matmul::matmul;
 use faer::reborrow::ReborrowMut;
-use faer::{Accum, Mat, MatRef, Par, Side};
+use faer::{Accum, Mat, MatRef, Par};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -83,11 +83,9 @@ struct Ritz {
     est: Vec<f64>,
 }
 
-fn ritz(h: &Mat<f64>, m: usize, b: usize) -> Option<Ritz> {
+fn ritz(h: &Mat<f64>, m: usize, b: usize, par: Par) -> Option<Ritz> {
     let hm = Mat::<f64>::from_fn(m, m, |i, j| 0.5 * (h[(i, j)] + h[(j, i)]));
-    let evd = hm.self_adjoint_eigen(Side::Lower).ok()?;
-    let s = evd.S().column_vector();
-    let u = evd.U();
+    let (s, u) = crate::dense::sym_eig(hm.as_ref(), par)?;
     let theta: Vec<f64> = (0..m).map(|i| s[m - 1 - i]).collect();
     let y = Mat::<f64>::from_fn(m, m, |i, j| u[(i, m - 1 - j)]);
     let mut by = Mat::<f64>::zeros(b, m);
@@ -237,9 +235,10 @@ fn check(
 ) -> Check {
     let (b, k) = (prm.block, prm.k);
     let t0 = std::time::Instant::now();
-    let Some(r) = ritz(h, m, b) else {
+    let Some(r) = ritz(h, m, b, prm.par) else {
         return Check::EvdFailed;
     };
+
     let (nconv, worst, cluster) = assess(&r, k, *tol, prm.multiplet_limit);
     out.last = (nconv, worst);
     out.checks += 1;
@@ -389,7 +388,7 @@ pub(crate) fn krylov_schur(
         // a whole one.
         if let (Some(limit), 0, true) = (prm.multiplet_limit, out.restarts, e == probe_at) {
             let t_p = clock();
-            if let Some(r) = ritz(&h, e, b) {
+            if let Some(r) = ritz(&h, e, b, par) {
                 let cluster = hiding_cluster(&r.theta, |j| r.est[j] <= PROBE_TOL, k);
                 out.timings[2] += t_p.elapsed().as_secs_f64();
                 if cluster >= limit {

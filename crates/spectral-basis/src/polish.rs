@@ -15,7 +15,7 @@ use faer::linalg::triangular_solve::{
 };
 use faer::reborrow::ReborrowMut;
 use faer::sparse::SparseColMatRef;
-use faer::{Accum, Mat, Par, Side};
+use faer::{Accum, Mat, Par};
 
 /// Replaces `phi` (`n × k`) by the polished vectors, in place; returns
 /// `false` if the small projected problem is not SPD, in which case `phi`
@@ -64,19 +64,18 @@ pub(crate) fn polish(
     }
     drop(t);
     let ga = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (ga[(i, j)] + ga[(j, i)]));
-    let Ok(llt) = ga.llt(Side::Lower) else {
+    let Some(l) = crate::dense::llt_lower(ga, par) else {
         return false;
     };
-    let l = llt.L();
+    let l = l.as_ref();
     let mut c = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (gw[(i, j)] + gw[(j, i)]));
     solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);
     let mut c = c.transpose().to_owned();
     solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);
     let c = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
-    let Ok(evd) = c.self_adjoint_eigen(Side::Lower) else {
+    let Some((_, mut y)) = crate::dense::sym_eig(c.as_ref(), par) else {
         return false;
     };
-    let mut y = evd.U().to_owned();
     solve_upper_triangular_in_place(l.transpose(), y.as_mut(), Par::Seq);
     // Φ ← X Y in place, by row chunks.
     const ROWS: usize = 1024;

@@ -15,11 +15,13 @@ use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
     SymmetricOrdering,
 };
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
 use faer::{Conj, MatMut, MatRef, Par, Side};
 
-/// Factor of `K = W − σA` (AMD ordering, supernodal or simplicial as faer
-/// chooses) and the shift that was finally used.
+/// Factor of `K = W − σA` (AMD ordering, supernodal; unpacked for the
+/// row-major solves of [`crate::row_solve`]) and the shift that was
+/// finally used.
 pub(crate) struct ShiftInvert {
     symbolic: SymbolicCholesky<usize>,
     /// faer's numeric factor; emptied once `csc` holds the unpacked copy.
@@ -125,7 +127,16 @@ impl ShiftInvert {
             k0.symbolic(),
             Side::Lower,
             SymmetricOrdering::Amd,
-            CholeskySymbolicParams::default(),
+            CholeskySymbolicParams {
+                // Supernodal always: its numeric factorisation runs dense
+                // kernels on the supernodes and the factor is unpacked for
+                // the row-major solves anyway, so the solve cost does not
+                // depend on the layout (TOSCA cat0: factorisation 61 → 51 ms,
+                // solves unchanged; faer's automatic choice is simplicial
+                // there; FAUST and SCAPE unchanged).
+                supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+                ..Default::default()
+            },
         )
         .map_err(|_| SpectralError::FactorizationFailed { last_sigma: sigma })?;
         let mut values = vec![0.0f64; symbolic.len_val()];

@@ -16,8 +16,8 @@ use faer::{MatMut, MatRef};
 
 /// `y ← W x` (`W` `nr × nc` CSC with any pattern, `x` `nc × m`, `y`
 /// `nr × m`, both column-major). Cost O(nnz(W)·m) flops, streaming `W`
-/// once per 8 columns; temporary row-major buffers of `(nr + nc)·8`
-/// doubles.
+/// once per 8 columns; temporary row-major buffers of at most
+/// `(nr + nc)·15` doubles, allocated once per call.
 ///
 /// # Panics
 /// If the shapes do not match (an internal caller error).
@@ -32,19 +32,31 @@ pub(crate) fn csc_mul_dense(
     );
     let arch = pulp::Arch::new();
     let m = x.ncols();
+    // Row-major buffers, allocated once per call and shared by all blocks
+    // of a width (a fresh n × 8 buffer per block costs page faults).
+    let mut bufs = Buffers::default();
     let mut c0 = 0;
     while c0 < m {
         let left = m - c0;
         let b = [8, 4, 2, 1].into_iter().find(|&b| b <= left).unwrap_or(1);
         let (xs, ys) = (x.subcols(c0, b), y.rb_mut().subcols_mut(c0, b));
         match b {
-            8 => block::<8>(arch, w, xs, ys),
-            4 => block::<4>(arch, w, xs, ys),
-            2 => block::<2>(arch, w, xs, ys),
-            _ => block::<1>(arch, w, xs, ys),
+            8 => block::<8>(arch, w, xs, ys, &mut bufs.b8),
+            4 => block::<4>(arch, w, xs, ys, &mut bufs.b4),
+            2 => block::<2>(arch, w, xs, ys, &mut bufs.b2),
+            _ => block::<1>(arch, w, xs, ys, &mut bufs.b1),
         }
         c0 += b;
     }
+}
+
+/// `(x, y)` row-major buffers per block width.
+#[derive(Default)]
+struct Buffers {
+    b8: (Vec<[f64; 8]>, Vec<[f64; 8]>),
+    b4: (Vec<[f64; 4]>, Vec<[f64; 4]>),
+    b2: (Vec<[f64; 2]>, Vec<[f64; 2]>),
+    b1: (Vec<[f64; 1]>, Vec<[f64; 1]>),
 }
 
 fn block<const B: usize>(
@@ -52,21 +64,19 @@ fn block<const B: usize>(
     w: SparseColMatRef<'_, usize, f64>,
     x: MatRef<'_, f64>,
     mut y: MatMut<'_, f64>,
+    (xr, yr): &mut (Vec<[f64; B]>, Vec<[f64; B]>),
 ) {
-    let mut xr = vec![[0.0; B]; x.nrows()];
+    xr.resize(x.nrows(), [0.0; B]);
     for l in 0..B {
         for (row, v) in xr.iter_mut().zip(x.col(l).iter()) {
             row[l] = *v;
         }
     }
-    let mut yr = vec![[0.0; B]; y.nrows()];
-    arch.dispatch(MulOp::<B> {
-        w,
-        x: &xr,
-        y: &mut yr,
-    });
+    yr.clear();
+    yr.resize(y.nrows(), [0.0; B]);
+    arch.dispatch(MulOp::<B> { w, x: xr, y: yr });
     for (l, col) in y.rb_mut().col_iter_mut().enumerate() {
-        for (dst, row) in col.iter_mut().zip(&yr) {
+        for (dst, row) in col.iter_mut().zip(yr.iter()) {
             *dst = row[l];
         }
     }

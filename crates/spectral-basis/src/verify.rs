@@ -42,18 +42,14 @@ pub(crate) fn check_pairs(
             a.apply(ap.as_mut().subcols_mut(0, m), blk, par);
         }
         let (p, wc, ac) = (phi.col(j), wp.col(jj), ap.col(jj));
-        let (mut pw, mut pa) = (0.0, 0.0);
-        for i in 0..n {
-            pw += p[i] * wc[i];
-            pa += p[i] * ac[i];
-        }
+        let pw = lane_sum(n, |i| p[i] * wc[i]);
+        let pa = lane_sum(n, |i| p[i] * ac[i]);
         let l = pw / pa;
-        let (mut rr, mut aa) = (0.0, 0.0);
-        for i in 0..n {
+        let rr = lane_sum(n, |i| {
             let d = wc[i] - l * ac[i];
-            rr += d * d;
-            aa += ac[i] * ac[i];
-        }
+            d * d
+        });
+        let aa = lane_sum(n, |i| ac[i] * ac[i]);
         lambda.push(l);
         residuals.push((rr / aa).sqrt());
     }
@@ -68,6 +64,25 @@ pub(crate) fn check_pairs(
         residuals,
         relative,
     }
+}
+
+/// `Σ_{i<n} f(i)` in four interleaved partial sums (lane `i mod 4`), added
+/// as `(s0 + s1) + (s2 + s3)`: a fixed order (deterministic), and four
+/// independent dependency chains instead of one.
+#[inline]
+fn lane_sum(n: usize, f: impl Fn(usize) -> f64) -> f64 {
+    let mut s = [0.0f64; 4];
+    let full = n - n % 4;
+    for i in (0..full).step_by(4) {
+        s[0] += f(i);
+        s[1] += f(i + 1);
+        s[2] += f(i + 2);
+        s[3] += f(i + 3);
+    }
+    for i in full..n {
+        s[i - full] += f(i);
+    }
+    (s[0] + s[1]) + (s[2] + s[3])
 }
 
 /// `max_ij |(ΦᵀAΦ − I)_ij|`. Cost O(n·k²).
