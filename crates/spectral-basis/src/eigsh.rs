@@ -223,7 +223,20 @@ pub fn eigsh(
                     return false;
                 }
             }
-            let chk = check_pairs(w.as_ref(), a, phi.as_ref(), lambda_floor, par);
+            let mut chk = check_pairs(w.as_ref(), a, phi.as_ref(), lambda_floor, par);
+            if opts.polish {
+                let t2 = Instant::now();
+                crate::polish::repolish_outliers(
+                    &op,
+                    w.as_ref(),
+                    a,
+                    phi,
+                    &mut chk,
+                    lambda_floor,
+                    par,
+                );
+                polish_seconds += t2.elapsed().as_secs_f64();
+            }
             worst = chk.relative.iter().cloned().fold(0.0, f64::max);
             nconv_true = chk.relative.iter().filter(|r| **r <= opts.tol).count();
             let ok = worst <= opts.tol;

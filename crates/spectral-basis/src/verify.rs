@@ -53,16 +53,21 @@ pub(crate) fn check_pairs(
         lambda.push(l);
         residuals.push((rr / aa).sqrt());
     }
-    let lref = lambda.iter().fold(lambda_floor, |m, l| m.max(l.abs()));
-    let relative = lambda
-        .iter()
-        .zip(&residuals)
-        .map(|(_, r)| r / lref)
-        .collect();
-    PairCheck {
+    let mut chk = PairCheck {
         lambda,
         residuals,
-        relative,
+        relative: Vec::new(),
+    };
+    chk.refresh_relative(lambda_floor);
+    chk
+}
+
+impl PairCheck {
+    /// Recomputes `relative` from `lambda` and `residuals` (after some
+    /// columns were replaced). Cost O(k).
+    pub fn refresh_relative(&mut self, lambda_floor: f64) {
+        let lref = self.lambda.iter().fold(lambda_floor, |m, l| m.max(l.abs()));
+        self.relative = self.residuals.iter().map(|r| r / lref).collect();
     }
 }
 
