@@ -14,14 +14,17 @@
 //! (use faer's dense EVD on small problems).
 //!
 //! # Method
-//! Shift-invert with faer's sparse Cholesky (AMD ordering, simplicial or
-//! supernodal) of `W − σA`, solved by row-major multi-right-hand-side
-//! kernels, and block Krylov–Schur (block size `b = 4` for `k ≤ 120`, `8`
-//! above, grown when a converged multiplet fills the block; `ncv ≈ 2k + 32`,
-//! CGS2 + CholQR2 orthogonalisation in the `A`-inner product, thick restart)
-//! on `S = (W − σA)⁻¹A`, whose eigenvalues are `θ = 1/(λ − σ)`. A candidate
-//! result is polished (one inverse-iteration + Rayleigh–Ritz step in the
-//! original pencil) and then checked against the residual tolerance. Using the
+//! Shift-invert with faer's sparse Cholesky (AMD ordering, supernodal) of
+//! `W − σA`, solved by row-major multi-right-hand-side kernels, and block
+//! Krylov–Schur (block size `b = 4` for `k ≤ 120`, `8` above, grown when a
+//! converged multiplet fills the block; `ncv ≈ 2k + 32`, CGS2 + CholQR2
+//! orthogonalisation in the `A`-inner product, thick restart, convergence
+//! checked at the end of each cycle and mid-cycle where predicted) on
+//! `S = (W − σA)⁻¹A`, whose eigenvalues are `θ = 1/(λ − σ)`. When the
+//! Ritz estimates reach `1e-4 · tol` the candidate is polished (one
+//! inverse-iteration + Rayleigh–Ritz step in the original pencil, and a
+//! second one on outlier columns) and then checked against the residual
+//! tolerance. Using the
 //! `A`-inner product for both diagonal and sparse `A` means one code path;
 //! for a diagonal `A` it is equivalent to iterating on
 //! `A^{1/2}(W − σA)⁻¹A^{1/2}`.
