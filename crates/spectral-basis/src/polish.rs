@@ -21,7 +21,7 @@ use faer::{Accum, Mat, Par};
 /// Replaces `phi` (`n × k`) by the polished vectors, in place; returns
 /// `false` if the small projected problem is not SPD, in which case `phi`
 /// holds the inverse-iteration images `X` (callers then reject it).
-/// Cost: one `k`-column solve, three O(n·k²) products; extra memory
+/// Cost: one `k`-column solve, two O(n·k²/2) Gram products and one O(n·k²); extra memory
 /// O(n·32 + k²) (the caller's `n × k` block is reused for `X`).
 pub(crate) fn polish(
     op: &ShiftInvert,
@@ -35,7 +35,9 @@ pub(crate) fn polish(
     op.apply_in_place(a, phi.as_mut(), &mut mem, par);
     drop(mem);
     let x = &*phi;
-    // XᵀWX and XᵀAX by column chunks (workspace n·CHUNK).
+    // Lower triangles of XᵀWX and XᵀAX by column chunks (workspace
+    // n·CHUNK): chunk `j0..j0+m` needs rows `j0..k` only, half the flops
+    // of the full products.
     const CHUNK: usize = 32;
     let mut t = Mat::<f64>::zeros(n, CHUNK.min(k));
     let mut gw = Mat::<f64>::zeros(k, k);
@@ -43,33 +45,35 @@ pub(crate) fn polish(
     for j0 in (0..k).step_by(CHUNK) {
         let m = CHUNK.min(k - j0);
         let xc = x.as_ref().subcols(j0, m);
+        let xl = x.as_ref().subcols(j0, k - j0);
         let mut tc = t.as_mut().subcols_mut(0, m);
         crate::sparse_mul::csc_mul_dense(w, xc, tc.rb_mut());
         matmul(
-            gw.as_mut().subcols_mut(j0, m),
+            gw.as_mut().submatrix_mut(j0, j0, k - j0, m),
             Accum::Replace,
-            x.transpose(),
+            xl.transpose(),
             tc.as_ref(),
             1.0,
             par,
         );
         a.apply(tc.rb_mut(), xc, par);
         matmul(
-            ga.as_mut().subcols_mut(j0, m),
+            ga.as_mut().submatrix_mut(j0, j0, k - j0, m),
             Accum::Replace,
-            x.transpose(),
+            xl.transpose(),
             tc.as_ref(),
             1.0,
             par,
         );
     }
     drop(t);
-    let ga = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (ga[(i, j)] + ga[(j, i)]));
+    let lower = |g: &Mat<f64>, i: usize, j: usize| g[(i.max(j), i.min(j))];
+    let ga = Mat::<f64>::from_fn(k, k, |i, j| lower(&ga, i, j));
     let Some(l) = crate::dense::llt_lower(ga, par) else {
         return false;
     };
     let l = l.as_ref();
-    let mut c = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (gw[(i, j)] + gw[(j, i)]));
+    let mut c = Mat::<f64>::from_fn(k, k, |i, j| lower(&gw, i, j));
     solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);
     let mut c = c.transpose().to_owned();
     solve_lower_triangular_in_place(l, c.as_mut(), Par::Seq);

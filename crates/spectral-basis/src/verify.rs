@@ -90,10 +90,12 @@ fn lane_sum(n: usize, f: impl Fn(usize) -> f64) -> f64 {
     (s[0] + s[1]) + (s[2] + s[3])
 }
 
-/// `max_ij |(ΦᵀAΦ − I)_ij|`. Cost O(n·k²).
+/// `max_ij |(ΦᵀAΦ − I)_ij|`, over the lower triangle `i ≥ j` of the
+/// (symmetric) Gram matrix. Cost O(n·k²/2).
 pub(crate) fn orthonormality_error(a: MassRef<'_>, phi: MatRef<'_, f64>, par: Par) -> f64 {
     let (n, k) = (phi.nrows(), phi.ncols());
-    // G = Σ_chunks Φ_cᵀ (AΦ)_c over column chunks of AΦ: workspace n·CHUNK.
+    // G[j0.., j0..j0+m] = Φ[:, j0..]ᵀ (AΦ)_c over column chunks of AΦ:
+    // workspace n·CHUNK, only the lower triangle is formed.
     const CHUNK: usize = 32;
     let mut ap = Mat::<f64>::zeros(n, CHUNK.min(k));
     let mut g = Mat::<f64>::zeros(k, k);
@@ -101,9 +103,9 @@ pub(crate) fn orthonormality_error(a: MassRef<'_>, phi: MatRef<'_, f64>, par: Pa
         let m = CHUNK.min(k - j0);
         a.apply(ap.as_mut().subcols_mut(0, m), phi.subcols(j0, m), par);
         matmul(
-            g.as_mut().subcols_mut(j0, m),
+            g.as_mut().submatrix_mut(j0, j0, k - j0, m),
             Accum::Replace,
-            phi.transpose(),
+            phi.subcols(j0, k - j0).transpose(),
             ap.as_ref().subcols(0, m),
             1.0,
             par,
@@ -111,7 +113,7 @@ pub(crate) fn orthonormality_error(a: MassRef<'_>, phi: MatRef<'_, f64>, par: Pa
     }
     let mut dev = 0.0f64;
     for j in 0..k {
-        for i in 0..k {
+        for i in j..k {
             let e = g[(i, j)] - if i == j { 1.0 } else { 0.0 };
             dev = dev.max(e.abs());
         }
