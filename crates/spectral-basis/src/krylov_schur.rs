@@ -46,8 +46,6 @@ pub(crate) struct KsOutput {
     pub iterations: usize,
     pub n_solves: usize,
     pub replaced_columns: usize,
-    /// Rayleigh–Ritz convergence checks (end of cycle and mid-cycle).
-    pub checks: usize,
     /// Converged count and worst wanted estimate at the last check
     /// (`(0, ∞)` before the first).
     pub last: (usize, f64),
@@ -219,7 +217,7 @@ enum Check {
 }
 
 /// One Rayleigh–Ritz convergence check on `H[0..m, 0..m]` (end of a cycle
-/// or mid-cycle): updates the counters and the estimate history in `out`,
+/// or mid-cycle): updates `out.last` and the estimate history,
 /// and hands the candidate to `accept` when all wanted pairs meet `tol`.
 /// Cost O(m³) plus, when converged, O(n·m·k) and `accept`.
 #[allow(clippy::too_many_arguments)]
@@ -241,7 +239,6 @@ fn check(
 
     let (nconv, worst, cluster) = assess(&r, k, *tol, prm.multiplet_limit);
     out.last = (nconv, worst);
-    out.checks += 1;
     history.push((out.iterations, worst));
     if let Some(size) = cluster {
         out.timings[2] += t0.elapsed().as_secs_f64();
@@ -307,7 +304,6 @@ pub(crate) fn krylov_schur(
         iterations: 0,
         n_solves: 0,
         replaced_columns: 0,
-        checks: 0,
         last: (0, f64::INFINITY),
         timings: [0.0; 4],
     };

@@ -213,10 +213,9 @@ fn gather<const B: usize>(
     scale: Option<&[f64]>,
     rows: &mut [[f64; B]],
 ) {
-    let slices: Option<Vec<&[f64]>> = (0..B)
-        .map(|l| x.col(l).try_as_col_major().map(|c| c.as_slice()))
-        .collect();
-    let Some(cols) = slices else {
+    let slices: [Option<&[f64]>; B] =
+        std::array::from_fn(|l| x.col(l).try_as_col_major().map(|c| c.as_slice()));
+    if slices.iter().any(Option::is_none) {
         // Strided columns (not produced by this crate's callers).
         for (row, &src) in rows.iter_mut().zip(fwd) {
             let f = scale.map_or(1.0, |s| s[src]);
@@ -225,8 +224,8 @@ fn gather<const B: usize>(
             }
         }
         return;
-    };
-    let cols: [&[f64]; B] = std::array::from_fn(|l| cols[l]);
+    }
+    let cols: [&[f64]; B] = std::array::from_fn(|l| slices[l].unwrap_or(&[]));
     match scale {
         Some(s) => {
             for (row, &src) in rows.iter_mut().zip(fwd) {
@@ -248,22 +247,25 @@ fn gather<const B: usize>(
 
 /// `x[fwd[i], l] = rows[i][l]` (inverse of [`gather`] without scaling).
 fn scatter<const B: usize>(rows: &[[f64; B]], fwd: &[usize], mut x: MatMut<'_, f64>) {
-    if (0..B).all(|l| x.as_ref().col(l).try_as_col_major().is_some()) {
-        let mut cols: Vec<&mut [f64]> = x
-            .rb_mut()
-            .col_iter_mut()
-            .filter_map(|c| c.try_as_col_major_mut().map(|c| c.as_slice_mut()))
-            .collect();
-        for (row, &src) in rows.iter().zip(fwd) {
-            for (l, col) in cols.iter_mut().enumerate() {
-                col[src] = row[l];
-            }
-        }
-    } else {
+    if (0..B).any(|l| x.as_ref().col(l).try_as_col_major().is_none()) {
+        // Strided columns (not produced by this crate's callers).
         for (row, &src) in rows.iter().zip(fwd) {
             for (l, v) in row.iter().enumerate() {
                 x[(src, l)] = *v;
             }
+        }
+        return;
+    }
+    // The `B` columns as slices, without a heap allocation.
+    let mut it = x.col_iter_mut();
+    let mut cols: [&mut [f64]; B] = std::array::from_fn(|_| {
+        it.next()
+            .and_then(|c| c.try_as_col_major_mut())
+            .map_or(&mut [][..], |c| c.as_slice_mut())
+    });
+    for (row, &src) in rows.iter().zip(fwd) {
+        for (l, col) in cols.iter_mut().enumerate() {
+            col[src] = row[l];
         }
     }
 }
