@@ -143,16 +143,7 @@ impl CscFactor {
         let m = x.ncols();
         let mut c0 = 0;
         while c0 < m {
-            let left = m - c0;
-            let w = if left >= 8 {
-                8
-            } else if left >= 4 {
-                4
-            } else if left >= 2 {
-                2
-            } else {
-                1
-            };
+            let w = block_width(m - c0);
             let blk = x.rb_mut().subcols_mut(c0, w);
             match w {
                 8 => self.solve_block(blk, scale, &mut scratch.r8),
@@ -175,6 +166,13 @@ impl CscFactor {
         self.arch.dispatch(SolveOp::<B> { f: self, rows });
         scatter::<B>(rows, &self.fwd, x);
     }
+}
+
+/// Width of the next row-major block when `left ≥ 1` columns remain: the
+/// largest of 8, 4, 2, 1 that fits (shared by the solves and
+/// [`crate::sparse_mul`]).
+pub(crate) fn block_width(left: usize) -> usize {
+    [8, 4, 2, 1].into_iter().find(|&b| b <= left).unwrap_or(1)
 }
 
 /// Row-major right-hand-side buffers of [`CscFactor::solve_cols`], one per

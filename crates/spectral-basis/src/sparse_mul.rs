@@ -37,8 +37,7 @@ pub(crate) fn csc_mul_dense(
     let mut bufs = Buffers::default();
     let mut c0 = 0;
     while c0 < m {
-        let left = m - c0;
-        let b = [8, 4, 2, 1].into_iter().find(|&b| b <= left).unwrap_or(1);
+        let b = crate::row_solve::block_width(m - c0);
         let (xs, ys) = (x.subcols(c0, b), y.rb_mut().subcols_mut(c0, b));
         match b {
             8 => block::<8>(arch, w, xs, ys, &mut bufs.b8),
