@@ -5,7 +5,7 @@ use crate::dense::eigs_dense_general;
 use crate::error::SpectralError;
 use crate::krylov_schur::{krylov_schur, KsParams};
 use crate::mass::MassRef;
-use crate::options::{BasisOptions, AUTO_BLOCK_SMALL_K};
+use crate::options::{BasisOptions, ShiftRule, AUTO_BLOCK_SMALL_K};
 use crate::report::ConvergenceReport;
 use crate::shift_invert::ShiftInvert;
 use crate::sign_rule::{apply_sign_rule, SignFix};
@@ -32,6 +32,12 @@ pub const NEAR_ZERO: f64 = 1e-6;
 pub const KRYLOV_TOL_FACTOR: f64 = 1e-4;
 /// Floor of the Krylov tolerance (the estimates bottom out near 1e-16).
 pub const KRYLOV_TOL_MIN: f64 = 1e-14;
+/// A shift more than this factor away from the default rule's (either
+/// way) that does not converge is retried once with the default: with
+/// `|σ| ≪ λ_k` rounding bounds the attainable residuals (FAUST tr_reg_000
+/// at `σ = −10⁻⁴`, k = 60: 57 of 60 pairs reach 1e-10), with `|σ| ≫ λ_k`
+/// convergence is slow. The eigenpairs do not depend on the shift.
+pub const FALLBACK_SHIFT_RATIO: f64 = 10.0;
 /// How many times the shift is multiplied by 10 when `W − σA` fails to factor.
 pub const MAX_SHIFT_RETRIES: usize = 4;
 
@@ -168,7 +174,7 @@ pub fn eigsh(
     report.method = "krylov-schur".into();
     let t0 = Instant::now();
     let sigma0 = opts.shift.sigma(area, k);
-    let op = ShiftInvert::new(w.as_ref(), a, sigma0, MAX_SHIFT_RETRIES, par)?;
+    let mut op = ShiftInvert::new(w.as_ref(), a, sigma0, MAX_SHIFT_RETRIES, par)?;
     report.factorization_seconds = t0.elapsed().as_secs_f64();
     report.sigma = op.sigma;
     report.failed_shifts = op.failed_shifts.clone();
@@ -180,6 +186,13 @@ pub fn eigsh(
             op.failed_shifts, op.sigma
         ));
     }
+    // A non-default shift that does not converge is retried once with the
+    // default rule (see `FALLBACK_SHIFT_RATIO`).
+    let sigma_default = ShiftRule::default().sigma(area, k);
+    let mut fallback = (op.failed_shifts.is_empty()
+        && !(1.0 / FALLBACK_SHIFT_RATIO..=FALLBACK_SHIFT_RATIO)
+            .contains(&(op.sigma / sigma_default)))
+    .then_some(sigma_default);
     let t1 = Instant::now();
     loop {
         let ncv = ncv_for(b);
@@ -197,6 +210,7 @@ pub fn eigsh(
             block: b,
             ncv,
             tol: (KRYLOV_TOL_FACTOR * opts.tol).max(KRYLOV_TOL_MIN),
+            accept_tol: opts.tol,
             max_restarts: opts.max_restarts,
             seed: opts.seed,
             par,
@@ -268,6 +282,14 @@ pub fn eigsh(
                             .into(),
                     );
                 }
+                if let Some(est) = out.stalled {
+                    report.warnings.push(format!(
+                        "the Krylov residual estimates stalled at {est:.1e}, above the Krylov \
+                         tolerance {:.0e} (shift {:e} close to 0?); accepted on the residual \
+                         check of the polished vectors",
+                        prm.tol, op.sigma
+                    ));
+                }
                 if out.replaced_columns > 0 {
                     report.warnings.push(format!(
                         "{} Krylov directions were linearly dependent and replaced by random ones",
@@ -316,6 +338,23 @@ pub fn eigsh(
                          {b}: re-solved with block size {grown}"
                     ));
                     b = grown;
+                    continue;
+                }
+                if let Some(sigma) = fallback.take() {
+                    report.warnings.push(format!(
+                        "no convergence with the shift {:e} ({} of {k} pairs met the \
+                         tolerance); re-solved with the default shift {sigma:e}",
+                        op.sigma,
+                        if worst.is_finite() {
+                            nconv_true
+                        } else {
+                            fail.converged
+                        },
+                    ));
+                    let t2 = Instant::now();
+                    op = ShiftInvert::new(w.as_ref(), a, sigma, MAX_SHIFT_RETRIES, par)?;
+                    report.factorization_seconds += t2.elapsed().as_secs_f64();
+                    report.sigma = op.sigma;
                     continue;
                 }
                 let max_residual = if worst.is_finite() {

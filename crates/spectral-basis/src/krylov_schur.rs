@@ -29,6 +29,10 @@ pub(crate) struct KsParams {
     pub block: usize,
     pub ncv: usize,
     pub tol: f64,
+    /// Tolerance of the caller's a-posteriori check: when the estimates
+    /// stall above `tol` but below this, the candidate is tried anyway
+    /// (see [`STALL_FACTOR`]).
+    pub accept_tol: f64,
     pub max_restarts: usize,
     pub seed: u64,
     pub par: Par,
@@ -49,6 +53,9 @@ pub(crate) struct KsOutput {
     /// Converged count and worst wanted estimate at the last check
     /// (`(0, ∞)` before the first).
     pub last: (usize, f64),
+    /// The worst wanted estimate when the result was accepted from a
+    /// stalled cycle (see [`STALL_FACTOR`]), `None` when it met `tol`.
+    pub stalled: Option<f64>,
     /// Seconds in operator applications (solves), orthogonalisation,
     /// Rayleigh–Ritz + checks, and restarts.
     pub timings: [f64; 4],
@@ -201,13 +208,45 @@ fn next_check(history: &[(usize, f64)], tol: f64) -> Option<usize> {
 /// Row-chunk size for the in-place restart product `V ← V Y`.
 const ROW_CHUNK: usize = 2048;
 
+/// A cycle's worst wanted estimate counts as stalled when it is above
+/// `STALL_FACTOR ×` the previous cycle's. Rounding bounds how small the
+/// estimates can get: with a shift close to 0 (`θ_0/θ_k = 1 + λ_k/|σ|` ≈
+/// 2·10⁵ for FAUST tr_reg_000 at σ = −0.002, k = 60) two of them wander
+/// between 1e-14 and 2e-12 for hundreds of cycles and never meet
+/// [`KRYLOV_TOL_MIN`](crate::eigsh::KRYLOV_TOL_MIN). A stalled cycle whose
+/// estimates are all below [`KsParams::accept_tol`] hands its candidate to
+/// `accept` (which checks the true residuals); it is tried again only
+/// after the worst estimate fell by this factor; after [`STALL_GIVE_UP`]
+/// more cycles without that the iteration gives up.
+const STALL_FACTOR: f64 = 0.1;
+/// End-of-cycle checks after a rejected stalled candidate without the
+/// worst estimate falling by [`STALL_FACTOR`] before the iteration stops
+/// (the caller may then retry with another shift).
+const STALL_GIVE_UP: usize = 3;
+
+/// Convergence state carried from check to check.
+struct Progress {
+    /// Krylov tolerance: [`KsParams::tol`], tightened 100× after a rejected
+    /// converged candidate.
+    tol: f64,
+    /// `(iteration, worst wanted estimate)` at every check.
+    history: Vec<(usize, f64)>,
+    /// Worst estimate at the previous end-of-cycle check (∞ before).
+    cycle_worst: f64,
+    /// Worst estimate when a stalled candidate was last tried (∞: never).
+    stall_tried: f64,
+    /// End-of-cycle checks since then without progress.
+    stuck_cycles: usize,
+}
+
 /// Outcome of one convergence check ([`check`]).
 enum Check {
     /// A candidate passed `accept`: `out.theta` and `out.vectors` are set.
     Accepted,
     /// A converged cluster of this size reached the multiplet limit.
     Multiplet(usize),
-    /// The tolerance was tightened below 1e-17 without an accepted result.
+    /// The tolerance was tightened below 1e-17 without an accepted result,
+    /// or the estimates stalled ([`STALL_GIVE_UP`]).
     Exhausted,
     /// The dense eigensolver failed on `H`.
     EvdFailed,
@@ -217,18 +256,19 @@ enum Check {
 }
 
 /// One Rayleigh–Ritz convergence check on `H[0..m, 0..m]` (end of a cycle
-/// or mid-cycle): updates `out.last` and the estimate history,
-/// and hands the candidate to `accept` when all wanted pairs meet `tol`.
+/// or mid-cycle): updates `out.last` and the progress, and hands the
+/// candidate to `accept` when all wanted pairs meet `prog.tol`, or at the
+/// end of a stalled cycle (see [`STALL_FACTOR`]).
 /// Cost O(m³) plus, when converged, O(n·m·k) and `accept`.
 #[allow(clippy::too_many_arguments)]
 fn check(
     h: &Mat<f64>,
     v: MatRef<'_, f64>,
     m: usize,
-    tol: &mut f64,
+    cycle_end: bool,
+    prog: &mut Progress,
     prm: &KsParams,
     out: &mut KsOutput,
-    history: &mut Vec<(usize, f64)>,
     accept: &mut impl FnMut(&[f64], &mut Mat<f64>) -> bool,
 ) -> Check {
     let (b, k) = (prm.block, prm.k);
@@ -237,25 +277,49 @@ fn check(
         return Check::EvdFailed;
     };
 
-    let (nconv, worst, cluster) = assess(&r, k, *tol, prm.multiplet_limit);
+    let (nconv, worst, cluster) = assess(&r, k, prog.tol, prm.multiplet_limit);
     out.last = (nconv, worst);
-    history.push((out.iterations, worst));
+    prog.history.push((out.iterations, worst));
+    let stalled = cycle_end
+        && nconv < k
+        && worst <= prm.accept_tol
+        && worst > STALL_FACTOR * prog.cycle_worst
+        && worst < STALL_FACTOR * prog.stall_tried;
+    if cycle_end {
+        prog.cycle_worst = worst;
+        if worst < STALL_FACTOR * prog.stall_tried {
+            prog.stuck_cycles = 0;
+        } else {
+            prog.stuck_cycles += 1;
+            if prog.stuck_cycles > STALL_GIVE_UP {
+                out.timings[2] += t0.elapsed().as_secs_f64();
+                return Check::Exhausted;
+            }
+        }
+    }
     if let Some(size) = cluster {
         out.timings[2] += t0.elapsed().as_secs_f64();
         return Check::Multiplet(size);
     }
-    if nconv == k {
+    if nconv == k || stalled {
         let phi = try_accept(v, &r, m, k, accept, prm.par);
         out.timings[2] += t0.elapsed().as_secs_f64();
         if let Some(phi) = phi {
             out.theta = r.theta[..k].to_vec();
             out.vectors = phi;
+            out.stalled = (nconv < k).then_some(worst);
             return Check::Accepted;
         }
-        *tol *= 1e-2;
-        if *tol < 1e-17 {
-            return Check::Exhausted;
+        if stalled {
+            prog.stall_tried = worst;
+            prog.stuck_cycles = 0;
+        } else {
+            prog.tol *= 1e-2;
+            if prog.tol < 1e-17 {
+                return Check::Exhausted;
+            }
         }
+        return Check::NotYet(r);
     }
     out.timings[2] += t0.elapsed().as_secs_f64();
     Check::NotYet(r)
@@ -296,7 +360,13 @@ pub(crate) fn krylov_schur(
     let mut rblk = Mat::<f64>::zeros(b, b);
     let mut mem = op.solve_buffer(b, par);
     let mut restart_tmp = Mat::<f64>::zeros(ROW_CHUNK.min(n), m_max);
-    let mut tol = prm.tol;
+    let mut prog = Progress {
+        tol: prm.tol,
+        history: Vec::new(),
+        cycle_worst: f64::INFINITY,
+        stall_tried: f64::INFINITY,
+        stuck_cycles: 0,
+    };
     let mut out = KsOutput {
         theta: vec![],
         vectors: Mat::zeros(0, 0),
@@ -305,6 +375,7 @@ pub(crate) fn krylov_schur(
         n_solves: 0,
         replaced_columns: 0,
         last: (0, f64::INFINITY),
+        stalled: None,
         timings: [0.0; 4],
     };
     let clock = std::time::Instant::now;
@@ -333,9 +404,7 @@ pub(crate) fn krylov_schur(
     let (mut e, mut nb) = (0usize, b);
     // Basis size of the multiplet probe: the first multiple of b ≥ m_max/3.
     let probe_at = (m_max / 3).div_ceil(b) * b;
-    // (iteration, worst wanted estimate) at every Rayleigh–Ritz check, and
-    // the iteration of the next mid-cycle check (none in the first cycle).
-    let mut history: Vec<(usize, f64)> = Vec::new();
+    // The iteration of the next mid-cycle check (none in the first cycle).
     let mut check_at: Option<usize> = None;
 
     loop {
@@ -405,10 +474,10 @@ pub(crate) fn krylov_schur(
             &h,
             v.as_ref(),
             m,
-            &mut tol,
+            cycle_end,
+            &mut prog,
             prm,
             &mut out,
-            &mut history,
             &mut accept,
         ) {
             Check::Accepted => return Ok(out),
@@ -422,7 +491,7 @@ pub(crate) fn krylov_schur(
             Check::NotYet(r) => r,
         };
         if !cycle_end {
-            check_at = next_check(&history, tol);
+            check_at = next_check(&prog.history, prog.tol);
             continue;
         }
         let Ritz { theta, y, by, .. } = r;
@@ -460,7 +529,7 @@ pub(crate) fn krylov_schur(
         e = p;
         nb = p + b;
         couple_start = Some(0);
-        check_at = next_check(&history, tol);
+        check_at = next_check(&prog.history, prog.tol);
         out.timings[3] += t_rs.elapsed().as_secs_f64();
     }
     Err(failure(out, None))
