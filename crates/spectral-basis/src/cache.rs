@@ -24,8 +24,9 @@ const FORMAT: u32 = 1;
 /// Solver revision, part of the key; bump when the same mesh and options
 /// give different bits (2: mid-cycle convergence checks and the Krylov
 /// tolerance `KRYLOV_TOL_FACTOR · tol`; 3: dense eigensolves with the
-/// options' parallelism, supernodal factor).
-const SOLVER_REVISION: u64 = 3;
+/// options' parallelism, supernodal factor; 4: gather-form `W·X` in the
+/// polish and residual check, row-chunked candidate product).
+const SOLVER_REVISION: u64 = 4;
 
 /// 64-bit FNV-1a (stable across Rust versions and platforms).
 #[derive(Clone, Copy, Debug)]

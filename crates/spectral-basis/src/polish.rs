@@ -47,7 +47,8 @@ pub(crate) fn polish(
         let xc = x.as_ref().subcols(j0, m);
         let xl = x.as_ref().subcols(j0, k - j0);
         let mut tc = t.as_mut().subcols_mut(0, m);
-        crate::sparse_mul::csc_mul_dense(w, xc, tc.rb_mut());
+        // `W` is symmetric: `Wᵀ X = W X`.
+        crate::sparse_mul::csc_tmul_dense(w, xc, tc.rb_mut());
         matmul(
             gw.as_mut().submatrix_mut(j0, j0, k - j0, m),
             Accum::Replace,
@@ -83,7 +84,7 @@ pub(crate) fn polish(
     };
     solve_upper_triangular_in_place(l.transpose(), y.as_mut(), Par::Seq);
     // Φ ← X Y in place, by row chunks.
-    const ROWS: usize = 1024;
+    const ROWS: usize = 256;
     let mut tmp = Mat::<f64>::zeros(ROWS.min(n), k);
     for r0 in (0..n).step_by(ROWS) {
         let rows = ROWS.min(n - r0);

@@ -88,6 +88,9 @@ impl CscFactor {
                 }
             }
             SymbolicCholeskyRaw::Supernodal(s) => {
+                // faer's value count bounds the off-diagonal count.
+                row_idx.reserve(values.len().saturating_sub(n));
+                val.reserve(values.len().saturating_sub(n));
                 let lref = supernodal::SupernodalLltRef::<'_, usize, f64>::new(s, values);
                 for sn in 0..s.n_supernodes() {
                     let node = lref.supernode(sn);
@@ -162,9 +165,9 @@ impl CscFactor {
         rows: &mut Vec<[f64; B]>,
     ) {
         rows.resize(self.n, [0.0; B]);
-        gather::<B>(x.as_ref(), &self.fwd, scale, rows);
+        gather::<B>(x.as_ref(), Some(&self.fwd), scale, rows);
         self.arch.dispatch(SolveOp::<B> { f: self, rows });
-        scatter::<B>(rows, &self.fwd, x);
+        scatter::<B>(rows, Some(&self.fwd), x);
     }
 }
 
@@ -203,11 +206,26 @@ impl<const B: usize> pulp::WithSimd for SolveOp<'_, B> {
     }
 }
 
-/// `rows[i][l] = s_{fwd[i]} · x[fwd[i], l]`: one pass over the permutation
-/// for all `B` columns (each `fwd[i]` is read once).
-fn gather<const B: usize>(
+/// `rows[i][l] = s_{p(i)} · x[p(i), l]` with `p = fwd` (the identity for
+/// `None`): one pass over the rows for all `B` columns (each source row is
+/// read once, each row of `rows` written once). Also the row-major
+/// conversion of [`crate::sparse_mul`].
+pub(crate) fn gather<const B: usize>(
     x: MatRef<'_, f64>,
-    fwd: &[usize],
+    fwd: Option<&[usize]>,
+    scale: Option<&[f64]>,
+    rows: &mut [[f64; B]],
+) {
+    match fwd {
+        Some(p) => gather_from(x, p.iter().copied(), scale, rows),
+        None => gather_from(x, 0..x.nrows(), scale, rows),
+    }
+}
+
+#[inline(always)]
+fn gather_from<const B: usize>(
+    x: MatRef<'_, f64>,
+    fwd: impl Iterator<Item = usize> + Clone,
     scale: Option<&[f64]>,
     rows: &mut [[f64; B]],
 ) {
@@ -215,7 +233,7 @@ fn gather<const B: usize>(
         std::array::from_fn(|l| x.col(l).try_as_col_major().map(|c| c.as_slice()));
     if slices.iter().any(Option::is_none) {
         // Strided columns (not produced by this crate's callers).
-        for (row, &src) in rows.iter_mut().zip(fwd) {
+        for (row, src) in rows.iter_mut().zip(fwd) {
             let f = scale.map_or(1.0, |s| s[src]);
             for (l, v) in row.iter_mut().enumerate() {
                 *v = f * x[(src, l)];
@@ -226,7 +244,7 @@ fn gather<const B: usize>(
     let cols: [&[f64]; B] = std::array::from_fn(|l| slices[l].unwrap_or(&[]));
     match scale {
         Some(s) => {
-            for (row, &src) in rows.iter_mut().zip(fwd) {
+            for (row, src) in rows.iter_mut().zip(fwd) {
                 let f = s[src];
                 for l in 0..B {
                     row[l] = f * cols[l][src];
@@ -234,7 +252,7 @@ fn gather<const B: usize>(
             }
         }
         None => {
-            for (row, &src) in rows.iter_mut().zip(fwd) {
+            for (row, src) in rows.iter_mut().zip(fwd) {
                 for l in 0..B {
                     row[l] = cols[l][src];
                 }
@@ -243,11 +261,27 @@ fn gather<const B: usize>(
     }
 }
 
-/// `x[fwd[i], l] = rows[i][l]` (inverse of [`gather`] without scaling).
-fn scatter<const B: usize>(rows: &[[f64; B]], fwd: &[usize], mut x: MatMut<'_, f64>) {
+/// `x[p(i), l] = rows[i][l]` (inverse of [`gather`] without scaling).
+pub(crate) fn scatter<const B: usize>(
+    rows: &[[f64; B]],
+    fwd: Option<&[usize]>,
+    x: MatMut<'_, f64>,
+) {
+    match fwd {
+        Some(p) => scatter_to(rows, p.iter().copied(), x),
+        None => scatter_to(rows, 0..x.nrows(), x),
+    }
+}
+
+#[inline(always)]
+fn scatter_to<const B: usize>(
+    rows: &[[f64; B]],
+    fwd: impl Iterator<Item = usize> + Clone,
+    mut x: MatMut<'_, f64>,
+) {
     if (0..B).any(|l| x.as_ref().col(l).try_as_col_major().is_none()) {
         // Strided columns (not produced by this crate's callers).
-        for (row, &src) in rows.iter().zip(fwd) {
+        for (row, src) in rows.iter().zip(fwd) {
             for (l, v) in row.iter().enumerate() {
                 x[(src, l)] = *v;
             }
@@ -261,7 +295,7 @@ fn scatter<const B: usize>(rows: &[[f64; B]], fwd: &[usize], mut x: MatMut<'_, f
             .and_then(|c| c.try_as_col_major_mut())
             .map_or(&mut [][..], |c| c.as_slice_mut())
     });
-    for (row, &src) in rows.iter().zip(fwd) {
+    for (row, src) in rows.iter().zip(fwd) {
         for (l, col) in cols.iter_mut().enumerate() {
             col[src] = row[l];
         }

@@ -1,7 +1,11 @@
-//! `Y = W X` for a sparse CSC `W` and a column-major dense `X`, through
-//! row-major blocks of `B ∈ {8, 4, 2, 1}` columns: every nonzero `w_ij`
-//! costs one `B`-wide multiply-add on one contiguous row instead of `B`
-//! scalar updates on `B` columns.
+//! `Y = Wᵀ X` (`= W X` for the symmetric `W` of this crate) for a sparse
+//! CSC `W` and a column-major dense `X`, through row-major blocks of
+//! `B ∈ {8, 4, 2, 1}` columns: every nonzero `w_ij` costs one `B`-wide
+//! multiply-add on one contiguous row instead of `B` scalar updates on `B`
+//! columns. Column `j` of `W` is row `j` of `Wᵀ`, so each output row is a
+//! gather (dot-product form, accumulated in registers) rather than a
+//! scatter of read-modify-writes into random rows (FAUST tr_reg_000, a
+//! 28-column block of the polish: 1.0 → 0.6 ms).
 //!
 //! Why not faer's `sparse_dense_matmul`: it runs one column of `X` at a
 //! time, re-reading `W`'s indices for each; for the `k`-column products of
@@ -14,21 +18,21 @@ use faer::reborrow::ReborrowMut;
 use faer::sparse::SparseColMatRef;
 use faer::{MatMut, MatRef};
 
-/// `y ← W x` (`W` `nr × nc` CSC with any pattern, `x` `nc × m`, `y`
-/// `nr × m`, both column-major). Cost O(nnz(W)·m) flops, streaming `W`
+/// `y ← Wᵀ x` (`W` `nr × nc` CSC with any pattern, `x` `nr × m`, `y`
+/// `nc × m`, both column-major; for symmetric `W` this is `W x`). Cost O(nnz(W)·m) flops, streaming `W`
 /// once per 8 columns; temporary row-major buffers of at most
 /// `(nr + nc)·15` doubles, allocated once per call.
 ///
 /// # Panics
 /// If the shapes do not match (an internal caller error).
-pub(crate) fn csc_mul_dense(
+pub(crate) fn csc_tmul_dense(
     w: SparseColMatRef<'_, usize, f64>,
     x: MatRef<'_, f64>,
     mut y: MatMut<'_, f64>,
 ) {
     assert!(
-        w.ncols() == x.nrows() && w.nrows() == y.nrows() && x.ncols() == y.ncols(),
-        "csc_mul_dense: shapes"
+        w.nrows() == x.nrows() && w.ncols() == y.nrows() && x.ncols() == y.ncols(),
+        "csc_tmul_dense: shapes"
     );
     let arch = pulp::Arch::new();
     let m = x.ncols();
@@ -66,19 +70,10 @@ fn block<const B: usize>(
     (xr, yr): &mut (Vec<[f64; B]>, Vec<[f64; B]>),
 ) {
     xr.resize(x.nrows(), [0.0; B]);
-    for l in 0..B {
-        for (row, v) in xr.iter_mut().zip(x.col(l).iter()) {
-            row[l] = *v;
-        }
-    }
-    yr.clear();
+    crate::row_solve::gather::<B>(x, None, None, xr);
     yr.resize(y.nrows(), [0.0; B]);
     arch.dispatch(MulOp::<B> { w, x: xr, y: yr });
-    for (l, col) in y.rb_mut().col_iter_mut().enumerate() {
-        for (dst, row) in col.iter_mut().zip(yr.iter()) {
-            *dst = row[l];
-        }
-    }
+    crate::row_solve::scatter::<B>(yr, None, y.rb_mut());
 }
 
 struct MulOp<'a, const B: usize> {
@@ -92,24 +87,26 @@ impl<const B: usize> pulp::WithSimd for MulOp<'_, B> {
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) {
         let (col_ptr, row_idx, val) = (self.w.col_ptr(), self.w.row_idx(), self.w.val());
-        for (c, xc) in self.x.iter().enumerate() {
+        for (c, yc) in self.y.iter_mut().enumerate() {
             let range = match self.w.col_nnz() {
                 Some(nnz) => col_ptr[c]..col_ptr[c] + nnz[c],
                 None => col_ptr[c]..col_ptr[c + 1],
             };
+            let mut acc = [0.0; B];
             for (&r, &v) in row_idx[range.clone()].iter().zip(&val[range]) {
-                let yr = &mut self.y[r];
+                let xr = &self.x[r];
                 for l in 0..B {
-                    yr[l] += v * xc[l];
+                    acc[l] += v * xr[l];
                 }
             }
+            *yc = acc;
         }
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::csc_mul_dense;
+    use super::csc_tmul_dense;
     use faer::sparse::linalg::matmul::sparse_dense_matmul;
     use faer::{Accum, Mat, Par};
 
@@ -134,12 +131,12 @@ mod tests {
         for m in [1usize, 3, 7, 8, 15, 21] {
             let x = Mat::<f64>::from_fn(n, m, |i, j| ((i * 7 + j * 13) % 17) as f64 - 8.0);
             let mut ours = Mat::<f64>::zeros(n, m);
-            csc_mul_dense(w.as_ref(), x.as_ref(), ours.as_mut());
+            csc_tmul_dense(w.as_ref(), x.as_ref(), ours.as_mut());
             let mut reference = Mat::<f64>::zeros(n, m);
             sparse_dense_matmul(
                 reference.as_mut(),
                 Accum::Replace,
-                w.as_ref(),
+                w.as_ref().transpose(),
                 x.as_ref(),
                 1.0,
                 Par::Seq,

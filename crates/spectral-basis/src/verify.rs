@@ -38,7 +38,8 @@ pub(crate) fn check_pairs(
         if jj == 0 {
             let m = CHUNK.min(k - j);
             let blk = phi.subcols(j, m);
-            crate::sparse_mul::csc_mul_dense(w, blk, wp.as_mut().subcols_mut(0, m));
+            // `W` is symmetric: `Wᵀ X = W X`.
+            crate::sparse_mul::csc_tmul_dense(w, blk, wp.as_mut().subcols_mut(0, m));
             a.apply(ap.as_mut().subcols_mut(0, m), blk, par);
         }
         let (p, wc, ac) = (phi.col(j), wp.col(jj), ap.col(jj));
