@@ -12,7 +12,13 @@ pub use dec_operators::MassKind;
 ///
 /// The shift must be scale-free: `λ` scales as `1 / area`, so an absolute
 /// `σ = −0.01` means different things on a unit sphere and on a mesh in
-/// millimetres.
+/// millimetres. The eigenpairs do not depend on the shift, only speed and
+/// attainable accuracy do: with `|σ| ≪ λ_k` the Krylov estimates stall
+/// above their tolerance, and such a result is accepted on its true
+/// residuals; a shift more than
+/// [`FALLBACK_SHIFT_RATIO`](crate::eigsh::FALLBACK_SHIFT_RATIO) away from
+/// the default rule's that still does not converge is re-solved once with
+/// the default. Both add a warning to the report.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[non_exhaustive]
 pub enum ShiftRule {
