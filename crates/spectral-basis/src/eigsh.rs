@@ -164,12 +164,16 @@ pub fn eigsh(
     };
     let par = opts.par;
 
-    if n <= opts.dense_threshold || report.ncv < k + 2 * b {
+    // The dense O(n³) path: small problems, or a block grown beyond what
+    // the Krylov basis holds; `t0` starts the reported iteration time.
+    let dense = |mut report: ConvergenceReport, t0: Instant| {
         report.method = "dense".into();
-        let t0 = Instant::now();
         let (_, mut phi) = eigs_dense_general(w, a, k)?;
         report.iteration_seconds = t0.elapsed().as_secs_f64();
-        return finish(w, a, &weights, lambda_floor, &mut phi, opts, report, None);
+        finish(w, a, &weights, lambda_floor, &mut phi, opts, report, None)
+    };
+    if n <= opts.dense_threshold || report.ncv < k + 2 * b {
+        return dense(report, Instant::now());
     }
     report.method = "krylov-schur".into();
     let t0 = Instant::now();
@@ -198,10 +202,7 @@ pub fn eigsh(
         let ncv = ncv_for(b);
         if ncv < k + 2 * b {
             // The grown block no longer fits the Krylov basis: solve densely.
-            report.method = "dense".into();
-            let (_, mut phi) = eigs_dense_general(w, a, k)?;
-            report.iteration_seconds = t1.elapsed().as_secs_f64();
-            return finish(w, a, &weights, lambda_floor, &mut phi, opts, report, None);
+            return dense(report, t1);
         }
         report.block_size = b;
         report.ncv = ncv;
