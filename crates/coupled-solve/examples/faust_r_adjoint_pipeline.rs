@@ -49,16 +49,12 @@ fn main() {
     let root =
         PathBuf::from(std::env::var("ADJMAP_DATA").unwrap_or_else(|_| "/work/shared/data".into()))
             .join("FAUST_r");
-    let Ok(txt) = std::fs::read_to_string(root.join("test_pairs_in_this_split.txt")) else {
+    let Ok(all_pairs) = mesh_io::read_pair_list(root.join("test_pairs_in_this_split.txt")) else {
         eprintln!("FAUST_r not found under {}; skipping", root.display());
         return;
     };
-    let pairs: Vec<(String, String)> = txt
-        .lines()
-        .filter_map(|l| {
-            let mut it = l.split_whitespace();
-            Some((it.next()?.to_string(), it.next()?.to_string()))
-        })
+    let pairs: Vec<(String, String)> = all_pairs
+        .into_iter()
         .filter(|(a, b)| match std::env::var("PAIRS") {
             Ok(f) => f.split(',').any(|p| p == format!("{a}:{b}")),
             Err(_) => true,

@@ -25,18 +25,11 @@ fn main() {
     let root =
         PathBuf::from(std::env::var("ADJMAP_DATA").unwrap_or_else(|_| "/work/shared/data".into()))
             .join("FAUST_r");
-    let Ok(pairs_txt) = std::fs::read_to_string(root.join("test_pairs_in_this_split.txt")) else {
+    let Ok(all_pairs) = mesh_io::read_pair_list(root.join("test_pairs_in_this_split.txt")) else {
         eprintln!("FAUST_r data not found under {}; skipping", root.display());
         return;
     };
-    let pairs: Vec<(String, String)> = pairs_txt
-        .lines()
-        .filter_map(|l| {
-            let mut it = l.split_whitespace();
-            Some((it.next()?.to_string(), it.next()?.to_string()))
-        })
-        .take(n_pairs)
-        .collect();
+    let pairs: Vec<(String, String)> = all_pairs.into_iter().take(n_pairs).collect();
     let opts = PipelineOptions::default();
     let mut bopts = BasisOptions::default();
     bopts.par = Par::Seq;

@@ -7,6 +7,7 @@
 //! | `.vts` (FAUST_r, TOSCA_r, SCAPE_a) | entry `k` | **1** | none |
 //! | plain vertex map (pyFM `lion2cat`) | source vertex `i` | 0 | none |
 //! | `adjmap-map` (ours) | source vertex `i` | given | `# adjmap-map v1 from=<n_from> to=<n_to> base=<0\|1>` |
+//! | pair list (`test_pairs_in_this_split.txt`, `test_pairs.txt`) | pair of shape names | — | none |
 //!
 //! All readers return **0-based** `u32` indices. Each non-empty line holds one
 //! integer (surrounding whitespace and CRLF allowed); blank lines are only
@@ -102,6 +103,53 @@ fn parse_index_lines(
 
 fn read_file(path: &Path) -> Result<Vec<u8>> {
     std::fs::read(path).map_err(|e| MeshIoError::io(path, e))
+}
+
+/// Parses a pair list (FAUST_r's `test_pairs_in_this_split.txt`): one pair
+/// of whitespace-separated shape names per line, as `(first, second)` in
+/// file order; blank lines and `#` comment lines are skipped. The names are
+/// returned as written (no existence check; the pair is "match `first` to
+/// `second`", the direction the benchmark's evaluation uses).
+///
+/// # Errors
+/// [`MeshIoError::Parse`] (with the line number) for a line with one name
+/// or more than two, or text that is not UTF-8.
+pub fn parse_pair_list(data: &[u8], name: impl AsRef<Path>) -> Result<Vec<(String, String)>> {
+    let file = name.as_ref();
+    let text = std::str::from_utf8(data).map_err(|e| {
+        MeshIoError::parse(file, Location::Byte(e.valid_up_to() as u64), "not UTF-8")
+    })?;
+    let mut out = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let mut it = line.split_whitespace();
+        match (it.next(), it.next(), it.next()) {
+            (Some(a), Some(b), None) => out.push((a.to_string(), b.to_string())),
+            _ => {
+                return Err(MeshIoError::parse(
+                    file,
+                    Location::Line(k + 1),
+                    format!(
+                        "expected two shape names, found `{}`",
+                        show(line.as_bytes())
+                    ),
+                ))
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// Reads a pair list; see [`parse_pair_list`].
+///
+/// # Errors
+/// As [`parse_pair_list`], plus [`MeshIoError::Io`].
+pub fn read_pair_list(path: impl AsRef<Path>) -> Result<Vec<(String, String)>> {
+    let path = path.as_ref();
+    parse_pair_list(&read_file(path)?, path)
 }
 
 /// Parses `.vts` text (1-based, one index per line) into 0-based indices.

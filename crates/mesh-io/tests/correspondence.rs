@@ -49,6 +49,35 @@ fn vts_is_one_based_with_crlf_and_trailing_blank_lines() {
 }
 
 #[test]
+fn pair_lists_keep_order_and_name_bad_lines() {
+    let text = b"# FAUST_r test split\ntr_reg_080 tr_reg_081\r\n\n  tr_reg_081\ttr_reg_082  \n";
+    let pairs = parse_pair_list(text, "test_pairs.txt").unwrap();
+    assert_eq!(
+        pairs,
+        vec![
+            ("tr_reg_080".to_string(), "tr_reg_081".to_string()),
+            ("tr_reg_081".to_string(), "tr_reg_082".to_string()),
+        ]
+    );
+    for (bad, line) in [(&b"a b\nc\n"[..], 2), (&b"a b c\n"[..], 1)] {
+        let e = parse_pair_list(bad, "p.txt").unwrap_err();
+        assert!(
+            matches!(e, MeshIoError::Parse { at: Location::Line(l), .. } if l == line),
+            "{e}"
+        );
+        assert!(e.to_string().contains("p.txt"), "{e}");
+    }
+    assert!(matches!(
+        parse_pair_list(b"a \xff\n", "p.txt").unwrap_err(),
+        MeshIoError::Parse { .. }
+    ));
+    assert!(matches!(
+        read_pair_list("/nonexistent/pairs.txt").unwrap_err(),
+        MeshIoError::Io { .. }
+    ));
+}
+
+#[test]
 fn plain_map_is_zero_based() {
     assert_eq!(
         parse_vertex_map(b"0\n2\n1\n", "l2c", Some(3)).unwrap(),

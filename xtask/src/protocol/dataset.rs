@@ -195,22 +195,10 @@ pub fn detect(root: &Path) -> Result<Dataset> {
     })
 }
 
+/// The listed pairs whose two shapes are both in `shapes`.
 fn read_pairs(path: &Path, shapes: &[ShapeRef]) -> Result<Vec<(String, String)>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     let known = |n: &str| shapes.iter().any(|s| s.name == n);
-    let mut out = Vec::new();
-    for (ln, line) in text.lines().enumerate() {
-        let mut it = line.split_whitespace();
-        match (it.next(), it.next()) {
-            (Some(a), Some(b)) => {
-                if known(a) && known(b) {
-                    out.push((a.to_string(), b.to_string()));
-                }
-            }
-            (None, _) => {}
-            _ => bail!("{}:{}: expected two shape names", path.display(), ln + 1),
-        }
-    }
-    Ok(out)
+    let mut pairs = mesh_io::read_pair_list(path)?;
+    pairs.retain(|(a, b)| known(a) && known(b));
+    Ok(pairs)
 }
