@@ -56,15 +56,7 @@ fn descriptors(basis: &LbBasis, k: usize, landmarks: bool) -> Mat<f64> {
         );
     }
     // A-weighted unit L² norm per descriptor (pyFM-style), then project
-    for j in 0..d.ncols() {
-        let s: f64 = (0..d.nrows())
-            .map(|i| basis.mass[i] * d[(i, j)].powi(2))
-            .sum();
-        let s = s.sqrt().max(1e-300);
-        for i in 0..d.nrows() {
-            d[(i, j)] /= s;
-        }
-    }
+    fmap_core::pipeline::normalize_columns_l2(&mut d, &basis.mass);
     basis.project(d.as_ref(), k)
 }
 

@@ -22,15 +22,7 @@ fn shape(name: &str) -> Option<LbBasis> {
 
 fn descriptors(basis: &LbBasis, k: usize) -> Mat<f64> {
     let mut d = wks(basis, 20, &WksOptions::default());
-    for j in 0..d.ncols() {
-        let s: f64 = (0..d.nrows())
-            .map(|i| basis.mass[i] * d[(i, j)].powi(2))
-            .sum();
-        let s = s.sqrt().max(1e-300);
-        for i in 0..d.nrows() {
-            d[(i, j)] /= s;
-        }
-    }
+    fmap_core::pipeline::normalize_columns_l2(&mut d, &basis.mass);
     basis.project(d.as_ref(), k)
 }
 

@@ -113,6 +113,19 @@ fn l2_norms(m: MatRef<'_, f64>, mass: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// Divides every column of `m` (`n × c`, per-vertex values) by its
+/// `L²(A)` norm `(Σ_i a_i m_ij²)^½` (`mass` = the `n` lumped areas `a_i`),
+/// in place: pyFM's descriptor normalisation
+/// ([`DescriptorNormalization::OwnNorm`] for one shape). Columns of zero
+/// norm are left as they are. Cost O(n·c), no allocation beyond `c` norms.
+///
+/// # Panics
+/// If `mass.len() < m.nrows()`.
+pub fn normalize_columns_l2(m: &mut Mat<f64>, mass: &[f64]) {
+    let norms = l2_norms(m.as_ref(), mass);
+    scale_cols(m, &norms);
+}
+
 fn scale_cols(m: &mut Mat<f64>, norms: &[f64]) {
     for (j, &n) in norms.iter().enumerate() {
         if n > 0.0 {
@@ -192,10 +205,8 @@ pub fn compute_descriptors(
     let mut dy = per_shape(basis_y, opts.landmarks.iter().map(|p| p.1).collect());
     match opts.normalization {
         DescriptorNormalization::OwnNorm => {
-            let nx = l2_norms(dx.as_ref(), &basis_x.mass);
-            let ny = l2_norms(dy.as_ref(), &basis_y.mass);
-            scale_cols(&mut dx, &nx);
-            scale_cols(&mut dy, &ny);
+            normalize_columns_l2(&mut dx, &basis_x.mass);
+            normalize_columns_l2(&mut dy, &basis_y.mass);
         }
         DescriptorNormalization::SourceNorm => {
             let nx = l2_norms(dx.as_ref(), &basis_x.mass);
