@@ -80,7 +80,8 @@ fn load_mesh(spec: &str) -> anyhow::Result<TriMesh> {
             .unwrap_or(0);
         return Ok(mesh_gen::icosphere(level));
     }
-    mesh_io::read_mesh(spec).with_context(|| format!("reading {spec}"))
+    // mesh-io errors name the file.
+    mesh_io::read_mesh(spec).context("reading the mesh")
 }
 
 /// Writes a 1-D little-endian `.npy` array (`descr` e.g. `<f8`, `<i8`).

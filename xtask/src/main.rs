@@ -89,7 +89,7 @@ fn main() -> ExitCode {
             match run(args) {
                 Ok(code) => code,
                 Err(e) => {
-                    eprintln!("error: {e:#}");
+                    eprintln!("error: {}", mesh_io::error_report(e.as_ref()));
                     ExitCode::FAILURE
                 }
             }

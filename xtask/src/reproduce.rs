@@ -421,7 +421,7 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
                 eprintln!("== reproduce: {} on {}", r.protocol, r.label);
             }
             if let Err(e) = execute(&a, r) {
-                eprintln!("warning: {e:#}");
+                eprintln!("warning: {}", mesh_io::error_report(e.as_ref()));
             }
         }
         let path = run_dir(&a.out, r).join("report.json");

@@ -71,8 +71,7 @@ pub const NON_MANIFOLD_TOLERANCE: f64 = 0.01;
 /// and the fix: non-finite coordinates, more than 1 % non-manifold edges,
 /// degenerate faces, unreferenced vertices, meshes without faces.
 pub fn load_mesh(path: &Path) -> Result<TriMesh> {
-    let mesh = mesh_io::read_mesh(path)
-        .with_context(|| format!("{}: cannot read mesh", path.display()))?;
+    let mesh = mesh_io::read_mesh(path).context("cannot read mesh")?;
     let r = mesh_io::validate(&mesh);
     let fix = "run `adjmap validate --fix` to write a cleaned copy";
     if mesh.n_faces() == 0 {

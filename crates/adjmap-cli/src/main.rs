@@ -21,7 +21,7 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let cli = args::Cli::parse();
     if let Err(e) = common::init_threads(cli.threads) {
-        eprintln!("error: {e:#}");
+        eprintln!("error: {}", mesh_io::error_report(e.as_ref()));
         return ExitCode::from(2);
     }
     let result = match &cli.command {
@@ -36,7 +36,7 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", mesh_io::error_report(e.as_ref()));
             ExitCode::from(1)
         }
     }

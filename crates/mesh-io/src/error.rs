@@ -203,3 +203,52 @@ impl MeshIoError {
 
 /// Result alias used throughout the crate.
 pub type Result<T, E = MeshIoError> = std::result::Result<T, E>;
+
+/// One line for a user: `e`'s message followed by its chain of causes
+/// (`source()`), `": "`-separated, skipping every cause whose text the line
+/// already contains. Why: error types whose message embeds their source
+/// (e.g. [`MeshIoError::Io`] shows the OS error) and reporters that append
+/// the chain (`anyhow`'s `{:#}`) otherwise print the same words twice. The
+/// `adjmap` and `xtask` binaries print errors with it. Cost O(chain length ×
+/// message length).
+pub fn error_report(e: &(dyn std::error::Error + 'static)) -> String {
+    let mut line = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        let text = c.to_string();
+        if !text.is_empty() && !line.contains(&text) {
+            line.push_str(": ");
+            line.push_str(&text);
+        }
+        cause = c.source();
+    }
+    line
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{error_report, MeshIoError};
+
+    #[derive(Debug)]
+    struct Context(&'static str, MeshIoError);
+    impl std::fmt::Display for Context {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str(self.0)
+        }
+    }
+    impl std::error::Error for Context {
+        fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+            Some(&self.1)
+        }
+    }
+
+    #[test]
+    fn report_names_each_cause_once() {
+        let io = std::io::Error::new(std::io::ErrorKind::NotFound, "no such file");
+        let e = Context("cannot read mesh", MeshIoError::io("/x/a.off", io));
+        assert_eq!(
+            error_report(&e),
+            "cannot read mesh: /x/a.off: I/O error: no such file"
+        );
+    }
+}

@@ -92,7 +92,7 @@ pub use correspondence::{
     parse_vts, read_map_file, read_pair_list, read_vertex_map, read_vts, write_map_file,
     write_vertex_map, write_vts, MapFile,
 };
-pub use error::{Location, MeshIoError, Result};
+pub use error::{error_report, Location, MeshIoError, Result};
 pub use format::MeshFormat;
 pub use gltf_io::{parse_gltf, read_gltf_from, write_gltf_to, GltfContainer};
 pub use mesh::TriMesh;

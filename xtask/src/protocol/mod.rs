@@ -104,7 +104,8 @@ pub fn load_shape(ds: &Dataset, i: usize, k: usize, cache: &BasisCache) -> Resul
     let read = |p: &Option<PathBuf>| -> Result<Option<Vec<u32>>> {
         p.as_ref()
             .map(|p| {
-                mesh_io::read_vts(p, Some(n)).with_context(|| format!("reading {}", p.display()))
+                // mesh-io errors name the file.
+                mesh_io::read_vts(p, Some(n)).context("reading ground truth")
             })
             .transpose()
     };

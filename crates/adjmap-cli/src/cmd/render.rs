@@ -9,8 +9,7 @@ use crate::common;
 
 /// Runs `adjmap render`.
 pub fn run(cli: &Cli, a: &RenderArgs) -> Result<ExitCode> {
-    let mesh = mesh_io::read_mesh(&a.mesh)
-        .with_context(|| format!("{}: cannot read mesh", a.mesh.display()))?;
+    let mesh = mesh_io::read_mesh(&a.mesh).context("cannot read mesh")?;
     mesh_io::check_finite(&mesh, &a.mesh)?;
     let field = a
         .field

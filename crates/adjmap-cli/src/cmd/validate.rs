@@ -58,8 +58,7 @@ pub fn run(cli: &Cli, a: &ValidateArgs) -> Result<ExitCode> {
     let mut all_ok = true;
     let mut reports = Vec::new();
     for path in &a.meshes {
-        let mesh = mesh_io::read_mesh(path)
-            .with_context(|| format!("{}: cannot read mesh", path.display()))?;
+        let mesh = mesh_io::read_mesh(path).context("cannot read mesh")?;
         let r = mesh_io::validate(&mesh);
         let problems = r.problems();
         let mut entry =
