@@ -212,6 +212,7 @@ pub fn eigsh(
             ncv,
             tol: (KRYLOV_TOL_FACTOR * opts.tol).max(KRYLOV_TOL_MIN),
             accept_tol: opts.tol,
+            give_up_on_stall: fallback.is_some(),
             max_restarts: opts.max_restarts,
             seed: opts.seed,
             par,

@@ -33,6 +33,10 @@ pub(crate) struct KsParams {
     /// stall above `tol` but below this, the candidate is tried anyway
     /// (see [`STALL_FACTOR`]).
     pub accept_tol: f64,
+    /// Stop after [`STALL_GIVE_UP`] cycles without progress even when no
+    /// stalled candidate was tried (set when the caller has another shift
+    /// to fall back on).
+    pub give_up_on_stall: bool,
     pub max_restarts: usize,
     pub seed: u64,
     pub par: Par,
@@ -226,9 +230,13 @@ const ROW_CHUNK: usize = 256;
 /// after the worst estimate fell by this factor; after [`STALL_GIVE_UP`]
 /// more cycles without that the iteration gives up.
 const STALL_FACTOR: f64 = 0.1;
-/// End-of-cycle checks after a rejected stalled candidate without the
-/// worst estimate falling by [`STALL_FACTOR`] before the iteration stops
-/// (the caller may then retry with another shift).
+/// End-of-cycle checks without the worst estimate falling by
+/// [`STALL_FACTOR`] below its reference (the last 10× improvement, or the
+/// last rejected stalled candidate) before the iteration stops — after a
+/// rejected stalled candidate, or always with [`KsParams::give_up_on_stall`]
+/// (the caller then retries with another shift). Shifts very close to 0
+/// stall *above* `accept_tol` (FAUST tiny fixture, σ = −1e-9: one of 60
+/// pairs converges), which without this ran all `max_restarts` cycles.
 const STALL_GIVE_UP: usize = 3;
 
 /// Convergence state carried from check to check.
@@ -242,7 +250,10 @@ struct Progress {
     cycle_worst: f64,
     /// Worst estimate when a stalled candidate was last tried (∞: never).
     stall_tried: f64,
-    /// End-of-cycle checks since then without progress.
+    /// Reference for progress: the end-of-cycle worst estimate at the last
+    /// 10× improvement or rejected stalled candidate (∞ before).
+    reference: f64,
+    /// End-of-cycle checks since the reference was set.
     stuck_cycles: usize,
 }
 
@@ -294,11 +305,13 @@ fn check(
         && worst < STALL_FACTOR * prog.stall_tried;
     if cycle_end {
         prog.cycle_worst = worst;
-        if worst < STALL_FACTOR * prog.stall_tried {
+        if worst < STALL_FACTOR * prog.reference {
+            prog.reference = worst;
             prog.stuck_cycles = 0;
         } else {
             prog.stuck_cycles += 1;
-            if prog.stuck_cycles > STALL_GIVE_UP {
+            let may_stop = prm.give_up_on_stall || prog.stall_tried.is_finite();
+            if may_stop && prog.stuck_cycles > STALL_GIVE_UP {
                 out.timings[2] += t0.elapsed().as_secs_f64();
                 return Check::Exhausted;
             }
@@ -319,6 +332,7 @@ fn check(
         }
         if stalled {
             prog.stall_tried = worst;
+            prog.reference = worst;
             prog.stuck_cycles = 0;
         } else {
             prog.tol *= 1e-2;
@@ -372,6 +386,7 @@ pub(crate) fn krylov_schur(
         history: Vec::new(),
         cycle_worst: f64::INFINITY,
         stall_tried: f64::INFINITY,
+        reference: f64::INFINITY,
         stuck_cycles: 0,
     };
     let mut out = KsOutput {

@@ -13,14 +13,14 @@ fn fixture() -> mesh_io::TriMesh {
     mesh_io::read_mesh(&path).unwrap()
 }
 
-/// Solves with `σ = −10⁻⁵` and with the default shift; asserts the same
-/// eigenvalues (relative 1e-8), the residual guarantee and the orthonormality,
-/// and returns the warnings of the tiny-shift solve.
-fn tiny_shift_agrees_with_default(k: usize) -> Vec<String> {
+/// Solves with the absolute shift `sigma` and with the default shift;
+/// asserts the same eigenvalues (relative 1e-8), the residual guarantee and
+/// the orthonormality, and returns the report of the tiny-shift solve.
+fn tiny_shift_agrees_with_default(k: usize, sigma: f64) -> spectral_basis::ConvergenceReport {
     let mesh = fixture();
     let opts = BasisOptions::default();
     let (reference, _) = compute_basis(&mesh, k, &opts).unwrap();
-    let tiny = opts.with_shift(ShiftRule::Absolute(-1e-5));
+    let tiny = opts.with_shift(ShiftRule::Absolute(sigma));
     let (basis, report) = compute_basis(&mesh, k, &tiny).unwrap();
     assert!(report.max_relative_residual <= 1e-10, "{report:?}");
     assert!(report.orthonormality_error <= 1e-10, "{report:?}");
@@ -33,14 +33,15 @@ fn tiny_shift_agrees_with_default(k: usize) -> Vec<String> {
     {
         assert!((l - r).abs() <= 1e-8 * scale, "λ_{i}: {l} vs {r}");
     }
-    report.warnings
+    report
 }
 
 #[test]
 fn stalled_estimates_are_accepted_on_the_true_residuals() {
-    // k = 30: θ_0/θ_k ≈ 2·10⁶, the estimates stall near 2e-13 (above the
-    // 1e-14 Krylov tolerance); the polished vectors pass at 1e-10.
-    let warnings = tiny_shift_agrees_with_default(30);
+    // σ = −1e-5, k = 30: θ_0/θ_k ≈ 2·10⁶, the estimates stall near 2e-13
+    // (20× above the 1e-14 Krylov tolerance); the polished vectors pass at
+    // 1e-10.
+    let warnings = tiny_shift_agrees_with_default(30, -1e-5).warnings;
     assert!(
         warnings.iter().any(|w| w.contains("estimates stalled")),
         "{warnings:?}"
@@ -52,14 +53,30 @@ fn stalled_estimates_are_accepted_on_the_true_residuals() {
 
 #[test]
 fn hopeless_shift_is_retried_with_the_default() {
-    // k = 60: θ_0/θ_k ≈ 4·10⁶; a few pairs never pass the true-residual
-    // check, the iteration gives up after the stall limit and re-solves
-    // with the default (Weyl-scaled) shift.
-    let warnings = tiny_shift_agrees_with_default(60);
+    // σ = −1e-9: θ_0/θ_k ≈ 4·10¹⁰, one of 60 pairs ever converges; the
+    // iteration gives up after the stall limit (not after `max_restarts`
+    // cycles, ~1 200 block steps) and re-solves with the default
+    // (Weyl-scaled) shift.
+    let report = tiny_shift_agrees_with_default(60, -1e-9);
     assert!(
-        warnings
+        report
+            .warnings
             .iter()
             .any(|w| w.contains("re-solved with the default shift")),
-        "{warnings:?}"
+        "{:?}",
+        report.warnings
+    );
+    assert!(report.iterations < 400, "{} block steps", report.iterations);
+    // σ = −1e-5 at k = 60 sits between the two regimes (here: a stalled
+    // candidate is rejected, five pairs above the true-residual tolerance,
+    // then the re-solve); either warning is a correct outcome.
+    let report = tiny_shift_agrees_with_default(60, -1e-5);
+    assert!(
+        report
+            .warnings
+            .iter()
+            .any(|w| w.contains("re-solved with the default shift") || w.contains("stalled")),
+        "{:?}",
+        report.warnings
     );
 }
