@@ -220,7 +220,8 @@ fn next_check(history: &[(usize, f64)], tol: f64) -> Option<usize> {
 const ROW_CHUNK: usize = 256;
 
 /// A cycle's worst wanted estimate counts as stalled when it is above
-/// `STALL_FACTOR ×` the previous cycle's. Rounding bounds how small the
+/// `STALL_FACTOR ×` its reference (`Progress::reference`: the level of the
+/// last 10× improvement). Rounding bounds how small the
 /// estimates can get: with a shift close to 0 (`θ_0/θ_k = 1 + λ_k/|σ|` ≈
 /// 2·10⁵ for FAUST tr_reg_000 at σ = −0.002, k = 60) two of them wander
 /// between 1e-14 and 2e-12 for hundreds of cycles and never meet
@@ -246,8 +247,6 @@ struct Progress {
     tol: f64,
     /// `(iteration, worst wanted estimate)` at every check.
     history: Vec<(usize, f64)>,
-    /// Worst estimate at the previous end-of-cycle check (∞ before).
-    cycle_worst: f64,
     /// Worst estimate when a stalled candidate was last tried (∞: never).
     stall_tried: f64,
     /// Reference for progress: the end-of-cycle worst estimate at the last
@@ -301,17 +300,16 @@ fn check(
     let stalled = cycle_end
         && nconv < k
         && worst <= prm.accept_tol
-        && worst > STALL_FACTOR * prog.cycle_worst
+        && worst > STALL_FACTOR * prog.reference
         && worst < STALL_FACTOR * prog.stall_tried;
     if cycle_end {
-        prog.cycle_worst = worst;
         if worst < STALL_FACTOR * prog.reference {
             prog.reference = worst;
             prog.stuck_cycles = 0;
         } else {
             prog.stuck_cycles += 1;
             let may_stop = prm.give_up_on_stall || prog.stall_tried.is_finite();
-            if may_stop && prog.stuck_cycles > STALL_GIVE_UP {
+            if may_stop && !stalled && prog.stuck_cycles > STALL_GIVE_UP {
                 out.timings[2] += t0.elapsed().as_secs_f64();
                 return Check::Exhausted;
             }
@@ -384,7 +382,6 @@ pub(crate) fn krylov_schur(
     let mut prog = Progress {
         tol: prm.tol,
         history: Vec::new(),
-        cycle_worst: f64::INFINITY,
         stall_tried: f64::INFINITY,
         reference: f64::INFINITY,
         stuck_cycles: 0,
