@@ -342,35 +342,30 @@ pub fn eigsh(
                     b = grown;
                     continue;
                 }
+                // From the true-residual check when a candidate was
+                // checked, else from the Krylov estimates.
+                let (converged, max_residual) = if worst.is_finite() {
+                    (nconv_true, worst)
+                } else {
+                    (fail.converged, fail.max_estimate)
+                };
                 if let Some(sigma) = fallback.take() {
                     report.warnings.push(format!(
-                        "no convergence with the shift {:e} ({} of {k} pairs met the \
+                        "no convergence with the shift {:e} ({converged} of {k} pairs met the \
                          tolerance); re-solved with the default shift {sigma:e}",
                         op.sigma,
-                        if worst.is_finite() {
-                            nconv_true
-                        } else {
-                            fail.converged
-                        },
                     ));
                     let t2 = Instant::now();
                     op = ShiftInvert::new(w.as_ref(), a, sigma, MAX_SHIFT_RETRIES, par)?;
                     report.factorization_seconds += t2.elapsed().as_secs_f64();
                     report.sigma = op.sigma;
+                    report.failed_shifts.extend_from_slice(&op.failed_shifts);
+                    report.retries = report.failed_shifts.len();
                     continue;
                 }
-                let max_residual = if worst.is_finite() {
-                    worst
-                } else {
-                    fail.max_estimate
-                };
                 return Err(SpectralError::NotConverged {
                     requested: k,
-                    converged: if worst.is_finite() {
-                        nconv_true
-                    } else {
-                        fail.converged
-                    },
+                    converged,
                     max_residual,
                 });
             }
