@@ -225,7 +225,7 @@ pub(crate) fn gather<const B: usize>(
 #[inline(always)]
 fn gather_from<const B: usize>(
     x: MatRef<'_, f64>,
-    fwd: impl Iterator<Item = usize> + Clone,
+    fwd: impl Iterator<Item = usize>,
     scale: Option<&[f64]>,
     rows: &mut [[f64; B]],
 ) {
@@ -276,7 +276,7 @@ pub(crate) fn scatter<const B: usize>(
 #[inline(always)]
 fn scatter_to<const B: usize>(
     rows: &[[f64; B]],
-    fwd: impl Iterator<Item = usize> + Clone,
+    fwd: impl Iterator<Item = usize>,
     mut x: MatMut<'_, f64>,
 ) {
     if (0..B).any(|l| x.as_ref().col(l).try_as_col_major().is_none()) {
