@@ -56,7 +56,7 @@ fn descriptors(basis: &LbBasis, k: usize, landmarks: bool) -> Mat<f64> {
         );
     }
     // A-weighted unit L² norm per descriptor (pyFM-style), then project
-    fmap_core::pipeline::normalize_columns_l2(&mut d, &basis.mass);
+    fmap_core::pipeline::normalize_columns_l2(&mut d, &basis.mass).expect("n x m descriptors");
     basis.project(d.as_ref(), k)
 }
 

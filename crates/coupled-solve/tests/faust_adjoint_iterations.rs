@@ -22,7 +22,7 @@ fn shape(name: &str) -> Option<LbBasis> {
 
 fn descriptors(basis: &LbBasis, k: usize) -> Mat<f64> {
     let mut d = wks(basis, 20, &WksOptions::default());
-    fmap_core::pipeline::normalize_columns_l2(&mut d, &basis.mass);
+    fmap_core::pipeline::normalize_columns_l2(&mut d, &basis.mass).expect("n x m descriptors");
     basis.project(d.as_ref(), k)
 }
 

@@ -119,11 +119,19 @@ fn l2_norms(m: MatRef<'_, f64>, mass: &[f64]) -> Vec<f64> {
 /// ([`DescriptorNormalization::OwnNorm`] for one shape). Columns of zero
 /// norm are left as they are. Cost O(n·c), no allocation beyond `c` norms.
 ///
-/// # Panics
-/// If `mass.len() < m.nrows()`.
-pub fn normalize_columns_l2(m: &mut Mat<f64>, mass: &[f64]) {
+/// # Errors
+/// [`FmapError::SizeMismatch`] if `mass.len() != m.nrows()` (`m` unchanged).
+pub fn normalize_columns_l2(m: &mut Mat<f64>, mass: &[f64]) -> Result<(), FmapError> {
+    if mass.len() != m.nrows() {
+        return Err(FmapError::SizeMismatch {
+            what: "mass entries vs descriptor rows",
+            expected: m.nrows(),
+            got: mass.len(),
+        });
+    }
     let norms = l2_norms(m.as_ref(), mass);
     scale_cols(m, &norms);
+    Ok(())
 }
 
 fn scale_cols(m: &mut Mat<f64>, norms: &[f64]) {
@@ -205,8 +213,8 @@ pub fn compute_descriptors(
     let mut dy = per_shape(basis_y, opts.landmarks.iter().map(|p| p.1).collect());
     match opts.normalization {
         DescriptorNormalization::OwnNorm => {
-            normalize_columns_l2(&mut dx, &basis_x.mass);
-            normalize_columns_l2(&mut dy, &basis_y.mass);
+            normalize_columns_l2(&mut dx, &basis_x.mass)?;
+            normalize_columns_l2(&mut dy, &basis_y.mass)?;
         }
         DescriptorNormalization::SourceNorm => {
             let nx = l2_norms(dx.as_ref(), &basis_x.mass);
@@ -542,4 +550,33 @@ pub fn match_shapes_with(
         candidates,
         timings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::normalize_columns_l2;
+    use crate::FmapError;
+    use faer::Mat;
+
+    #[test]
+    fn columns_get_unit_l2a_norm_and_sizes_are_checked() {
+        let mass = [1.0, 2.0, 3.0];
+        let mut m = Mat::<f64>::from_fn(3, 2, |i, j| if j == 0 { 1.0 + i as f64 } else { 0.0 });
+        normalize_columns_l2(&mut m, &mass).unwrap();
+        let n0: f64 = (0..3).map(|i| mass[i] * m[(i, 0)].powi(2)).sum();
+        assert!((n0 - 1.0).abs() < 1e-14);
+        // A zero column stays zero.
+        assert!((0..3).all(|i| m[(i, 1)] == 0.0));
+        let before = m.clone();
+        let e = normalize_columns_l2(&mut m, &mass[..2]).unwrap_err();
+        assert!(matches!(
+            e,
+            FmapError::SizeMismatch {
+                expected: 3,
+                got: 2,
+                ..
+            }
+        ));
+        assert_eq!(m, before);
+    }
 }

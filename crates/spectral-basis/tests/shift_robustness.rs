@@ -36,19 +36,24 @@ fn tiny_shift_agrees_with_default(k: usize, sigma: f64) -> spectral_basis::Conve
     report
 }
 
+/// Whether some warning contains one of `needles`.
+fn warns(warnings: &[String], needles: &[&str]) -> bool {
+    warnings
+        .iter()
+        .any(|w| needles.iter().any(|n| w.contains(n)))
+}
+
+const STALLED: &str = "estimates stalled";
+const RESOLVED: &str = "re-solved with the default shift";
+
 #[test]
 fn stalled_estimates_are_accepted_on_the_true_residuals() {
     // σ = −1e-5, k = 30: θ_0/θ_k ≈ 2·10⁶, the estimates stall near 2e-13
     // (20× above the 1e-14 Krylov tolerance); the polished vectors pass at
     // 1e-10.
     let warnings = tiny_shift_agrees_with_default(30, -1e-5).warnings;
-    assert!(
-        warnings.iter().any(|w| w.contains("estimates stalled")),
-        "{warnings:?}"
-    );
-    assert!(!warnings
-        .iter()
-        .any(|w| w.contains("re-solved with the default shift")));
+    assert!(warns(&warnings, &[STALLED]), "{warnings:?}");
+    assert!(!warns(&warnings, &[RESOLVED]), "{warnings:?}");
 }
 
 #[test]
@@ -59,10 +64,7 @@ fn hopeless_shift_is_retried_with_the_default() {
     // (Weyl-scaled) shift.
     let report = tiny_shift_agrees_with_default(60, -1e-9);
     assert!(
-        report
-            .warnings
-            .iter()
-            .any(|w| w.contains("re-solved with the default shift")),
+        warns(&report.warnings, &[RESOLVED]),
         "{:?}",
         report.warnings
     );
@@ -72,10 +74,7 @@ fn hopeless_shift_is_retried_with_the_default() {
     // then the re-solve); either warning is a correct outcome.
     let report = tiny_shift_agrees_with_default(60, -1e-5);
     assert!(
-        report
-            .warnings
-            .iter()
-            .any(|w| w.contains("re-solved with the default shift") || w.contains("stalled")),
+        warns(&report.warnings, &[RESOLVED, "stalled"]),
         "{:?}",
         report.warnings
     );
