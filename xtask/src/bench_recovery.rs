@@ -152,19 +152,12 @@ fn recover_pair(
 }
 
 fn basis_of(mesh: &TriMesh, k: usize, cache: &spectral_basis::BasisCache) -> Result<LbBasis> {
-    let opts = BasisOptions::default();
-    match cache.get_or_compute(mesh, k, &opts) {
-        Ok((b, _)) => Ok(b),
-        Err(_) => {
-            // Documented fallback: a looser residual tolerance.
-            let mut o = BasisOptions::default();
-            o.tol = 1e-8;
-            Ok(cache
-                .get_or_compute(mesh, k, &o)
-                .context("eigenbasis (tol 1e-8)")?
-                .0)
-        }
-    }
+    // The solver accepts the attainable residual level itself (with a
+    // warning in the report): no fallback tolerance here.
+    Ok(cache
+        .get_or_compute(mesh, k, &BasisOptions::default())
+        .context("eigenbasis")?
+        .0)
 }
 
 /// Per method: name, per-pair results, number of exactly recovered pairs.

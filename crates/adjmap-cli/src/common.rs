@@ -159,7 +159,33 @@ pub fn basis(
     } else {
         BasisCache::new(cache_dir(cli)).get_or_compute(mesh, k, &opts)
     };
-    r.with_context(|| format!("{}: eigenbasis (k = {k})", path.display()))
+    let (b, rep) = r.with_context(|| format!("{}: eigenbasis (k = {k})", path.display()))?;
+    // A basis that misses the requested tolerance by a harmless margin is
+    // used; say so (the numbers are in `basis_json`, i.e. summary.json).
+    if !rep.tolerance_met && !cli.quiet {
+        for w in &rep.warnings {
+            eprintln!("warning: {}: eigenbasis: {w}", path.display());
+        }
+    }
+    Ok((b, rep))
+}
+
+/// The eigensolver's verdict for `summary.json`: how the basis was
+/// accepted, the requested tolerance and the achieved scale-free residuals
+/// (`ρ_i`, see [`ConvergenceReport`]), the attainable level, warnings.
+pub fn basis_json(rep: &ConvergenceReport) -> serde_json::Value {
+    let max_att = rep.attainable_residuals.iter().cloned().fold(0.0, f64::max);
+    serde_json::json!({
+        "from_cache": rep.from_cache,
+        "method": rep.method,
+        "acceptance": rep.acceptance,
+        "tol": rep.tol,
+        "tolerance_met": rep.tolerance_met,
+        "max_relative_residual": rep.max_relative_residual,
+        "max_attainable_residual": max_att,
+        "relative_residuals": rep.relative_residuals,
+        "warnings": rep.warnings,
+    })
 }
 
 /// Reads a pointwise map file in any supported format: `adjmap-map` (header),

@@ -1,6 +1,6 @@
 //! On-disk basis cache: serde + postcard files keyed by a stable FNV-1a 64
 //! hash of the mesh (position bits, faces) and the settings that change the
-//! result (k, mass kind, tol, shift rule, block size, ncv, seed, dense
+//! result (k, mass kind, tol, usable tol, shift rule, block size, ncv, seed, dense
 //! threshold, crate version).
 //!
 //! postcard is used because bincode 3 is a tombstone release
@@ -20,13 +20,14 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// File-format version; bump when [`CachedBasis`] changes.
-const FORMAT: u32 = 1;
+const FORMAT: u32 = 2;
 /// Solver revision, part of the key; bump when the same mesh and options
 /// give different bits (2: mid-cycle convergence checks and the Krylov
 /// tolerance `KRYLOV_TOL_FACTOR · tol`; 3: dense eigensolves with the
 /// options' parallelism, supernodal factor; 4: gather-form `W·X` in the
-/// polish and residual check, row-chunked candidate product).
-const SOLVER_REVISION: u64 = 4;
+/// polish and residual check, row-chunked candidate product; 5: the
+/// solve on the area-normalised pencil, conditioning-aware acceptance).
+const SOLVER_REVISION: u64 = 5;
 
 /// 64-bit FNV-1a (stable across Rust versions and platforms).
 #[derive(Clone, Copy, Debug)]
@@ -87,6 +88,7 @@ pub fn cache_key(mesh: &TriMesh, k: usize, opts: &BasisOptions) -> u64 {
         MassKind::Fem => 3,
     });
     h.write_u64(opts.tol.to_bits());
+    h.write_u64(opts.usable_tol.to_bits());
     match opts.shift {
         ShiftRule::AreaNormalized(c) => {
             h.write_u64(1);

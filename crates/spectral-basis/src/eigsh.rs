@@ -6,10 +6,10 @@ use crate::error::SpectralError;
 use crate::krylov_schur::{krylov_schur, KsParams};
 use crate::mass::MassRef;
 use crate::options::{BasisOptions, ShiftRule, AUTO_BLOCK_SMALL_K};
-use crate::report::ConvergenceReport;
+use crate::report::{Acceptance, ConvergenceReport};
 use crate::shift_invert::ShiftInvert;
 use crate::sign_rule::{apply_sign_rule, SignFix};
-use crate::verify::{check_pairs, orthonormality_error, PairCheck};
+use crate::verify::{check_pairs, orthonormality_error, Conditioning, PairCheck};
 use faer::sparse::SparseColMat;
 use faer::Mat;
 use std::time::Instant;
@@ -73,13 +73,28 @@ fn check_finite_sparse(
 /// Problems with `n ≤ opts.dense_threshold` (or too small for the Krylov
 /// basis) use a dense O(n³) solve.
 ///
+/// # Scale
+/// The solve runs on the area-normalised pencil `(W, A/area)`
+/// (`area = 1ᵀA1`) and the result is mapped back: `λ = λ'/area`,
+/// `φ = φ'/√area`; residuals, `σ` and the failed shifts in the report are
+/// in the original units, `ρ_i` is the same in both. For a mesh scaled by
+/// `s` (`W` unchanged, `A → s²A`) the eigenvalues therefore scale by
+/// exactly `1/s²` and the vectors by `1/s` up to rounding of the input,
+/// and the solver takes the same path at every scale.
+///
 /// # Guarantees
-/// On `Ok`, every pair satisfies `ρ_i ≤ opts.tol` (see
-/// [`ConvergenceReport`]), `max |ΦᵀAΦ − I| ≤ 1e-10`, eigenvalues are
-/// ascending Rayleigh quotients, and each column follows the sign rule.
-/// Within a (numerically) repeated eigenvalue the returned vectors are some
-/// `A`-orthonormal basis of the eigenspace: deterministic for identical
-/// input and options, but not canonical.
+/// On `Ok`, `max |ΦᵀAΦ − I| ≤ 1e-10`, eigenvalues are ascending Rayleigh
+/// quotients, each column follows the sign rule, and every pair satisfies
+/// `ρ_i ≤ opts.usable_tol` (see [`ConvergenceReport`]). The requested
+/// `opts.tol` is met unless the report says otherwise
+/// ([`ConvergenceReport::tolerance_met`], [`ConvergenceReport::acceptance`]
+/// and a warning): when rounding does not allow it on this problem
+/// (`ρ_i` within [`ATTAINABLE_FACTOR`] × the pair's attainable residual,
+/// [`ConvergenceReport::attainable_residuals`]) the result is accepted as
+/// soon as it gets there; otherwise the best candidate seen is returned
+/// when the iteration stops. Within a (numerically) repeated eigenvalue the
+/// returned vectors are some `A`-orthonormal basis of the eigenspace:
+/// deterministic for identical input and options, but not canonical.
 ///
 /// # Errors
 /// - [`SpectralError::InvalidK`] if `k == 0` or `k > n`;
@@ -88,13 +103,16 @@ fn check_finite_sparse(
 /// - [`SpectralError::SingularMass`] if a diagonal mass entry is `≤ 0`;
 /// - [`SpectralError::FactorizationFailed`] if `W − σ·10^j A` fails for
 ///   `j = 0..=4`;
-/// - [`SpectralError::NotConverged`] / [`SpectralError::NotOrthonormal`]
-///   when the checks fail after `opts.max_restarts` restarts.
+/// - [`SpectralError::NotConverged`] when no candidate with every
+///   `ρ_i ≤ opts.usable_tol` was found after every fallback (a genuinely
+///   unusable result), [`SpectralError::NotOrthonormal`] when the final
+///   orthonormality check fails.
 ///
 /// # Performance
 /// One symbolic + numeric sparse Cholesky; per restart cycle about
 /// `(ncv − p)/b` multi-RHS solves with `b` columns and O(n·ncv²) dense work.
-/// Memory `n·(ncv + b)` doubles for the Krylov basis plus the factor.
+/// Memory `n·(ncv + b)` doubles for the Krylov basis plus the factor, and
+/// `n·k` more for the best rejected candidate.
 pub fn eigsh(
     w: &SparseColMat<usize, f64>,
     a: MassRef<'_>,
@@ -135,15 +153,74 @@ pub fn eigsh(
             }
         }
     }
-    let weights = a.lumped_weights();
-    let area: f64 = weights.iter().sum();
-    if area.is_nan() || area <= 0.0 {
+    let area: f64 = a.total();
+    if area.is_nan() || area <= 0.0 || !area.is_finite() {
         return Err(SpectralError::SingularMass {
             vertex: 0,
             mass: area,
         });
     }
-    let lambda_floor = 1.0 / area;
+    // Area normalisation (see `# Scale`).
+    let unit_diag: Vec<f64>;
+    let unit_sparse: SparseColMat<usize, f64>;
+    let a_unit = match a {
+        MassRef::Diagonal(d) => {
+            unit_diag = d.iter().map(|v| v / area).collect();
+            MassRef::Diagonal(&unit_diag)
+        }
+        MassRef::Sparse(m) => {
+            let sym = m
+                .symbolic()
+                .to_owned()
+                .map_err(|_| SpectralError::Unsupported("out of memory copying A".into()))?;
+            unit_sparse = SparseColMat::new(sym, m.val().iter().map(|v| v / area).collect());
+            MassRef::Sparse(unit_sparse.as_ref())
+        }
+    };
+    let sigma0 = opts.shift.sigma_unit_area(area, k);
+    let mut res = eigsh_unit_area(w, a_unit, k, opts, sigma0, area).map_err(|e| match e {
+        SpectralError::FactorizationFailed { last_sigma } => SpectralError::FactorizationFailed {
+            last_sigma: last_sigma / area,
+        },
+        e => e,
+    })?;
+    for l in &mut res.eigenvalues {
+        *l /= area;
+    }
+    let s = 1.0 / area.sqrt();
+    for j in 0..k {
+        for v in res.vectors.col_as_slice_mut(j) {
+            *v *= s;
+        }
+    }
+    let rep = &mut res.report;
+    for r in &mut rep.residuals {
+        *r /= area;
+    }
+    rep.max_residual /= area;
+    rep.sigma /= area;
+    for f in &mut rep.failed_shifts {
+        *f /= area;
+    }
+    Ok(res)
+}
+
+/// [`eigsh()`] on an area-normalised pencil (`1ᵀA1 = 1` up to rounding)
+/// with the normalised start shift `sigma0`; `area` (the original one) only
+/// converts the shifts quoted in warnings back to the caller's units.
+fn eigsh_unit_area(
+    w: &SparseColMat<usize, f64>,
+    a: MassRef<'_>,
+    k: usize,
+    opts: &BasisOptions,
+    sigma0: f64,
+    area: f64,
+) -> Result<EigResult, SpectralError> {
+    let n = w.nrows();
+    let weights = a.lumped_weights();
+    let lambda_floor = 1.0 / weights.iter().sum::<f64>();
+    // A shift in the caller's units (for messages).
+    let orig = |s: f64| s / area;
     let auto_block = opts.block_size.is_none();
     let mut b = opts
         .block_size
@@ -160,9 +237,11 @@ pub fn eigsh(
         k,
         block_size: b,
         ncv: ncv_for(b),
+        tol: opts.tol,
         ..Default::default()
     };
     let par = opts.par;
+    let mut cond = Conditioning::of(w.as_ref(), a);
 
     // The dense O(n³) path: small problems, or a block grown beyond what
     // the Krylov basis holds; `t0` starts the reported iteration time.
@@ -170,15 +249,31 @@ pub fn eigsh(
         report.method = "dense".into();
         let (_, mut phi) = eigs_dense_general(w, a, k)?;
         report.iteration_seconds = t0.elapsed().as_secs_f64();
-        finish(w, a, &weights, lambda_floor, &mut phi, opts, report, None)
+        let cond = Conditioning::of(w.as_ref(), a);
+        finish(
+            w,
+            a,
+            &weights,
+            lambda_floor,
+            &cond,
+            &mut phi,
+            opts,
+            report,
+            None,
+        )
     };
     if n <= opts.dense_threshold || report.ncv < k + 2 * b {
         return dense(report, Instant::now());
     }
     report.method = "krylov-schur".into();
     let t0 = Instant::now();
-    let sigma0 = opts.shift.sigma(area, k);
     let mut op = ShiftInvert::new(w.as_ref(), a, sigma0, MAX_SHIFT_RETRIES, par)?;
+    let measure_eta = |op: &ShiftInvert, cond: &mut Conditioning| {
+        cond.sigma = op.sigma;
+        let k_norm = cond.w_norm + op.sigma.abs() * cond.a_norm;
+        cond.eta = op.backward_error(w.as_ref(), a, k_norm, par);
+    };
+    measure_eta(&op, &mut cond);
     report.factorization_seconds = t0.elapsed().as_secs_f64();
     report.sigma = op.sigma;
     report.failed_shifts = op.failed_shifts.clone();
@@ -187,18 +282,24 @@ pub fn eigsh(
         report.warnings.push(format!(
             "Cholesky of W - sigma*A failed for sigma in {:?} (W indefinite?); used sigma = {:e}; \
              eigenvalues below sigma, if any, are not found",
-            op.failed_shifts, op.sigma
+            op.failed_shifts
+                .iter()
+                .map(|&s| orig(s))
+                .collect::<Vec<_>>(),
+            orig(op.sigma)
         ));
     }
     // A non-default shift that does not converge is retried once with the
     // default rule (see `FALLBACK_SHIFT_RATIO`).
-    let sigma_default = ShiftRule::default().sigma(area, k);
+    let sigma_default = ShiftRule::default().sigma_unit_area(area, k);
     let mut fallback = (op.failed_shifts.is_empty()
         && !(1.0 / FALLBACK_SHIFT_RATIO..=FALLBACK_SHIFT_RATIO)
             .contains(&(op.sigma / sigma_default)))
     .then_some(sigma_default);
+    // The best rejected candidate of all attempts: `(Φ, its check, max ρ)`.
+    let mut best: Option<(Mat<f64>, PairCheck, f64)> = None;
     let t1 = Instant::now();
-    loop {
+    let (mut phi, chk) = loop {
         let ncv = ncv_for(b);
         if ncv < k + 2 * b {
             // The grown block no longer fits the Krylov basis: solve densely.
@@ -211,7 +312,7 @@ pub fn eigsh(
             block: b,
             ncv,
             tol: (KRYLOV_TOL_FACTOR * opts.tol).max(KRYLOV_TOL_MIN),
-            accept_tol: opts.tol,
+            accept_tol: opts.usable_tol.max(opts.tol),
             give_up_on_stall: fallback.is_some(),
             max_restarts: opts.max_restarts,
             seed: opts.seed,
@@ -220,8 +321,9 @@ pub fn eigsh(
         };
         // Acceptance = polish (one inverse-iteration + Rayleigh–Ritz step in
         // the original pencil) followed by the explicit residual check of
-        // the polished vectors; the accepted vectors and their check go
-        // straight to `finish`.
+        // the polished vectors against `opts.tol` or, where rounding does
+        // not allow that, the attainable level ([`accepts`]); the accepted
+        // vectors and their check go straight to `finish`.
         let mut worst = f64::INFINITY;
         let mut nconv_true = 0;
         let mut accepted: Option<PairCheck> = None;
@@ -253,11 +355,14 @@ pub fn eigsh(
                 );
                 polish_seconds += t2.elapsed().as_secs_f64();
             }
-            worst = chk.relative.iter().cloned().fold(0.0, f64::max);
+            let cand_worst = max_of(&chk.relative);
+            worst = worst.min(cand_worst);
             nconv_true = chk.relative.iter().filter(|r| **r <= opts.tol).count();
-            let ok = worst <= opts.tol;
+            let ok = accepts(&chk, &cond, lambda_floor, opts);
             if ok {
                 accepted = Some(chk);
+            } else if cand_worst < best.as_ref().map_or(f64::INFINITY, |b| b.2) {
+                best = Some((phi.clone(), chk, cand_worst));
             }
             ok
         });
@@ -276,20 +381,20 @@ pub fn eigsh(
             report.restart_seconds += spent.timings[3];
             report.polish_seconds += polish_seconds;
         }
+        if polish_failed {
+            report.warnings.push(
+                "a polishing step failed (projected mass not SPD); the iteration went on".into(),
+            );
+        }
         match res {
             Ok(out) => {
-                if polish_failed {
-                    report.warnings.push(
-                        "a polishing step failed (projected mass not SPD); the iteration went on"
-                            .into(),
-                    );
-                }
                 if let Some(est) = out.stalled {
                     report.warnings.push(format!(
                         "the Krylov residual estimates stalled at {est:.1e}, above the Krylov \
-                         tolerance {:.0e} (shift {:e} close to 0?); accepted on the residual \
-                         check of the polished vectors",
-                        prm.tol, op.sigma
+                         tolerance {:.0e} (shift {:e}); accepted on the residual check of the \
+                         polished vectors",
+                        prm.tol,
+                        orig(op.sigma)
                     ));
                 }
                 if out.replaced_columns > 0 {
@@ -298,7 +403,7 @@ pub fn eigsh(
                         out.replaced_columns
                     ));
                 }
-                let mut phi = out.vectors;
+                let phi = out.vectors;
                 let Some(chk) = accepted else {
                     return Err(SpectralError::NotConverged {
                         requested: k,
@@ -321,16 +426,7 @@ pub fn eigsh(
                         ));
                     }
                 }
-                return finish(
-                    w,
-                    a,
-                    &weights,
-                    lambda_floor,
-                    &mut phi,
-                    opts,
-                    report,
-                    Some(chk),
-                );
+                break (phi, chk);
             }
             Err(fail) => {
                 if let Some(size) = fail.multiplet {
@@ -352,34 +448,97 @@ pub fn eigsh(
                 if let Some(sigma) = fallback.take() {
                     report.warnings.push(format!(
                         "no convergence with the shift {:e} ({converged} of {k} pairs met the \
-                         tolerance); re-solved with the default shift {sigma:e}",
-                        op.sigma,
+                         tolerance); re-solved with the default shift {:e}",
+                        orig(op.sigma),
+                        orig(sigma),
                     ));
                     let t2 = Instant::now();
                     op = ShiftInvert::new(w.as_ref(), a, sigma, MAX_SHIFT_RETRIES, par)?;
+                    measure_eta(&op, &mut cond);
                     report.factorization_seconds += t2.elapsed().as_secs_f64();
                     report.sigma = op.sigma;
                     report.failed_shifts.extend_from_slice(&op.failed_shifts);
                     report.retries = report.failed_shifts.len();
                     continue;
                 }
-                return Err(SpectralError::NotConverged {
-                    requested: k,
-                    converged,
-                    max_residual,
-                });
+                // Every attempt stopped short of the acceptance test: the
+                // best candidate seen is returned if it is usable.
+                match best.take() {
+                    Some((phi, chk, cand_worst)) if cand_worst <= opts.usable_tol => {
+                        report.iteration_seconds = t1.elapsed().as_secs_f64();
+                        break (phi, chk);
+                    }
+                    _ => {
+                        return Err(SpectralError::NotConverged {
+                            requested: k,
+                            converged,
+                            max_residual,
+                        })
+                    }
+                }
             }
         }
-    }
+    };
+    finish(
+        w,
+        a,
+        &weights,
+        lambda_floor,
+        &cond,
+        &mut phi,
+        opts,
+        report,
+        Some(chk),
+    )
 }
 
-/// Shared tail: Rayleigh quotients, sort, sign rule, final checks.
+/// How many times the rounding estimate of [`Conditioning::floor`] a pair's
+/// residual may be and still count as attainable: the estimate has no
+/// safety margin of its own, and the Ritz vectors also carry the Krylov
+/// iteration's error (measured: see `docs/BENCHMARKS.md`, "Attainable
+/// residuals"). A pair with `ρ_i ≤ max(tol, ATTAINABLE_FACTOR · floor_i /
+/// λ_ref)` passes the acceptance test.
+pub const ATTAINABLE_FACTOR: f64 = 10.0;
+
+/// `max` of non-negative values (NaN → ∞).
+fn max_of(v: &[f64]) -> f64 {
+    v.iter().fold(
+        0.0,
+        |m: f64, r| if r.is_nan() { f64::INFINITY } else { m.max(*r) },
+    )
+}
+
+/// Per pair, the attainable scale-free residual
+/// `ATTAINABLE_FACTOR · floor_i / λ_ref` ([`Conditioning::floor`]), in
+/// the order of `chk`. Cost O(k).
+fn attainable(chk: &PairCheck, cond: &Conditioning, lambda_floor: f64) -> Vec<f64> {
+    let lref = chk.lambda.iter().fold(lambda_floor, |m, l| m.max(l.abs()));
+    chk.lambda
+        .iter()
+        .zip(&chk.norm_ratio)
+        .map(|(&l, &q)| ATTAINABLE_FACTOR * cond.floor(l, q) / lref)
+        .collect()
+}
+
+/// The acceptance test: every `ρ_i ≤ max(tol, min(attainable_i,
+/// usable_tol))`.
+fn accepts(chk: &PairCheck, cond: &Conditioning, lambda_floor: f64, opts: &BasisOptions) -> bool {
+    let att = attainable(chk, cond, lambda_floor);
+    chk.relative
+        .iter()
+        .zip(&att)
+        .all(|(&r, &f)| r <= opts.tol.max(f.min(opts.usable_tol)))
+}
+
+/// Shared tail: Rayleigh quotients, sort, sign rule, final checks, and the
+/// verdict on the tolerance (met / not attainable / only usable).
 #[allow(clippy::too_many_arguments)]
 fn finish(
     w: &SparseColMat<usize, f64>,
     a: MassRef<'_>,
     weights: &[f64],
     lambda_floor: f64,
+    cond: &Conditioning,
     phi: &mut Mat<f64>,
     opts: &BasisOptions,
     mut report: ConvergenceReport,
@@ -396,22 +555,56 @@ fn finish(
     let fixes = apply_sign_rule(phi, weights);
     report.sign_fallbacks = fixes.iter().filter(|f| **f == SignFix::MaxEntry).count();
     let eigenvalues: Vec<f64> = order.iter().map(|&i| chk.lambda[i]).collect();
+    let att = attainable(&chk, cond, lambda_floor);
     report.residuals = order.iter().map(|&i| chk.residuals[i]).collect();
+    report.relative_residuals = order.iter().map(|&i| chk.relative[i]).collect();
+    report.attainable_residuals = order.iter().map(|&i| att[i]).collect();
+    report.solve_backward_error = cond.eta;
     report.max_residual = report.residuals.iter().cloned().fold(0.0, f64::max);
-    report.max_relative_residual = chk.relative.iter().cloned().fold(0.0, f64::max);
+    report.max_relative_residual = max_of(&chk.relative);
     report.orthonormality_error = orthonormality_error(a, phi.as_ref(), par);
     report.near_zero_eigenvalues = eigenvalues
         .iter()
         .filter(|l| l.abs() <= NEAR_ZERO * lambda_floor)
         .count();
     report.iteration_seconds += t0.elapsed().as_secs_f64();
-    if report.max_relative_residual.is_nan() || report.max_relative_residual > opts.tol {
+    let worst = report.max_relative_residual;
+    let nconv = chk.relative.iter().filter(|r| **r <= opts.tol).count();
+    if worst.is_nan() || worst > opts.usable_tol.max(opts.tol) {
         return Err(SpectralError::NotConverged {
             requested: k,
-            converged: chk.relative.iter().filter(|r| **r <= opts.tol).count(),
-            max_residual: report.max_relative_residual,
+            converged: nconv,
+            max_residual: worst,
         });
     }
+    report.tolerance_met = worst <= opts.tol;
+    let max_att = max_of(&report.attainable_residuals);
+    report.acceptance = if report.tolerance_met {
+        Acceptance::Tolerance
+    } else if accepts(&chk, cond, lambda_floor, opts) {
+        report.warnings.push(format!(
+            "the requested residual tolerance {:.0e} is not attainable in floating point for \
+             {} of {k} pairs on this mesh (attainable up to {max_att:.1e}: ||W|| = {:.2e}, \
+             ||A|| = {:.2e}, solve backward error {:.1e}); returned with max residual \
+             {worst:.2e}",
+            opts.tol,
+            k - nconv,
+            cond.w_norm,
+            cond.a_norm,
+            cond.eta,
+        ));
+        Acceptance::Attainable
+    } else {
+        report.warnings.push(format!(
+            "the iteration stopped before {} of {k} pairs reached the residual tolerance \
+             {:.0e} (attainable estimate {max_att:.1e}); returned the best candidate, max \
+             residual {worst:.2e} (usable: <= {:.0e})",
+            k - nconv,
+            opts.tol,
+            opts.usable_tol,
+        ));
+        Acceptance::Usable
+    };
     if report.orthonormality_error > ORTHONORMALITY_TOL {
         return Err(SpectralError::NotOrthonormal {
             deviation: report.orthonormality_error,
@@ -423,7 +616,6 @@ fn finish(
         report,
     })
 }
-
 /// Column `j` of `phi` becomes the old column `order[j]` (`order` a
 /// permutation of `0..k`), by at most `k − 1` column swaps (no `n × k`
 /// copy; the common identity order costs nothing).

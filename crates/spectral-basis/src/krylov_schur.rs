@@ -310,8 +310,15 @@ fn check(
             prog.stuck_cycles += 1;
             let may_stop = prm.give_up_on_stall || prog.stall_tried.is_finite();
             if may_stop && !stalled && prog.stuck_cycles > STALL_GIVE_UP {
+                // Giving up: the current candidate is the last one `accept`
+                // sees (it may accept it, or keep it as its best so far).
+                let accepted = final_candidate(v, &r, m, k, worst, out, accept, prm.par);
                 out.timings[2] += t0.elapsed().as_secs_f64();
-                return Check::Exhausted;
+                return if accepted {
+                    Check::Accepted
+                } else {
+                    Check::Exhausted
+                };
             }
         }
     }
@@ -344,6 +351,31 @@ fn check(
     Check::NotYet(r)
 }
 
+/// Hands the candidate of `r` to `accept` when the iteration is about to
+/// stop without convergence; on acceptance stores it in `out` (with
+/// `out.stalled = Some(worst)`) and returns `true`.
+#[allow(clippy::too_many_arguments)]
+fn final_candidate(
+    v: MatRef<'_, f64>,
+    r: &Ritz,
+    m: usize,
+    k: usize,
+    worst: f64,
+    out: &mut KsOutput,
+    accept: &mut impl FnMut(&[f64], &mut Mat<f64>) -> bool,
+    par: Par,
+) -> bool {
+    match try_accept(v, r, m, k, accept, par) {
+        Some(phi) => {
+            out.theta = r.theta[..k].to_vec();
+            out.vectors = phi;
+            out.stalled = Some(worst);
+            true
+        }
+        None => false,
+    }
+}
+
 /// The failure value after the work in `out` (counters, timings, the
 /// convergence of the last check).
 fn failure(out: KsOutput, multiplet: Option<usize>) -> KsFailure {
@@ -359,7 +391,10 @@ fn failure(out: KsOutput, multiplet: Option<usize>) -> KsFailure {
 /// Runs the iteration. `accept(θ, Φ)` (which may modify `Φ`, e.g. polish
 /// it; the accepted `Φ` is returned) performs the a-posteriori check of a
 /// candidate result and returns `true` to stop; otherwise the Krylov
-/// tolerance is tightened by 100× and the iteration continues.
+/// tolerance is tightened by 100× and the iteration continues. Before
+/// giving up (stalled estimates, or `max_restarts`), the current
+/// candidate is handed to `accept` once more, so that the caller has seen
+/// the last iterate and may keep the best candidate it was shown.
 pub(crate) fn krylov_schur(
     op: &ShiftInvert,
     a: MassRef<'_>,
@@ -513,10 +548,17 @@ pub(crate) fn krylov_schur(
             check_at = next_check(&prog.history, prog.tol);
             continue;
         }
-        let Ritz { theta, y, by, .. } = r;
         if out.restarts >= prm.max_restarts {
+            let t_f = clock();
+            let worst = out.last.1;
+            let accepted = final_candidate(v.as_ref(), &r, m, k, worst, &mut out, &mut accept, par);
+            out.timings[2] += t_f.elapsed().as_secs_f64();
+            if accepted {
+                return Ok(out);
+            }
             break;
         }
+        let Ritz { theta, y, by, .. } = r;
         out.restarts += 1;
         let t_rs = clock();
         // Thick restart: keep p Ritz vectors.

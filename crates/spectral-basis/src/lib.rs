@@ -36,8 +36,18 @@
 //!   5 % of Weyl's estimate of `λ_k` (scale-free; see
 //!   [`ShiftRule::WeylScaled`] for why not `−0.01`). If `W − σA` fails
 //!   to factor, `σ` is multiplied by 10 (up to 4 times) and the report says so.
+//! - Scale: the solve runs on the area-normalised pencil `(W, A/area)` and
+//!   maps back (`λ/area`, `φ/√area`), so a mesh scaled by `s` gives
+//!   eigenvalues `/s²` and vectors `/s`, by the same path, at any scale
+//!   (tested for `s` = 1e-6 … 1e6).
 //! - Residuals: `r_i = ‖Wφ_i − λ_iAφ_i‖/‖Aφ_i‖`; the tolerance applies to the
 //!   scale-free `ρ_i = r_i / λ_ref`, `λ_ref = max(λ_{k−1}, 1/area)`.
+//! - Acceptance never refuses a usable basis: a pair may stop at the
+//!   residual rounding allows on the mesh (estimated from `‖W‖`, `|λ|‖A‖`
+//!   and the factorisation's measured backward error), and an iteration
+//!   that stops early returns its best candidate when every
+//!   `ρ_i ≤ usable_tol` (1e-6), each with a warning and
+//!   [`ConvergenceReport::acceptance`]; `NotConverged` only above that.
 //! - Sign rule ([`sign_rule`]): `Σ_i a_i φ_i³ > 0`; if that third moment
 //!   is negligible, the largest-magnitude entry is made positive.
 //! - Multiplets: inside a repeated eigenvalue the basis is an arbitrary (but
@@ -86,4 +96,4 @@ pub use eigsh::{eigsh, EigResult};
 pub use error::SpectralError;
 pub use mass::MassRef;
 pub use options::{BasisOptions, MassKind, ShiftRule};
-pub use report::ConvergenceReport;
+pub use report::{Acceptance, ConvergenceReport};

@@ -55,6 +55,17 @@ impl ShiftRule {
             ShiftRule::WeylScaled(c) => -c.abs() * 4.0 * std::f64::consts::PI * k as f64 / area,
         }
     }
+
+    /// The same shift for the area-normalised pencil `(W, A/area)` that
+    /// [`crate::eigsh()`] solves: `σ · area`, computed without the
+    /// division for the area-relative rules (so it is bitwise the same at
+    /// every scale).
+    pub(crate) fn sigma_unit_area(self, area: f64, k: usize) -> f64 {
+        match self {
+            ShiftRule::Absolute(s) => s * area,
+            rule => rule.sigma(1.0, k),
+        }
+    }
 }
 
 /// Largest `k` for which the automatic block size is 4 (8 above).
@@ -81,8 +92,17 @@ pub struct BasisOptions {
     pub mass: MassKind,
     /// Tolerance on the scale-free relative residual
     /// `ρ_i = ‖Wφ_i − λ_i Aφ_i‖₂ / (‖Aφ_i‖₂ · λ_ref)`, `λ_ref = max(|λ_{k−1}|, 1/area)`
-    /// (dimensionless). Default `1e-10`.
+    /// (dimensionless). Default `1e-10`. Where rounding does not allow it
+    /// on a problem, the attainable level is accepted instead, with a
+    /// warning (see [`crate::eigsh()`]).
     pub tol: f64,
+    /// The largest `ρ_i` still returned (with a warning) when the
+    /// iteration stops before `tol` or the attainable level is reached;
+    /// above it [`crate::SpectralError::NotConverged`]. Default `1e-6`:
+    /// a basis that good is indistinguishable from a converged one for
+    /// descriptors and functional maps (a relative eigenvector error of
+    /// about `ρ / gap`).
+    pub usable_tol: f64,
     /// Maximum number of thick restarts of the Krylov–Schur iteration.
     /// Default `100`.
     pub max_restarts: usize,
@@ -123,6 +143,7 @@ impl Default for BasisOptions {
         Self {
             mass: MassKind::Lumped,
             tol: 1e-10,
+            usable_tol: 1e-6,
             max_restarts: 100,
             shift: ShiftRule::default(),
             block_size: None,

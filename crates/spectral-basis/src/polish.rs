@@ -179,6 +179,7 @@ pub(crate) fn repolish_outliers(
         phi.col_mut(i).copy_from(ps.col(j));
         chk.lambda[i] = c.lambda[j];
         chk.residuals[i] = c.residuals[j];
+        chk.norm_ratio[i] = c.norm_ratio[j];
     }
     chk.refresh_relative(lambda_floor);
 }

@@ -54,6 +54,23 @@ pub struct ConvergenceReport {
     pub max_residual: f64,
     /// `max_i ρ_i`, compared against the tolerance.
     pub max_relative_residual: f64,
+    /// `ρ_i` per pair (scale-free, the quantity compared with `tol`).
+    pub relative_residuals: Vec<f64>,
+    /// The requested tolerance on `ρ_i` ([`crate::BasisOptions::tol`]).
+    pub tol: f64,
+    /// `true` when every `ρ_i ≤ tol`.
+    pub tolerance_met: bool,
+    /// Per pair, the residual `ρ_i` attainable in floating point on this
+    /// problem (rounding estimate from `‖W‖`, `|λ_i|‖A‖` and the
+    /// factorisation's measured backward error, times
+    /// [`crate::eigsh::ATTAINABLE_FACTOR`]); a pair above `tol` but below
+    /// this is accepted.
+    pub attainable_residuals: Vec<f64>,
+    /// Measured normwise backward error of one solve with the factor of
+    /// `W − σA` (`ε` on the dense path).
+    pub solve_backward_error: f64,
+    /// Why the result was accepted (see [`Acceptance`]).
+    pub acceptance: Acceptance,
     /// `max_ij |(ΦᵀAΦ − I)_ij|`.
     pub orthonormality_error: f64,
     /// Eigenvalues with `|λ| ≤ 1e-6 / area` (one per connected component).
@@ -66,4 +83,21 @@ pub struct ConvergenceReport {
     pub from_cache: bool,
     /// Non-fatal findings (retries, degenerate triangles, component mismatch…).
     pub warnings: Vec<String>,
+}
+
+/// How a returned basis passed the acceptance test of [`crate::eigsh()`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Acceptance {
+    /// Every `ρ_i ≤ tol`.
+    #[default]
+    Tolerance,
+    /// Some `ρ_i > tol`, each within its attainable residual
+    /// ([`ConvergenceReport::attainable_residuals`]): `tol` is not
+    /// reachable in floating point on this problem. A warning says so.
+    Attainable,
+    /// The iteration stopped (stalled estimates or `max_restarts`) with
+    /// some pairs above both; the best candidate had every
+    /// `ρ_i ≤ usable_tol` and was returned with a warning.
+    Usable,
 }

@@ -183,6 +183,45 @@ impl ShiftInvert {
         Err(SpectralError::FactorizationFailed { last_sigma: sigma })
     }
 
+    /// Normwise backward error `η = ‖K y − b‖_∞ / (‖K‖_∞‖y‖_∞ + ‖b‖_∞)`
+    /// of one solve `y = K̂⁻¹ b` with this factor (`K = W − σA`,
+    /// `b = A x` for a seeded uniform random `x`): how accurately the
+    /// factorisation solves, the input of
+    /// [`Conditioning`](crate::verify::Conditioning). A backward-stable
+    /// Cholesky gives a small multiple of `ε`. Cost: one solve and one
+    /// `W·y` product (O(nnz(L) + nnz(W))).
+    pub fn backward_error(
+        &self,
+        w: SparseColMatRef<'_, usize, f64>,
+        a: MassRef<'_>,
+        k_norm: f64,
+        par: Par,
+    ) -> f64 {
+        use rand::{Rng, SeedableRng};
+        let n = self.n;
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(0xBAC0);
+        let x = faer::Mat::<f64>::from_fn(n, 1, |_, _| rng.random::<f64>() * 2.0 - 1.0);
+        let mut b = faer::Mat::<f64>::zeros(n, 1);
+        a.apply(b.as_mut(), x.as_ref(), par);
+        let mut y = b.clone();
+        let mut work = self.solve_buffer(1, par);
+        self.solve_in_place(y.as_mut(), &mut work, par);
+        let mut wy = faer::Mat::<f64>::zeros(n, 1);
+        crate::sparse_mul::csc_tmul_dense(w, y.as_ref(), wy.as_mut());
+        let mut ay = faer::Mat::<f64>::zeros(n, 1);
+        a.apply(ay.as_mut(), y.as_ref(), par);
+        let inf = |m: &faer::Mat<f64>| (0..n).fold(0.0f64, |s, i| s.max(m[(i, 0)].abs()));
+        let r = (0..n).fold(0.0f64, |s, i| {
+            s.max((wy[(i, 0)] - self.sigma * ay[(i, 0)] - b[(i, 0)]).abs())
+        });
+        let den = k_norm * inf(&y) + inf(&b);
+        if den > 0.0 && r.is_finite() {
+            (r / den).max(f64::EPSILON)
+        } else {
+            f64::INFINITY
+        }
+    }
+
     /// Scratch for solving with up to `m` right-hand sides at a time.
     pub fn solve_buffer(&self, m: usize, par: Par) -> SolveWork {
         match &self.csc {

@@ -14,6 +14,9 @@ pub(crate) struct PairCheck {
     pub residuals: Vec<f64>,
     /// `ρ_i = r_i / λ_ref`.
     pub relative: Vec<f64>,
+    /// `‖φ_i‖₂ / ‖Aφ_i‖₂` (units 1/area): converts an absolute rounding
+    /// error in `Wφ_i` into the residual's units (see [`Conditioning`]).
+    pub norm_ratio: Vec<f64>,
 }
 
 /// Rayleigh quotients and residuals of the columns of `phi` (`n × k`).
@@ -33,6 +36,7 @@ pub(crate) fn check_pairs(
     let mut ap = Mat::<f64>::zeros(n, CHUNK.min(k));
     let mut lambda = Vec::with_capacity(k);
     let mut residuals = Vec::with_capacity(k);
+    let mut norm_ratio = Vec::with_capacity(k);
     for j in 0..k {
         let jj = j % CHUNK;
         if jj == 0 {
@@ -51,13 +55,16 @@ pub(crate) fn check_pairs(
             d * d
         });
         let aa = lane_sum(n, |i| ac[i] * ac[i]);
+        let pp = lane_sum(n, |i| p[i] * p[i]);
         lambda.push(l);
         residuals.push((rr / aa).sqrt());
+        norm_ratio.push((pp / aa).sqrt());
     }
     let mut chk = PairCheck {
         lambda,
         residuals,
         relative: Vec::new(),
+        norm_ratio,
     };
     chk.refresh_relative(lambda_floor);
     chk
@@ -124,4 +131,71 @@ pub(crate) fn orthonormality_error(a: MassRef<'_>, phi: MatRef<'_, f64>, par: Pa
     } else {
         dev
     }
+}
+
+/// The quantities that bound the residual attainable in floating point for
+/// a pair `(λ, φ)` of the pencil `(W, A)` computed with a factor of
+/// `K = W − σA`:
+///
+/// - evaluating `Wφ − λAφ` in `f64` errs by about
+///   `ε·(‖W‖ + |λ|‖A‖)·‖φ‖` (the residual cannot be checked below that);
+/// - the polishing step solves with the factor, whose normwise backward
+///   error `η` ([`crate::shift_invert::ShiftInvert::backward_error`],
+///   measured) leaves about `η·‖K‖·‖φ‖` in the polished vector's
+///   residual (`K = W − σA`). (The factor `I − (λ−σ)AK⁻¹` applied to that
+///   error can amplify it by up to `|λ|/|σ|` in the directions of the
+///   smallest eigenvalues; measured, it does not: with `σ = −10⁻⁵` on the
+///   tiny FAUST fixture, `|λ_k|/|σ| ≈ 10⁷`, the residuals still reach
+///   1e-10, so the bound would only license sloppy results.)
+///
+/// Both are absolute errors in `Wφ`; dividing by `‖Aφ‖` gives residual
+/// units ([`PairCheck::norm_ratio`]). Norms are `∞`-norms (max absolute
+/// row sums, an upper bound of the symmetric matrices' 2-norms).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Conditioning {
+    /// `‖W‖_∞`.
+    pub w_norm: f64,
+    /// `‖A‖_∞`.
+    pub a_norm: f64,
+    /// The shift `σ` of the factor used for polishing (`0`: no factor).
+    pub sigma: f64,
+    /// Measured backward error of one solve with that factor (`ε` when
+    /// there is none).
+    pub eta: f64,
+}
+
+impl Conditioning {
+    /// `‖W‖_∞`, `‖A‖_∞` of the pencil; `sigma = 0`, `eta = ε` until a
+    /// factor is known. Cost O(nnz(W) + nnz(A)).
+    pub fn of(w: SparseColMatRef<'_, usize, f64>, a: MassRef<'_>) -> Self {
+        Self {
+            w_norm: inf_norm(w),
+            a_norm: match a {
+                MassRef::Diagonal(d) => d.iter().fold(0.0, |m, v| m.max(v.abs())),
+                MassRef::Sparse(m) => inf_norm(m),
+            },
+            sigma: 0.0,
+            eta: f64::EPSILON,
+        }
+    }
+
+    /// Attainable residual `r` (units of `λ`, like
+    /// [`PairCheck::residuals`]) of a pair with eigenvalue `lambda` and
+    /// [`PairCheck::norm_ratio`] `norm_ratio`: the rounding estimate of the
+    /// type docs, without a safety factor. Cost O(1).
+    pub fn floor(&self, lambda: f64, norm_ratio: f64) -> f64 {
+        let l = lambda.abs();
+        let s = self.sigma.abs();
+        let eval = f64::EPSILON * (self.w_norm + l * self.a_norm);
+        let solve = self.eta * (self.w_norm + s * self.a_norm);
+        (eval + solve) * norm_ratio
+    }
+}
+
+/// `max_i Σ_j |m_ij|` of a CSC matrix (for the symmetric matrices here,
+/// equal to the max absolute column sum). Cost O(nnz).
+fn inf_norm(m: SparseColMatRef<'_, usize, f64>) -> f64 {
+    (0..m.ncols())
+        .map(|j| m.val_of_col(j).iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
 }

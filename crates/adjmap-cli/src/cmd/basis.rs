@@ -36,8 +36,16 @@ pub fn run(cli: &Cli, a: &BasisArgs) -> Result<ExitCode> {
             if rep.from_cache { ", from cache" } else { "" }
         );
         println!(
-            "max residual {:.2e}, near-zero eigenvalues {}",
-            rep.max_residual, rep.near_zero_eigenvalues
+            "max residual {:.2e} (relative {:.2e}, tolerance {:.0e}{}), near-zero eigenvalues {}",
+            rep.max_residual,
+            rep.max_relative_residual,
+            rep.tol,
+            if rep.tolerance_met {
+                " met"
+            } else {
+                " not met: see warnings"
+            },
+            rep.near_zero_eigenvalues
         );
         for (i, l) in b.eigenvalues.iter().enumerate() {
             println!("lambda_{i:<3} {l:.6e}");

@@ -288,8 +288,8 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
             "threads": cli.threads,
         },
         "basis": {
-            "tgt": { "from_cache": rep_x.from_cache, "method": rep_x.method },
-            "src": { "from_cache": rep_y.from_cache, "method": rep_y.method },
+            "tgt": common::basis_json(&rep_x),
+            "src": common::basis_json(&rep_y),
         },
         "init": init_report,
         "diagnostics": {
