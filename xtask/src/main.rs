@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 mod bench_consistency;
 mod bench_eigs;
+mod bench_eval;
 mod bench_match;
 mod bench_recovery;
 mod bench_scale;
@@ -58,6 +59,11 @@ const COMMANDS: &[(&str, &str, Cmd)] = &[
         "bench-recovery",
         "pointwise recovery: NN vs RMC15 vs change of basis (Figures 5, 8, 9)",
         bench_recovery::run,
+    ),
+    (
+        "bench-eval",
+        "time the exact-geodesic evaluation of good, random and flipped maps, print JSON",
+        bench_eval::run,
     ),
     (
         "bench-scale",

@@ -77,8 +77,26 @@ fn constant_offset_on_grid_has_analytic_error() {
         sym_gt: None,
         back_map: None,
     };
-    let r = evaluate(&input, &EvalParams::default()).unwrap();
+    // Every error (0.21) is above the first-tier radius: by default they
+    // are bracketed, exactly here (flat: the chord is the lower bound).
+    let bounded = evaluate(&input, &EvalParams::default()).unwrap();
+    assert_eq!(bounded.n_bounded, pairs.len());
+    assert!((bounded.mean_geodesic_error - expect).abs() < 1e-10);
+    assert!(bounded.mean_geodesic_error_upper >= expect - 1e-12);
+    let r = evaluate(
+        &input,
+        &EvalParams::default().with_exact_cutoff(f64::INFINITY),
+    )
+    .unwrap();
+    assert_eq!(r.n_bounded, 0);
     assert!((r.mean_geodesic_error - expect).abs() < 1e-10);
+    for (p, q) in bounded.curve.iter().zip(&r.curve) {
+        assert!(
+            p[1] <= q[1],
+            "bounded curve above the exact one at {}",
+            p[0]
+        );
+    }
     // the curve is a step at `expect`
     for p in &r.curve {
         let want = if p[0] >= expect + 1e-9 {

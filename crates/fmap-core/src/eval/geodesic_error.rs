@@ -3,9 +3,11 @@
 use super::GroundTruth;
 use crate::error::FmapError;
 use crate::geodesic::rows::map_par;
-use crate::geodesic::DistanceSolver;
+use crate::geodesic::{distance_rows, fps, DistanceSolver, Metric};
 use crate::PointMap;
 use faer::Par;
+use mesh_io::mesh::{norm, sub};
+use mesh_io::TriMesh;
 
 /// Geodesic error of every ground-truth pair `(y, x*)`, in pair order:
 ///
@@ -30,32 +32,8 @@ pub fn geodesic_errors<S: DistanceSolver + ?Sized>(
     gt: &GroundTruth,
     par: Par,
 ) -> Result<Vec<f64>, FmapError> {
-    let n_x = solver_x.n_vertices();
-    if map.n_target != n_x {
-        return Err(FmapError::SizeMismatch {
-            what: "point map target shape (n_X)",
-            expected: n_x,
-            got: map.n_target,
-        });
-    }
-    if !(area_x.is_finite() && area_x > 0.0) {
-        return Err(FmapError::DegenerateMesh {
-            reason: "target shape area must be positive",
-        });
-    }
-    gt.check(map.n_source(), n_x)?;
-    let pairs = gt.pairs();
-    // group pair indices by x*
-    let mut order: Vec<usize> = (0..pairs.len()).collect();
-    order.sort_by_key(|&k| (pairs[k].1, k));
-    let mut groups: Vec<(u32, Vec<usize>)> = Vec::new();
-    for k in order {
-        let x = pairs[k].1;
-        match groups.last_mut() {
-            Some((gx, ks)) if *gx == x => ks.push(k),
-            _ => groups.push((x, vec![k])),
-        }
-    }
+    let pairs = checked_pairs(solver_x, area_x, map, gt)?;
+    let groups = group_by_x(&pairs);
     let scale = 1.0 / area_x.sqrt();
     let results = map_par(groups.len(), par, |g| {
         let (x, ks) = &groups[g];
@@ -73,4 +51,231 @@ pub fn geodesic_errors<S: DistanceSolver + ?Sized>(
         }
     }
     Ok(errors)
+}
+
+/// The checks shared by [`geodesic_errors`] and [`geodesic_error_bounds`];
+/// returns the `(y, x*)` pairs.
+fn checked_pairs<S: DistanceSolver + ?Sized>(
+    solver_x: &S,
+    area_x: f64,
+    map: &PointMap,
+    gt: &GroundTruth,
+) -> Result<Vec<(u32, u32)>, FmapError> {
+    let n_x = solver_x.n_vertices();
+    if map.n_target != n_x {
+        return Err(FmapError::SizeMismatch {
+            what: "point map target shape (n_X)",
+            expected: n_x,
+            got: map.n_target,
+        });
+    }
+    if !(area_x.is_finite() && area_x > 0.0) {
+        return Err(FmapError::DegenerateMesh {
+            reason: "target shape area must be positive",
+        });
+    }
+    gt.check(map.n_source(), n_x)?;
+    Ok(gt.pairs())
+}
+
+/// Pair indices grouped by `x*` (ascending), pair order inside a group.
+fn group_by_x(pairs: &[(u32, u32)]) -> Vec<(u32, Vec<usize>)> {
+    let mut order: Vec<usize> = (0..pairs.len()).collect();
+    order.sort_by_key(|&k| (pairs[k].1, k));
+    let mut groups: Vec<(u32, Vec<usize>)> = Vec::new();
+    for k in order {
+        let x = pairs[k].1;
+        match groups.last_mut() {
+            Some((gx, ks)) if *gx == x => ks.push(k),
+            _ => groups.push((x, vec![k])),
+        }
+    }
+    groups
+}
+
+/// Number of landmark rows behind the bounds of [`geodesic_error_bounds`]
+/// (Euclidean farthest-point samples of X, one exact full row each).
+pub const BOUND_LANDMARKS: usize = 8;
+
+/// First-tier exact radius of [`geodesic_error_bounds`] (√area units):
+/// every query is first propagated to `min(cutoff, FIRST_RADIUS)`.
+pub const FIRST_RADIUS: f64 = 0.05;
+
+/// Work budget of the second tier, in first-tier queries per sample: the
+/// `m` pairs not settled by the first tier are propagated to the radius
+/// `r₁ = min(cutoff, FIRST_RADIUS · √(SECOND_TIER_BUDGET · N / m))`, i.e.
+/// a total ball area of at most `SECOND_TIER_BUDGET · N` first-tier balls
+/// (ball area ∝ radius²). A good map (≤ 12 % of its errors above 0.05)
+/// keeps `r₁ = 0.25`, the curve's full range; a random map gets
+/// `r₁ ≈ 0.09`.
+pub const SECOND_TIER_BUDGET: f64 = 3.0;
+
+/// Geodesic errors with a cost that does not depend on how bad the map is:
+/// exact up to `exact_cutoff`, bounded above it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ErrorBounds {
+    /// Per pair (pair order): the exact error `e_k` when `e_k ≤
+    /// exact_cutoff`, otherwise a lower bound `lo_k > exact_cutoff` of it.
+    pub lower: Vec<f64>,
+    /// Per pair: `e_k` when exact, otherwise an upper bound `hi_k ≥ e_k`.
+    pub upper: Vec<f64>,
+    /// Per pair: whether `lower` is the exact error.
+    pub exact: Vec<bool>,
+    /// Pairs whose error is only bounded.
+    pub n_bounded: usize,
+    /// Every error `≤` this (√area units) is exact.
+    pub exact_cutoff: f64,
+}
+
+/// Exact full rows from a few landmarks of X, for triangle-inequality
+/// bounds (built once, reused by every call of [`geodesic_error_bounds`]
+/// on the same X).
+#[derive(Clone, Debug, Default)]
+pub struct LandmarkRows {
+    rows: Vec<Vec<f64>>,
+}
+
+impl LandmarkRows {
+    /// [`BOUND_LANDMARKS`] Euclidean FPS landmarks of `mesh_x`, one exact
+    /// row each. Cost: that many full queries of `solver_x`.
+    ///
+    /// # Errors
+    /// As [`crate::geodesic::fps`] and [`distance_rows`].
+    pub fn new<S: DistanceSolver + ?Sized>(
+        solver_x: &S,
+        mesh_x: &TriMesh,
+        par: Par,
+    ) -> Result<Self, FmapError> {
+        let n_l = BOUND_LANDMARKS.min(mesh_x.n_vertices());
+        let landmarks = fps(mesh_x, n_l, 0, Metric::Euclidean)?;
+        Ok(Self {
+            rows: distance_rows(solver_x, &landmarks, par)?,
+        })
+    }
+
+    /// `(max_l |d(l,a) − d(l,b)|, min_l d(l,a) + d(l,b))`.
+    fn bounds(&self, a: usize, b: usize) -> (f64, f64) {
+        self.rows
+            .iter()
+            .fold((0.0f64, f64::INFINITY), |(lo, hi), r| {
+                (lo.max((r[a] - r[b]).abs()), hi.min(r[a] + r[b]))
+            })
+    }
+}
+
+/// As [`geodesic_errors`] (same units, `√area_x`), at a cost bounded
+/// whatever the map: exact queries stop at a geodesic radius
+/// ([`DistanceSolver::distances_to_targets_within`]) in two tiers — every
+/// pair to `FIRST_RADIUS`, then the pairs left over to the radius
+/// `r₁ ≤ cutoff` the budget [`SECOND_TIER_BUDGET`] allows — and a pair
+/// whose error exceeds the radius it was given gets the rigorous bounds
+///
+/// `max(r·√A, |p_a − p_b|, max_l |d(l,a) − d(l,b)|) ≤ d(a, b) ≤ min_l (d(l,a) + d(l,b))`
+///
+/// (triangle inequalities with exact rows from the landmarks `l`,
+/// `landmarks`, built on first need). Every error `≤ exact_cutoff = r₁`
+/// is exact. Solvers that do not stop at a radius (full rows, row tables)
+/// give every error exactly.
+///
+/// # Errors
+/// As [`geodesic_errors`], plus a NaN `cutoff` or a mesh/solver size
+/// mismatch.
+///
+/// # Performance
+/// At most `(1 + SECOND_TIER_BUDGET) · N` exact propagations over balls
+/// of radius `FIRST_RADIUS·√A` (in area), plus [`BOUND_LANDMARKS`] full
+/// rows once per X if some pair is bounded (`docs/BENCHMARKS.md`,
+/// "Evaluation of bad maps").
+#[allow(clippy::too_many_arguments)]
+pub fn geodesic_error_bounds<S: DistanceSolver + ?Sized>(
+    solver_x: &S,
+    mesh_x: &TriMesh,
+    area_x: f64,
+    map: &PointMap,
+    gt: &GroundTruth,
+    cutoff: f64,
+    landmarks: &mut Option<LandmarkRows>,
+    par: Par,
+) -> Result<ErrorBounds, FmapError> {
+    if cutoff.is_nan() {
+        return Err(FmapError::NonFinite { what: "cutoff" });
+    }
+    let pairs = checked_pairs(solver_x, area_x, map, gt)?;
+    if mesh_x.n_vertices() != solver_x.n_vertices() {
+        return Err(FmapError::SizeMismatch {
+            what: "mesh X vs geodesic solver",
+            expected: solver_x.n_vertices(),
+            got: mesh_x.n_vertices(),
+        });
+    }
+    let root = area_x.sqrt();
+    // Same rounding as `geodesic_errors`: exact pairs agree bit for bit.
+    let scale = 1.0 / root;
+    let n = pairs.len();
+    let mut lower = vec![0.0; n];
+    let mut exact = vec![false; n];
+    // One tier: the listed pairs at radius `r` (√area units).
+    let mut tier = |ks: &[usize], r: f64| -> Result<Vec<usize>, FmapError> {
+        let sub: Vec<(u32, u32)> = ks.iter().map(|&k| pairs[k]).collect();
+        let groups = group_by_x(&sub);
+        let results = map_par(groups.len(), par, |g| {
+            let (x, js) = &groups[g];
+            let targets: Vec<u32> = js.iter().map(|&j| map.target[sub[j].0 as usize]).collect();
+            solver_x.distances_to_targets_within(&[*x], &targets, r * root)
+        });
+        let mut left = Vec::new();
+        for ((_, js), res) in groups.iter().zip(results) {
+            for (&j, dj) in js.iter().zip(res?) {
+                match dj {
+                    Some(d) => {
+                        lower[ks[j]] = d * scale;
+                        exact[ks[j]] = true;
+                    }
+                    None => left.push(ks[j]),
+                }
+            }
+        }
+        left.sort_unstable();
+        Ok(left)
+    };
+    // An infinite cutoff asks for every error exactly: no budget.
+    let r0 = if cutoff == f64::INFINITY {
+        cutoff
+    } else {
+        cutoff.min(FIRST_RADIUS)
+    };
+    let all: Vec<usize> = (0..n).collect();
+    let mut left = tier(&all, r0)?;
+    let mut reached = r0;
+    if !left.is_empty() && cutoff > r0 {
+        let grow = (SECOND_TIER_BUDGET * n as f64 / left.len() as f64).sqrt();
+        let r1 = cutoff.min(r0 * grow);
+        left = tier(&left, r1)?;
+        reached = r1;
+    }
+    let mut upper = lower.clone();
+    if !left.is_empty() {
+        if landmarks.is_none() {
+            *landmarks = Some(LandmarkRows::new(solver_x, mesh_x, par)?);
+        }
+        let lm = landmarks.as_ref().expect("set above");
+        for &k in &left {
+            let (a, b) = (
+                map.target[pairs[k].0 as usize] as usize,
+                pairs[k].1 as usize,
+            );
+            let chord = norm(sub(mesh_x.positions[a], mesh_x.positions[b]));
+            let (llo, lhi) = lm.bounds(a, b);
+            let lo = (reached * root).max(chord).max(llo);
+            lower[k] = lo * scale;
+            upper[k] = lhi.max(lo) * scale;
+        }
+    }
+    Ok(ErrorBounds {
+        lower,
+        upper,
+        exact,
+        n_bounded: left.len(),
+        exact_cutoff: if left.is_empty() { cutoff } else { reached },
+    })
 }

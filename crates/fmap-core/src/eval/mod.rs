@@ -12,12 +12,20 @@
 //! on `θ ∈ [0, 0.25]` (101 thresholds by default), its area is normalised
 //! to `[0, 1]`.
 //!
-//! Cost: errors are exact; each distinct `T*(y)` runs one window
-//! propagation that stops once its farthest `T(y)` is settled, so the cost
-//! grows with the errors (FAUST_r, 5k pairs, 2 threads, release: 0.3 s for a
-//! map with small local errors, ~5 s with 3 % random outliers, ~10 s for a
-//! 3-D nearest-neighbour map; a symmetric ground truth roughly doubles it or
-//! more because `d(T(y), S(T*(y)))` is large for a good map).
+//! Cost: [`evaluate`] is exact up to the curve's largest threshold
+//! (`θ_max = 0.25`, [`EvalParams::exact_cutoff`]): each distinct `T*(y)`
+//! runs one window propagation that stops once its farthest `T(y)` is
+//! settled or at a geodesic radius: 0.05·√area for every pair, then the
+//! radius a fixed budget allows (up to `θ_max`) for the pairs left;
+//! errors beyond get rigorous bounds from 8 landmark rows
+//! ([`geodesic_error_bounds`]), the report's mean uses their lower bounds
+//! and says how many and up to where errors are exact (`n_bounded`,
+//! `exact_cutoff`, `mean_geodesic_error_upper`). A good map stays exact on
+//! the whole curve; a bad one is exact up to `exact_cutoff` (≥ 0.05), and
+//! the cost no longer grows with how bad the map is (before: FAUST_r tr_reg_002 → 003, 1000 samples, 38 s for a flipped
+//! map, 105 s for a random one, against ~0.3 s for a good map;
+//! `docs/BENCHMARKS.md`, "Evaluation of bad maps"). [`geodesic_errors`]
+//! stays exact for every error (cost grows with them).
 //!
 //! Modules: [`GroundTruth`] (dense or sparse `(y, x*)` pairs),
 //! [`geodesic_errors`] (exact, grouped by `T*(y)`, parallel),
@@ -36,7 +44,10 @@ mod symmetry;
 
 pub use bijectivity::{coverage, round_trip_fraction, surjectivity};
 pub use curve::{accuracy_curve, AccuracyCurve};
-pub use geodesic_error::geodesic_errors;
+pub use geodesic_error::{
+    geodesic_error_bounds, geodesic_errors, ErrorBounds, LandmarkRows, BOUND_LANDMARKS,
+    FIRST_RADIUS, SECOND_TIER_BUDGET,
+};
 pub use ground_truth::GroundTruth;
 pub use report::{evaluate, evaluate_with, EvalInput, EvalParams, EvalReport, EvalSampling};
 pub use smoothness::{edge_distortion, DistortionMetric};

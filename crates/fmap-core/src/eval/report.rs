@@ -1,8 +1,8 @@
 //! One-call evaluation of a pointwise map and its serialisable report.
 
 use super::{
-    accuracy_curve, coverage, edge_distortion, geodesic_errors, is_flipped, round_trip_fraction,
-    surjectivity, symmetric_tolerant_errors, DistortionMetric, GroundTruth,
+    accuracy_curve, coverage, edge_distortion, geodesic_error_bounds, is_flipped,
+    round_trip_fraction, surjectivity, symmetric_tolerant_errors, DistortionMetric, GroundTruth,
 };
 use crate::error::FmapError;
 use crate::geodesic::{fps, DistanceSolver, ExactGeodesic, Metric};
@@ -60,6 +60,13 @@ pub struct EvalParams {
     pub distortion: DistortionMetric,
     /// Parallelism over ground-truth groups. Default `Par::Seq`.
     pub par: Par,
+    /// Largest error computed exactly (√area(X) units); larger ones, and
+    /// for bad maps those beyond the radius the cost budget allows, are
+    /// bounded ([`super::geodesic_error_bounds`]), so the cost does not
+    /// grow with the map's errors. Default `None` = `max_threshold` (a
+    /// good map's curve and AUC stay exact); `Some(f64::INFINITY)` with a
+    /// full-row or table solver = every error exact.
+    pub exact_cutoff: Option<f64>,
 }
 
 impl Default for EvalParams {
@@ -70,6 +77,7 @@ impl Default for EvalParams {
             sampling: EvalSampling::All,
             distortion: DistortionMetric::Euclidean,
             par: Par::Seq,
+            exact_cutoff: None,
         }
     }
 }
@@ -96,6 +104,11 @@ impl EvalParams {
         self.n_thresholds = n_thresholds;
         self
     }
+    /// Sets [`EvalParams::exact_cutoff`].
+    pub fn with_exact_cutoff(mut self, cutoff: f64) -> Self {
+        self.exact_cutoff = Some(cutoff);
+        self
+    }
 }
 
 /// Result of [`evaluate`]. Errors are in units of √area(X), measured on X.
@@ -103,8 +116,23 @@ impl EvalParams {
 pub struct EvalReport {
     /// Number of evaluated ground-truth pairs.
     pub n_evaluated: usize,
-    /// Mean of `d_X(T(y), T*(y)) / √area(X)` over evaluated pairs.
+    /// Mean of `d_X(T(y), T*(y)) / √area(X)` over evaluated pairs: exact
+    /// when `n_bounded == 0`, otherwise with each error above
+    /// `exact_cutoff` replaced by its lower bound (so a lower bound of the
+    /// mean; the exact mean lies in
+    /// `[mean_geodesic_error, mean_geodesic_error_upper]`).
     pub mean_geodesic_error: f64,
+    /// The mean with upper bounds for the bounded errors (= the mean when
+    /// `n_bounded == 0`).
+    pub mean_geodesic_error_upper: f64,
+    /// Errors at most this (√area(X) units) are exact (the requested
+    /// [`EvalParams::exact_cutoff`] unless the cost budget of
+    /// [`super::geodesic_error_bounds`] lowered it for a bad map); the
+    /// curve is exact up to it and counts bounded errors by their upper
+    /// bound above it (never more accuracy than achieved).
+    pub exact_cutoff: f64,
+    /// Evaluated pairs whose error is above `exact_cutoff` (bounded only).
+    pub n_bounded: usize,
     /// Area under the accuracy curve on `[0, θ_max]`, normalised to `[0, 1]`.
     pub auc: f64,
     /// Fraction of the area of X hit by `T` (whole map, not only samples).
@@ -117,9 +145,11 @@ pub struct EvalReport {
     pub round_trip: Option<f64>,
     /// Mean edge-length ratio (1 = edges preserved); metric per params.
     pub smoothness: f64,
-    /// Mean error against the symmetric ground truth `S ∘ T*` alone.
+    /// Mean error against the symmetric ground truth `S ∘ T*` alone
+    /// (lower bounds above `exact_cutoff`, as `mean_geodesic_error`).
     pub mean_symmetric_error: Option<f64>,
-    /// Mean of the per-vertex `min(direct, symmetric)` error.
+    /// Mean of the per-vertex `min(direct, symmetric)` error (lower
+    /// bounds above `exact_cutoff`).
     pub mean_symmetry_tolerant_error: Option<f64>,
     /// Flip verdict ([`is_flipped`]), if a symmetric ground truth was given.
     pub flipped: Option<bool>,
@@ -208,24 +238,29 @@ pub fn evaluate_with(
         });
     }
     let area_x = input.mesh_x.surface_area();
-    let errors = geodesic_errors(
-        solver_x,
-        area_x,
-        input.map,
-        &GroundTruth::Pairs(pairs),
-        params.par,
-    )?;
-    let curve = accuracy_curve(&errors, params.max_threshold, params.n_thresholds);
+    let cutoff = params.exact_cutoff.unwrap_or(params.max_threshold);
+    let mut landmarks = None;
+    let mut errors_of = |pairs: Vec<(u32, u32)>| {
+        geodesic_error_bounds(
+            solver_x,
+            input.mesh_x,
+            area_x,
+            input.map,
+            &GroundTruth::Pairs(pairs),
+            cutoff,
+            &mut landmarks,
+            params.par,
+        )
+    };
+    let bounds = errors_of(pairs)?;
+    // Bounded errors (> exact_cutoff) enter the curve with their upper
+    // bound: exact up to the cutoff, a lower bound of the fractions above.
+    let curve = accuracy_curve(&bounds.upper, params.max_threshold, params.n_thresholds);
+    let errors = bounds.lower.clone();
     let mean_err = mean(&errors);
     let (mean_sym, mean_tol, flipped) = match sym_pairs {
         Some(sp) => {
-            let es = geodesic_errors(
-                solver_x,
-                area_x,
-                input.map,
-                &GroundTruth::Pairs(sp),
-                params.par,
-            )?;
+            let es = errors_of(sp)?.lower;
             let tol = symmetric_tolerant_errors(&errors, &es)?;
             let ms = mean(&es);
             (Some(ms), Some(mean(&tol)), Some(is_flipped(mean_err, ms)))
@@ -249,6 +284,9 @@ pub fn evaluate_with(
     Ok(EvalReport {
         n_evaluated: errors.len(),
         mean_geodesic_error: mean_err,
+        mean_geodesic_error_upper: mean(&bounds.upper),
+        exact_cutoff: bounds.exact_cutoff,
+        n_bounded: bounds.n_bounded,
         auc: curve.auc(),
         coverage: cov,
         curve: curve.points(),

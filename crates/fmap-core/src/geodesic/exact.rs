@@ -155,7 +155,27 @@ impl ExactGeodesic {
     /// # Errors
     /// As [`ExactGeodesic::distances`], or a target `≥ n`.
     pub fn distances_to(&self, sources: &[u32], targets: &[u32]) -> Result<Vec<f64>, FmapError> {
+        self.distances_to_within(sources, targets, f64::INFINITY)
+            .map(|d| d.into_iter().map(|d| d.unwrap_or(f64::INFINITY)).collect())
+    }
+
+    /// As [`ExactGeodesic::distances_to`], but the propagation also stops
+    /// at `radius`: `Some(d)` (exact) for every target with `d ≤ radius`,
+    /// `None` for the others. The cost is bounded by the area of the ball
+    /// of that radius, whatever the targets.
+    ///
+    /// # Errors
+    /// As [`ExactGeodesic::distances_to`], or a NaN `radius`.
+    pub fn distances_to_within(
+        &self,
+        sources: &[u32],
+        targets: &[u32],
+        radius: f64,
+    ) -> Result<Vec<Option<f64>>, FmapError> {
         check_sources(sources, self.topo.n_vertices)?;
+        if radius.is_nan() {
+            return Err(FmapError::NonFinite { what: "radius" });
+        }
         if let Some(&t) = targets
             .iter()
             .find(|&&t| t as usize >= self.topo.n_vertices)
@@ -170,8 +190,16 @@ impl ExactGeodesic {
         let mut unsettled: Vec<u32> = targets.to_vec();
         unsettled.sort_unstable();
         unsettled.dedup();
-        run.propagate(&mut Stop::Targets(unsettled));
-        Ok(targets.iter().map(|&t| run.dist[t as usize]).collect())
+        run.propagate(&mut Stop::Targets(unsettled, radius));
+        // Every distance ≤ the last key popped (> radius when the radius
+        // stopped it) is final.
+        Ok(targets
+            .iter()
+            .map(|&t| {
+                let d = run.dist[t as usize];
+                (d <= radius || radius == f64::INFINITY).then_some(d)
+            })
+            .collect())
     }
 }
 
@@ -186,7 +214,8 @@ pub fn exact_geodesic_distances(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f
 enum Stop {
     Never,
     Radius(f64),
-    Targets(Vec<u32>),
+    /// Until every listed target is settled or the radius is passed.
+    Targets(Vec<u32>, f64),
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -373,7 +402,10 @@ impl<'a> Run<'a> {
                         break;
                     }
                 }
-                Stop::Targets(unsettled) => {
+                Stop::Targets(unsettled, r) => {
+                    if key > *r {
+                        break;
+                    }
                     pops += 1;
                     if pops % 16 == 1 {
                         let dist = &self.dist;

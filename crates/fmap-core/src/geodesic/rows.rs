@@ -36,6 +36,28 @@ pub trait DistanceSolver: Sync {
         let row = self.distances_from(sources)?;
         Ok(targets.iter().map(|&t| row[t as usize]).collect())
     }
+    /// As [`DistanceSolver::distances_to_targets`], but a solver may stop
+    /// at `radius`: `Some(d)` for targets it settled (every target with
+    /// `d ≤ radius` must be settled), `None` for targets beyond the radius
+    /// it did not compute. The default settles every target (full rows or
+    /// a table lookup are not cheaper with a radius); [`ExactGeodesic`]
+    /// stops, which bounds its cost by the area of the ball.
+    ///
+    /// # Errors
+    /// As [`DistanceSolver::distances_to_targets`].
+    fn distances_to_targets_within(
+        &self,
+        sources: &[u32],
+        targets: &[u32],
+        radius: f64,
+    ) -> Result<Vec<Option<f64>>, FmapError> {
+        let _ = radius;
+        Ok(self
+            .distances_to_targets(sources, targets)?
+            .into_iter()
+            .map(Some)
+            .collect())
+    }
 }
 
 impl DistanceSolver for ExactGeodesic {
@@ -51,6 +73,14 @@ impl DistanceSolver for ExactGeodesic {
         targets: &[u32],
     ) -> Result<Vec<f64>, FmapError> {
         self.distances_to(sources, targets)
+    }
+    fn distances_to_targets_within(
+        &self,
+        sources: &[u32],
+        targets: &[u32],
+        radius: f64,
+    ) -> Result<Vec<Option<f64>>, FmapError> {
+        self.distances_to_within(sources, targets, radius)
     }
 }
 
