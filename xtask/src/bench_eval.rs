@@ -10,9 +10,10 @@
 //! and `NAME.sym.vts`, 1-based). The map direction is `T : SRC → TGT`
 //! (evaluation on the target). Evaluated maps: `default` (the file given by
 //! `--map`, e.g. `map.map` of `adjmap match SRC TGT`; omitted without it),
-//! `random` (uniform seeded vertex images), and `flipped` (each source
-//! vertex goes to the symmetric ground-truth image of its nearest
-//! ground-truth point: a left–right mirrored map). Every map is evaluated
+//! `random` (uniform seeded vertex images), `ground_truth` (each source
+//! vertex goes to the ground-truth image of its nearest ground-truth
+//! point: a good map) and `flipped` (the same with the symmetric ground
+//! truth: a left–right mirrored map). Every map is evaluated
 //! against the ground truth (and with `--sym` the symmetric one) at
 //! `--samples` Euclidean farthest-point samples of the source, as `adjmap
 //! match --gt-vts` does; `--all-exact` reproduces the evaluation before
@@ -99,6 +100,13 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
     let gt_points: Vec<[f64; 3]> = y_idx.iter().map(|&y| src.positions[y as usize]).collect();
     let nn = mesh_gen::nearest::NearestPoints::new(&gt_points);
     maps.push((
+        "ground_truth",
+        src.positions
+            .iter()
+            .map(|&p| x_idx[nn.nearest(p) as usize])
+            .collect(),
+    ));
+    maps.push((
         "flipped",
         src.positions
             .iter()
@@ -111,12 +119,15 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
     } else {
         Par::Seq
     };
-    let params = EvalParams::default()
+    let mut params = EvalParams::default()
         .with_par(par)
         .with_sampling(EvalSampling::Fps {
             n_samples: a.samples,
             metric: Metric::Euclidean,
         });
+    if a.all_exact {
+        params = params.with_exact_cutoff(f64::INFINITY);
+    }
     let mut out = serde_json::Map::new();
     for (name, target) in maps {
         let map = PointMap::new(target, n_x);
