@@ -72,4 +72,8 @@ pub enum MeshGenError {
     /// Invalid generator parameter.
     #[error("invalid parameter: {0}")]
     InvalidParameter(String),
+    /// A mesh given to [`crate::remesh`] that it cannot work on (not an
+    /// oriented manifold, repeated-index faces, non-finite coordinates, …).
+    #[error("cannot remesh this mesh: {0}")]
+    RemeshInput(String),
 }

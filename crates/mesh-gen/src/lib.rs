@@ -20,8 +20,13 @@
 //! Everything is deterministic (seeded `rand_chacha`, fixed grid offsets):
 //! the same call returns bit-identical meshes. Coordinates are metres, y up.
 //!
+//! - [`remesh`]: general isotropic / anisotropic remeshing, decimation and
+//!   perturbations (rotation, scale, noise, vertex order, non-manifold fins)
+//!   of arbitrary input meshes, with ground-truth transport to the variants
+//!   (`cargo xtask variants`, `cargo xtask bench-invariance`).
+//!
 //! Not for: file IO (see `mesh-io`; `cargo xtask fixtures` writes these sets
-//! to disk), or general remeshing of arbitrary input meshes.
+//! to disk).
 //!
 //! ```
 //! use mesh_gen::humanoid::{self, HumanoidParams};
@@ -52,6 +57,7 @@ pub mod nearest;
 pub mod polygonise;
 pub mod primitives;
 pub mod quadruped;
+pub mod remesh;
 pub mod rig;
 pub mod size;
 pub mod skeleton;
@@ -64,7 +70,7 @@ mod vec3;
 pub use datasets::{faust_style, scape_style, tosca_style, Corresponded, ScapeSet, ToscaSet};
 pub use error::MeshGenError;
 pub use figure4::figure4_spheres;
-pub use primitives::{grid, icosphere};
+pub use primitives::{grid, icosphere, torus};
 pub use rig::{Proportions, Rig};
 pub use size::Size;
 pub use skeleton::{Pose, Skeleton};

@@ -112,6 +112,41 @@ pub fn grid(nx: usize, ny: usize, a: f64, b: f64) -> TriMesh {
     TriMesh::new(pos, faces)
 }
 
+/// Torus of tube radius `r` around a circle of radius `big_r` in the
+/// `z = 0` plane, as an `n × m` wrap-around grid (`n` around the axis, `m`
+/// around the tube; vertex `(i, j)` has index `i·m + j`), each quad split
+/// along the same diagonal. `n·m` vertices, `2·n·m` faces, Euler
+/// characteristic 0 (genus 1), faces oriented outwards.
+///
+/// # Panics
+/// If `n < 3` or `m < 3`.
+pub fn torus(n: usize, m: usize, big_r: f64, r: f64) -> TriMesh {
+    assert!(n >= 3 && m >= 3, "torus needs n, m ≥ 3");
+    let mut pos = Vec::with_capacity(n * m);
+    for i in 0..n {
+        for j in 0..m {
+            let (u, v) = (
+                i as f64 / n as f64 * std::f64::consts::TAU,
+                j as f64 / m as f64 * std::f64::consts::TAU,
+            );
+            pos.push([
+                (big_r + r * v.cos()) * u.cos(),
+                (big_r + r * v.cos()) * u.sin(),
+                r * v.sin(),
+            ]);
+        }
+    }
+    let id = |i: usize, j: usize| ((i % n) * m + (j % m)) as u32;
+    let mut faces = Vec::with_capacity(2 * n * m);
+    for i in 0..n {
+        for j in 0..m {
+            faces.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            faces.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+    TriMesh::new(pos, faces)
+}
+
 fn normalize(p: &mut [f64; 3]) {
     let n = (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt();
     for x in p.iter_mut() {

@@ -6,29 +6,7 @@ use mesh_io::TriMesh;
 
 /// Torus as an `n × m` grid with wrap-around (Euler characteristic 0).
 fn torus(n: usize, m: usize) -> TriMesh {
-    let mut pos = Vec::new();
-    for i in 0..n {
-        for j in 0..m {
-            let (u, v) = (
-                i as f64 / n as f64 * std::f64::consts::TAU,
-                j as f64 / m as f64 * std::f64::consts::TAU,
-            );
-            pos.push([
-                (2.0 + v.cos()) * u.cos(),
-                (2.0 + v.cos()) * u.sin(),
-                v.sin(),
-            ]);
-        }
-    }
-    let id = |i: usize, j: usize| ((i % n) * m + (j % m)) as u32;
-    let mut faces = Vec::new();
-    for i in 0..n {
-        for j in 0..m {
-            faces.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            faces.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-    TriMesh::new(pos, faces)
+    mesh_gen::torus(n, m, 2.0, 1.0)
 }
 
 #[test]
