@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 mod bench_consistency;
 mod bench_eigs;
+mod bench_invariance;
 mod bench_match;
 mod bench_recovery;
 mod bench_scale;
@@ -15,6 +16,7 @@ mod merge_reports;
 mod protocol;
 mod reproduce;
 mod validate;
+mod variants;
 
 type Cmd = fn(Vec<String>) -> anyhow::Result<ExitCode>;
 
@@ -68,6 +70,16 @@ const COMMANDS: &[(&str, &str, Cmd)] = &[
         "reproduce",
         "every protocol on the fixtures (+ --faust/--scape/--tosca DIR), claims into docs/REPRODUCTION.md",
         reproduce::run,
+    ),
+    (
+        "variants",
+        "write unseen variants of a dataset (remesh, rotate, scale, noise, ...) with transported ground truth",
+        variants::run,
+    ),
+    (
+        "bench-invariance",
+        "default matcher on original vs variant pairs: error changes, print/write JSON",
+        bench_invariance::run,
     ),
     (
         "merge-reports",
