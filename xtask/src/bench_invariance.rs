@@ -566,7 +566,9 @@ fn build_report(
         index_of(pair, variant, side).map(|k| &results[k])
     };
     let mut rows = Vec::new();
-    let mut per_variant: Vec<(f64, usize, usize, usize)> = vec![(0.0, 0, 0, 0); specs.len()];
+    // (max |change|, over bound, failures, runs, max |matcher change|, matcher over bound)
+    let mut per_variant: Vec<(f64, usize, usize, usize, f64, usize)> =
+        vec![(0.0, 0, 0, 0, 0.0, 0); specs.len()];
     for (pi, &(i, j)) in pairs.iter().enumerate() {
         let orig = run_of(pi, None, None);
         let e0 = orig.and_then(|r| r.error);
@@ -576,6 +578,7 @@ fn build_report(
                 let e1 = r.and_then(|r| r.error);
                 let change = e0.zip(e1).map(|(a, b)| b - a);
                 let floor = index_of(pi, Some(vi), Some(side)).and_then(|k| floors[k]);
+                let matcher_change = floor.zip(e1).map(|(f, e)| e - f);
                 let failed = e1.is_none_or(|e| e > FAILURE_ERROR);
                 let acc = &mut per_variant[vi];
                 acc.3 += 1;
@@ -588,12 +591,18 @@ fn build_report(
                 if failed {
                     acc.2 += 1;
                 }
+                if let Some(c) = matcher_change {
+                    acc.4 = acc.4.max(c.abs());
+                    if c.abs() > CHANGE_BOUND {
+                        acc.5 += 1;
+                    }
+                }
                 rows.push(json!({
                     "src": ds.shapes[i].name, "tgt": ds.shapes[j].name,
                     "variant": spec, "side": side,
                     "original_error": e0, "variant_error": e1, "change": change,
                     "transported_original_error": floor,
-                    "matcher_change": floor.zip(e1).map(|(f, e)| e - f),
+                    "matcher_change": matcher_change,
                     "failed": failed,
                     "failure": r.and_then(|r| r.failure.clone()),
                     "warnings": r.map(|r| r.warnings.clone()).unwrap_or_default(),
@@ -616,11 +625,13 @@ fn build_report(
         .iter()
         .enumerate()
         .map(|(vi, _)| {
-            let (m, over, fail, n) = per_variant[vi];
+            let (m, over, fail, n, mm, mover) = per_variant[vi];
             let mut v = variant_info[vi].clone();
             v["runs"] = json!(n);
             v["max_abs_change"] = json!(m);
             v["changes_over_bound"] = json!(over);
+            v["max_abs_matcher_change"] = json!(mm);
+            v["matcher_changes_over_bound"] = json!(mover);
             v["failures"] = json!(fail);
             v
         })
@@ -628,6 +639,8 @@ fn build_report(
     let max_abs = per_variant.iter().map(|v| v.0).fold(0.0, f64::max);
     let over: usize = per_variant.iter().map(|v| v.1).sum();
     let fail: usize = per_variant.iter().map(|v| v.2).sum();
+    let max_matcher = per_variant.iter().map(|v| v.4).fold(0.0, f64::max);
+    let matcher_over: usize = per_variant.iter().map(|v| v.5).sum();
     let orig_fail = originals
         .iter()
         .filter(|o| o["error"].as_f64().is_none_or(|e| e > FAILURE_ERROR))
@@ -649,6 +662,7 @@ fn build_report(
             .map(|l| l.split_whitespace().take(3).collect::<Vec<_>>().join(" ")),
         "bound": CHANGE_BOUND, "failure_error": FAILURE_ERROR,
         "summary": {"max_abs_change": max_abs, "changes_over_bound": over,
+            "max_abs_matcher_change": max_matcher, "matcher_changes_over_bound": matcher_over,
             "variant_failures": fail, "original_failures": orig_fail, "runs": rows.len(),
             "seconds": t0.elapsed().as_secs_f64()},
         "variants": variants,
@@ -663,8 +677,8 @@ fn print_table(report: &Value) {
             .map_or_else(|| "   —  ".to_string(), |x| format!("{x:.4}"))
     };
     eprintln!(
-        "{:<28} {:<26} {:<5} {:>7} {:>7} {:>8}",
-        "pair", "variant", "side", "orig", "variant", "change"
+        "{:<28} {:<26} {:<5} {:>7} {:>7} {:>8} {:>7} {:>8}",
+        "pair", "variant", "side", "orig", "variant", "change", "floor", "matcher"
     );
     for r in report["rows"].as_array().into_iter().flatten() {
         let pair = format!(
@@ -678,21 +692,29 @@ fn print_table(report: &Value) {
             (Some(c), _) if c.abs() > CHANGE_BOUND => " >bound",
             _ => "",
         };
+        let signed = |v: &Value| {
+            v.as_f64()
+                .map_or_else(|| "—".to_string(), |c| format!("{c:+.4}"))
+        };
         eprintln!(
-            "{:<28} {:<26} {:<5} {:>7} {:>7} {:>8}{mark}",
+            "{:<28} {:<26} {:<5} {:>7} {:>7} {:>8} {:>7} {:>8}{mark}",
             pair,
             r["variant"].as_str().unwrap_or(""),
             r["side"].as_str().unwrap_or(""),
             f(&r["original_error"]),
             f(&r["variant_error"]),
-            ch.map_or_else(|| "—".to_string(), |c| format!("{c:+.4}")),
+            signed(&r["change"]),
+            f(&r["transported_original_error"]),
+            signed(&r["matcher_change"]),
         );
     }
     let s = &report["summary"];
     eprintln!(
-        "max |change| {}, {} changes over {CHANGE_BOUND}, {} variant failures (> {FAILURE_ERROR} or error), {} original failures",
+        "max |change| {} ({} over {CHANGE_BOUND}); against the transported original map max {} ({} over); {} variant failures (> {FAILURE_ERROR} or error), {} original failures",
         f(&s["max_abs_change"]),
         s["changes_over_bound"],
+        f(&s["max_abs_matcher_change"]),
+        s["matcher_changes_over_bound"],
         s["variant_failures"],
         s["original_failures"]
     );
