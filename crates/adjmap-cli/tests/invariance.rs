@@ -43,11 +43,16 @@ fn load(stem: &str) -> TriMesh {
     mesh_io::read_mesh(fixture(stem)).expect("fixture")
 }
 
-/// A temporary folder shared by the tests of this binary (one basis cache).
+/// A folder shared by the tests of this binary (one basis cache), emptied
+/// once per run, under cargo's per-target temporary folder.
 fn work() -> &'static Path {
-    static DIR: OnceLock<tempfile::TempDir> = OnceLock::new();
-    DIR.get_or_init(|| tempfile::TempDir::new().expect("tempdir"))
-        .path()
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| {
+        let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("invariance");
+        let _ = std::fs::remove_dir_all(&d);
+        std::fs::create_dir_all(&d).expect("work folder");
+        d
+    })
 }
 
 /// Writes `mesh` and its ground truth (`vts[k]` ↔ template vertex `k`).
