@@ -97,7 +97,7 @@ struct Args {
 type PairOut = Vec<((String, String), PairResult)>;
 
 /// Ground-truth pairs `(source vertex, target vertex)`.
-type GtPairs = Vec<(u32, u32)>;
+pub(crate) type GtPairs = Vec<(u32, u32)>;
 
 /// `((method, refine), T : source → target, seconds)`.
 type MethodMap = ((String, String), PointMap, f64);
@@ -170,7 +170,7 @@ fn dist2(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn evaluate_map(
+pub(crate) fn evaluate_map(
     src: &LoadedShape,
     tgt: &LoadedShape,
     solver: &RowTable,
@@ -203,7 +203,7 @@ fn evaluate_map(
 
 /// The sampled ground truth of one pair and, if the dataset has symmetric
 /// correspondences, the symmetric images of the same source vertices.
-fn sampled_ground_truth(
+pub(crate) fn sampled_ground_truth(
     ds: &Dataset,
     src: &LoadedShape,
     tgt: &LoadedShape,
@@ -336,19 +336,20 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
         .data
         .clone()
         .unwrap_or_else(|| PathBuf::from(default_fixture));
-    let ds = dataset::detect(&root).with_context(|| {
+    let mut ds = dataset::detect(&root).with_context(|| {
         format!(
             "{}: dataset not found (run `cargo xtask fixtures` or pass --data DIR)",
             root.display()
         )
     })?;
+    args.common.apply_pair_list(&mut ds)?;
     args.common
         .progress(format!("{name}: {} — {}", ds.name, ds.description));
     // On the built-in fixtures (no --data, no --pairs) run 10 random pairs so
     // the default run stays short; real datasets use their test pairs.
-    let n_pairs = match (&args.common.data, args.common.pairs) {
-        (None, None) => Some(10),
-        (_, p) => p,
+    let n_pairs = match (&args.common.data, args.common.pairs, &args.common.pair_list) {
+        (None, None, None) => Some(10),
+        (_, p, _) => p,
     };
     let pairs = select_pairs(&ds, n_pairs, args.common.seed, args.common.shard)?;
     let needed: Vec<usize> = {

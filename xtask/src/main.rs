@@ -16,6 +16,7 @@ mod fixtures;
 mod merge_reports;
 mod protocol;
 mod reproduce;
+mod tune_matcher;
 mod validate;
 mod variants;
 
@@ -86,6 +87,11 @@ const COMMANDS: &[(&str, &str, Cmd)] = &[
         "bench-invariance",
         "default matcher on original vs variant pairs: error changes, print/write JSON",
         bench_invariance::run,
+    ),
+    (
+        "tune-matcher",
+        "every candidate of the default matcher with its scores and true error (JSON lines)",
+        tune_matcher::run,
     ),
     (
         "merge-reports",

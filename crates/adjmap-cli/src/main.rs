@@ -14,6 +14,7 @@ mod args;
 mod cmd;
 mod common;
 mod output;
+mod segment_colors;
 
 use clap::Parser;
 use std::process::ExitCode;

@@ -87,12 +87,13 @@ pub fn write_vertex_map_reverse(dir: &Path, t: &PointMap) -> Result<()> {
 }
 
 /// Correspondence pictures for `T : SRC → TGT` (`t[y]` = TGT vertex of SRC
-/// vertex `y`): a field `h` on TGT (the normalised coordinate
-/// `right + up` of the front view, so left/right and up/down flips both show
-/// as colour changes) and its pull-back `h ∘ T` on SRC. Writes
-/// `correspondence.png` (TGT left, SRC right, front views, 512 px each) and
-/// `tgt_colored.ply`, `src_colored.ply` (viridis vertex colours). Returns the
-/// written file names.
+/// vertex `y`): TGT coloured by an intrinsic geodesic segmentation
+/// ([`crate::segment_colors`], independent of the pose) and SRC coloured
+/// through the map (`colour ∘ T`), so a good map shows the same colours on
+/// the same parts and a left–right flip swaps the hands' and feet's colours.
+/// Writes `correspondence.png` (TGT left, SRC right, front views, 512 px
+/// each) and `tgt_colored.ply`, `src_colored.ply` (vertex colours). Returns
+/// the written file names.
 pub fn write_correspondence_pictures(
     dir: &Path,
     src: &mesh_io::TriMesh,
@@ -100,26 +101,23 @@ pub fn write_correspondence_pictures(
     t: &[u32],
     up: viz::render::UpAxis,
 ) -> Result<Vec<&'static str>> {
-    let (a, b) = match up {
-        viz::render::UpAxis::Y => (0, 1),
-        viz::render::UpAxis::Z => (0, 2),
-    };
-    let h: Vec<f64> = tgt.positions.iter().map(|p| p[a] + p[b]).collect();
-    let range = viz::colormap::field_range(&h);
-    let pulled: Vec<f64> = t.iter().map(|&x| h[x as usize]).collect();
+    // Colours intrinsic to TGT (a geodesic segmentation), pulled back to SRC
+    // through the map: the same colours on the same parts in any pose.
+    let colors = crate::segment_colors::segment_colors(tgt)
+        .context("segmenting TGT for the correspondence picture")?;
+    let pulled: Vec<[u8; 3]> = t.iter().map(|&x| colors[x as usize]).collect();
     let mut o = viz::render::RenderOptions::default();
     o.up = up;
-    o.range = Some(range);
-    let it = viz::render::render_mesh(tgt, Some(&h), &o)?;
-    let is = viz::render::render_mesh(src, Some(&pulled), &o)?;
+    let it = viz::render::render_mesh_rgb(tgt, &colors, &o)?;
+    let is = viz::render::render_mesh_rgb(src, &pulled, &o)?;
     let sheet = viz::sheet::contact_sheet(&[it, is], 2, 8, [255, 255, 255]);
     sheet.save_png(&dir.join("correspondence.png"))?;
-    for (name, mesh, f) in [
-        ("tgt_colored.ply", tgt, &h),
+    for (name, mesh, c) in [
+        ("tgt_colored.ply", tgt, &colors),
         ("src_colored.ply", src, &pulled),
     ] {
         let mut m = mesh.clone();
-        m.colors = Some(viz::colorize(f, viz::Colormap::Viridis, Some(range)));
+        m.colors = Some(c.clone());
         mesh_io::write_mesh(dir.join(name), &m)
             .with_context(|| format!("{}: cannot write", dir.join(name).display()))?;
     }

@@ -18,6 +18,7 @@
 //! This needs
 //! consistently oriented faces on both meshes.
 
+use crate::convert::nn_rows;
 use crate::error::FmapError;
 use crate::estimate::{EstimateOptions, FmapProblem, FmapSolver};
 use crate::geodesic::{fps, Metric};
@@ -246,8 +247,41 @@ pub struct PipelineOptions {
     /// Fit and refine the orientation-reversing candidate too and keep the
     /// better-oriented one (see module docs). Default true.
     pub flip_check: bool,
+    /// How the winning candidate is chosen. Default
+    /// [`Selection::OrientationScore`].
+    pub selection: Selection,
     /// Parallelism. Default `Par::Seq`.
     pub par: Par,
+}
+
+/// How [`match_shapes_with`] chooses among its candidates.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub enum Selection {
+    /// The lowest orientation score `E₊/(E₊+E₋)` at the check size (the
+    /// operator-commutativity test of Ren et al. 2018 alone); only the
+    /// winner is refined to `k_final`.
+    #[default]
+    OrientationScore,
+    /// Every candidate whose check-size map is not a near-duplicate of a
+    /// better-scored one is refined to `k_final`; each refined pointwise map
+    /// is scored by the local orientation check of
+    /// [`crate::map_orientation`] (reversed fraction `R`) and by its
+    /// pointwise descriptor error `E` (full-band WKS at `k_final`, module
+    /// docs). The winner minimises `E + reversed_weight · R`.
+    ///
+    /// Not the default: on the 22 FAUST_r listed pairs with both shapes in
+    /// tr_reg_000–019 (`cargo xtask tune-matcher`, 200 ground-truth samples
+    /// per pair) it chose worse maps than [`Selection::OrientationScore`]
+    /// (mean geodesic error 0.067 vs 0.050, 3 vs 2 pairs above 0.1). It is
+    /// kept because it scores every candidate and so exposes the pool to
+    /// study; its diagnostics are reported per candidate.
+    Refined {
+        /// Weight of the reversed fraction against the relative descriptor
+        /// error (0.1 suggested).
+        reversed_weight: f64,
+        /// Orientation-check options.
+        orientation: crate::map_orientation::OrientationOptions,
+    },
 }
 
 impl Default for PipelineOptions {
@@ -260,6 +294,7 @@ impl Default for PipelineOptions {
             zoomout_step: 1,
             zoomout_samples: Some(1000),
             flip_check: true,
+            selection: Selection::default(),
             par: Par::Seq,
         }
     }
@@ -281,6 +316,27 @@ pub struct Candidate {
     /// Orientation score `E₊/(E₊+E₋)` of `checked` (below ½:
     /// orientation-preserving).
     pub orientation_score: f64,
+    /// Scores of the candidate refined to `k_final` ([`Selection::Refined`];
+    /// `None` for near-duplicates and under [`Selection::OrientationScore`]).
+    pub refined: Option<RefinedScore>,
+}
+
+/// A candidate refined to `k_final` and scored ([`Selection::Refined`]).
+#[derive(Clone, Debug)]
+pub struct RefinedScore {
+    /// Its `T : Y → X`.
+    pub point_map: PointMap,
+    /// Its `C_{X,Y}` (`k_final × k_final`).
+    pub fmap: FunctionalMap,
+    /// ZoomOut fixed-point residual.
+    pub zoomout_residual: f64,
+    /// Relative pointwise descriptor error
+    /// `Σ_y a_y ‖G(y) − F(T(y))‖² / Σ_y a_y ‖G(y)‖²` (full-band WKS).
+    pub descriptor_error: f64,
+    /// Local orientation check of the refined map.
+    pub orientation: crate::map_orientation::OrientationReport,
+    /// `descriptor_error + reversed_weight · orientation.reversed`.
+    pub selection_score: f64,
 }
 
 /// Wall-clock seconds of the stages of [`match_shapes`].
@@ -307,8 +363,8 @@ pub struct MatchResult {
     pub fmap: FunctionalMap,
     /// ZoomOut fixed-point residual of the result.
     pub zoomout_residual: f64,
-    /// All candidates (one per orientation and initial fit), chosen one
-    /// first (stable sort by orientation score).
+    /// All candidates (one per orientation and initial fit), the chosen one
+    /// first, the others by orientation score.
     pub candidates: Vec<Candidate>,
     /// Stage timings.
     pub timings: PipelineTimings,
@@ -427,6 +483,24 @@ pub fn match_shapes_with(
             });
         }
     }
+    // Scale invariance: everything below runs on unit-area copies (positions
+    // / √a, eigenvalues · a, eigenvectors · √a, masses / a); the maps are
+    // converted back to the input units at the end (C · √(a_Y / a_X)).
+    let (ax, ay) = (
+        basis_x.mass.iter().sum::<f64>(),
+        basis_y.mass.iter().sum::<f64>(),
+    );
+    for (a, what) in [
+        (ax, "area of X (sum of masses)"),
+        (ay, "area of Y (sum of masses)"),
+    ] {
+        if !(a.is_finite() && a > 0.0) {
+            return Err(FmapError::NonFinite { what });
+        }
+    }
+    let (mesh_x, basis_x) = &unit_area(mesh_x, basis_x, ax);
+    let (mesh_y, basis_y) = &unit_area(mesh_y, basis_y, ay);
+    let to_input = (ay / ax).sqrt();
     let k = opts.k_init;
     let mut timings = PipelineTimings::default();
     let clock = Instant::now();
@@ -476,9 +550,12 @@ pub fn match_shapes_with(
     let clock = Instant::now();
     let samples = |m: &TriMesh| -> Result<Option<Vec<u32>>, FmapError> {
         match opts.zoomout_samples {
-            Some(s) if s < m.n_vertices() => {
-                Ok(Some(fps(m, s.max(opts.k_final), 0, Metric::Euclidean)?))
-            }
+            Some(s) if s < m.n_vertices() => Ok(Some(fps(
+                m,
+                s.max(opts.k_final),
+                canonical_seed(m),
+                Metric::Euclidean,
+            )?)),
             _ => Ok(None),
         }
     };
@@ -536,20 +613,209 @@ pub fn match_shapes_with(
                 init,
                 orientation_score: orientation_score(checked.as_ref(), &pres),
                 checked: FunctionalMap::new(checked),
+                refined: None,
             });
         }
     }
     candidates.sort_by(|a, b| a.orientation_score.total_cmp(&b.orientation_score));
     let clock = Instant::now();
-    let z = zoomout_refine(&candidates[0].checked, basis_x, basis_y, &zo)?;
+    let out = match &opts.selection {
+        Selection::OrientationScore => {
+            let z = zoomout_refine(&candidates[0].checked, basis_x, basis_y, &zo)?;
+            (z.point_map, z.map, z.fixed_point_residual)
+        }
+        Selection::Refined {
+            reversed_weight,
+            orientation,
+        } => {
+            select_refined(
+                &mut candidates,
+                (mesh_x, basis_x),
+                (mesh_y, basis_y),
+                &zo,
+                *reversed_weight,
+                orientation,
+            )?;
+            let r = candidates[0]
+                .refined
+                .as_ref()
+                .expect("select_refined scores the winner");
+            (r.point_map.clone(), r.fmap.clone(), r.zoomout_residual)
+        }
+    };
     timings.zoomout = clock.elapsed().as_secs_f64();
+    let back = |m: &mut FunctionalMap| m.c *= faer::Scale(to_input);
+    for c in &mut candidates {
+        back(&mut c.init);
+        back(&mut c.checked);
+        if let Some(r) = &mut c.refined {
+            back(&mut r.fmap);
+        }
+    }
+    let mut fmap = out.1;
+    back(&mut fmap);
     Ok(MatchResult {
-        point_map: z.point_map,
-        fmap: z.map,
-        zoomout_residual: z.fixed_point_residual,
+        point_map: out.0,
+        fmap,
+        zoomout_residual: out.2,
         candidates,
         timings,
     })
+}
+
+/// Unit-area copies of a mesh and its basis (`a` = the sum of the masses):
+/// positions `/ √a`, eigenvalues `· a`, eigenvectors `· √a`, masses `/ a`
+/// (still `ΦᵀAΦ = I`). Cost `O(n·k)`.
+fn unit_area(mesh: &TriMesh, basis: &LbBasis, a: f64) -> (TriMesh, LbBasis) {
+    let r = a.sqrt();
+    let mut m = mesh.clone();
+    for p in &mut m.positions {
+        *p = p.map(|c| c / r);
+    }
+    let mut vectors = basis.vectors.clone();
+    vectors *= faer::Scale(r);
+    (
+        m,
+        LbBasis {
+            eigenvalues: basis.eigenvalues.iter().map(|l| l * a).collect(),
+            vectors,
+            mass: basis.mass.iter().map(|w| w / a).collect(),
+        },
+    )
+}
+
+/// A seed for farthest-point sampling that does not depend on the vertex
+/// order, position or rotation of the mesh: the vertex farthest from the
+/// vertex centroid (ties: smallest index).
+fn canonical_seed(mesh: &TriMesh) -> u32 {
+    let n = mesh.n_vertices().max(1) as f64;
+    let c = mesh.positions.iter().fold([0.0; 3], |a, p| {
+        [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]
+    });
+    let d = |p: &[f64; 3]| (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2);
+    let mut best = (0u32, f64::NEG_INFINITY);
+    for (i, p) in mesh.positions.iter().enumerate() {
+        if d(p) > best.1 {
+            best = (i as u32, d(p));
+        }
+    }
+    best.0
+}
+
+/// Full-band WKS of a basis (all its eigenpairs, 100 energies), columns
+/// normalised in `L²(A)`: the reference descriptors of
+/// [`RefinedScore::descriptor_error`].
+fn full_band_wks(b: &LbBasis) -> Result<Mat<f64>, FmapError> {
+    let mut d = wks(b, 100, &WksOptions::default());
+    normalize_columns_l2(&mut d, &b.mass)?;
+    Ok(d)
+}
+
+/// `Σ_y a_y ‖G(y) − F(T(y))‖² / Σ_y a_y ‖G(y)‖²` for `T : Y → X`.
+fn descriptor_error(f: MatRef<'_, f64>, g: MatRef<'_, f64>, mass_y: &[f64], t: &PointMap) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for (y, &x) in t.target.iter().enumerate() {
+        let (mut e, mut n) = (0.0, 0.0);
+        for j in 0..g.ncols() {
+            let gy = g[(y, j)];
+            e += (gy - f[(x as usize, j)]).powi(2);
+            n += gy * gy;
+        }
+        num += mass_y[y] * e;
+        den += mass_y[y] * n;
+    }
+    if den > 0.0 {
+        num / den
+    } else {
+        0.0
+    }
+}
+
+/// Mean distance between the images of two maps `Y → X` at the ZoomOut
+/// samples of Y, per `√area(X)`.
+fn map_gap(mesh_x: &TriMesh, a: &[u32], b: &[u32], samples: &[usize], sqrt_area_x: f64) -> f64 {
+    let d: f64 = samples
+        .iter()
+        .map(|&y| {
+            let (p, q) = (
+                mesh_x.positions[a[y] as usize],
+                mesh_x.positions[b[y] as usize],
+            );
+            ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
+        })
+        .sum();
+    d / samples.len().max(1) as f64 / sqrt_area_x
+}
+
+/// [`Selection::Refined`]: refines the distinct candidates, scores them and
+/// moves the winner to the front (the rest keep their order).
+fn select_refined(
+    candidates: &mut Vec<Candidate>,
+    (mesh_x, basis_x): (&TriMesh, &LbBasis),
+    (mesh_y, basis_y): (&TriMesh, &LbBasis),
+    zo: &ZoomOutOptions,
+    reversed_weight: f64,
+    orientation: &crate::map_orientation::OrientationOptions,
+) -> Result<(), FmapError> {
+    let f = full_band_wks(&truncated_basis(basis_x, zo.k_final_x))?;
+    let g = full_band_wks(&truncated_basis(basis_y, zo.k_final_y))?;
+    let ny = basis_y.n_vertices();
+    let probe: Vec<usize> = match &zo.samples_y {
+        Some(s) => s.iter().map(|&v| v as usize).collect(),
+        None => (0..ny).collect(),
+    };
+    let sqrt_area_x = basis_x.mass.iter().sum::<f64>().sqrt();
+    // Check-size pointwise maps, to skip near-duplicate candidates.
+    let mut check_maps: Vec<Vec<u32>> = Vec::with_capacity(candidates.len());
+    for c in candidates.iter() {
+        let k = c.checked.k_from();
+        let t = nn_rows(
+            basis_x.truncated(k),
+            basis_y.truncated(c.checked.k_to()),
+            c.checked.c.as_ref(),
+            None,
+            None,
+            zo.par,
+        );
+        check_maps.push(t);
+    }
+    let mut kept: Vec<usize> = Vec::new();
+    for i in 0..candidates.len() {
+        let dup = kept
+            .iter()
+            .any(|&j| map_gap(mesh_x, &check_maps[i], &check_maps[j], &probe, sqrt_area_x) < 0.01);
+        if dup {
+            continue;
+        }
+        kept.push(i);
+        let z = zoomout_refine(&candidates[i].checked, basis_x, basis_y, zo)?;
+        let e = descriptor_error(f.as_ref(), g.as_ref(), &basis_y.mass, &z.point_map);
+        let o = crate::map_orientation::map_orientation(mesh_y, mesh_x, &z.point_map, orientation)?;
+        candidates[i].refined = Some(RefinedScore {
+            selection_score: e + reversed_weight * o.reversed,
+            point_map: z.point_map,
+            fmap: z.map,
+            zoomout_residual: z.fixed_point_residual,
+            descriptor_error: e,
+            orientation: o,
+        });
+    }
+    let best = kept
+        .iter()
+        .copied()
+        .min_by(|&a, &b| {
+            let s = |i: usize| {
+                candidates[i]
+                    .refined
+                    .as_ref()
+                    .map_or(f64::INFINITY, |r| r.selection_score)
+            };
+            s(a).total_cmp(&s(b))
+        })
+        .expect("at least one candidate");
+    let winner = candidates.remove(best);
+    candidates.insert(0, winner);
+    Ok(())
 }
 
 #[cfg(test)]

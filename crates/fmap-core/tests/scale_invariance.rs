@@ -1,9 +1,10 @@
 //! Scale and translation invariance of the whole default pipeline
 //! (`match_shapes` on bases from `spectral_basis::compute_basis`): scaling
 //! either input uniformly by 1e-6 … 1e6, or translating it, must give the
-//! same pointwise map. The basis part holds (it is solved on the
-//! area-normalised pencil: λ/s², φ/s); the map does not yet — this test is
-//! the check for the fix in the pipeline (ignored until then).
+//! same pointwise map. The basis part holds because it is solved on the
+//! area-normalised pencil (λ/s², φ/s); the map because the pipeline runs on
+//! unit-area copies of its inputs. Without that normalisation, X·1e-6 left
+//! 1 of 1380 vertices with the same image.
 
 use fmap_core::pipeline::{match_shapes, PipelineOptions};
 use mesh_io::TriMesh;
@@ -38,9 +39,6 @@ fn pipeline_map(x: &TriMesh, y: &TriMesh) -> Vec<u32> {
 }
 
 #[test]
-#[ignore = "fails today: the basis scales exactly (spectral-basis tests/scale_invariance.rs) \
-            but the pipeline's map does not (X·1e-6: 1 of 1380 vertices identical); the fix \
-            belongs in pipeline/estimate/refine"]
 fn pointwise_map_is_unchanged_by_scaling_or_translating_either_input() {
     let (x, y) = (tiny("tr_reg_000"), tiny("tr_reg_001"));
     let reference = pipeline_map(&x, &y);

@@ -130,9 +130,6 @@ pub fn render_mesh(
     field: Option<&[f64]>,
     opts: &RenderOptions,
 ) -> Result<Image, VizError> {
-    if mesh.faces.is_empty() || mesh.positions.is_empty() {
-        return Err(VizError::EmptyMesh);
-    }
     if let Some(f) = field {
         if f.len() != mesh.n_vertices() {
             return Err(VizError::FieldSize {
@@ -140,6 +137,42 @@ pub fn render_mesh(
                 got: f.len(),
             });
         }
+    }
+    render_impl(mesh, field, None, opts)
+}
+
+/// Renders `mesh` with per-vertex RGB `colors` (interpolated inside each
+/// face with [`Shading::Smooth`], averaged with [`Shading::Flat`]), lit as
+/// [`render_mesh`]; `opts.colormap` and `opts.range` are unused.
+///
+/// # Errors
+/// As [`render_mesh`] ([`VizError::FieldSize`] when
+/// `colors.len() != n_vertices`).
+///
+/// # Performance
+/// As [`render_mesh`].
+pub fn render_mesh_rgb(
+    mesh: &TriMesh,
+    colors: &[[u8; 3]],
+    opts: &RenderOptions,
+) -> Result<Image, VizError> {
+    if colors.len() != mesh.n_vertices() {
+        return Err(VizError::FieldSize {
+            expected: mesh.n_vertices(),
+            got: colors.len(),
+        });
+    }
+    render_impl(mesh, None, Some(colors), opts)
+}
+
+fn render_impl(
+    mesh: &TriMesh,
+    field: Option<&[f64]>,
+    rgb: Option<&[[u8; 3]]>,
+    opts: &RenderOptions,
+) -> Result<Image, VizError> {
+    if mesh.faces.is_empty() || mesh.positions.is_empty() {
+        return Err(VizError::EmptyMesh);
     }
     if mesh.positions.iter().flatten().any(|x| !x.is_finite()) {
         return Err(VizError::NonFinite);
@@ -268,8 +301,24 @@ pub fn render_mesh(
             }
         };
         let light = 0.35 + 0.65 * nrm[2].abs();
+        let mix = |c: [[u8; 3]; 3], w: [f64; 3]| -> [u8; 3] {
+            [0, 1, 2].map(|k| {
+                (w[0] * c[0][k] as f64 + w[1] * c[1][k] as f64 + w[2] * c[2][k] as f64)
+                    .round()
+                    .clamp(0.0, 255.0) as u8
+            })
+        };
         let base = match (field, opts.shading) {
-            (None, _) => opts.base_color,
+            (None, shading) => match rgb {
+                None => opts.base_color,
+                Some(cv) => {
+                    let c = idx.map(|i| cv[i]);
+                    match shading {
+                        Shading::Flat => mix(c, [1.0 / 3.0; 3]),
+                        Shading::Smooth => mix(c, [w0, w1, w2]),
+                    }
+                }
+            },
             (Some(fv), Shading::Flat) => opts
                 .colormap
                 .color(tval((fv[idx[0]] + fv[idx[1]] + fv[idx[2]]) / 3.0)),

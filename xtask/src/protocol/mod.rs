@@ -25,6 +25,11 @@ pub struct CommonArgs {
     /// dataset's `test_pairs*.txt` is used, else all pairs.
     #[arg(long)]
     pub pairs: Option<usize>,
+    /// A pair list (`source target` per line, shape names, `#` comments)
+    /// used instead of the dataset's `test_pairs*.txt`: a training or test
+    /// split of one's own. Pairs naming absent shapes are an error.
+    #[arg(long, conflicts_with = "pairs")]
+    pub pair_list: Option<PathBuf>,
     /// Seed of the random pair selection.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
@@ -60,6 +65,32 @@ impl CommonArgs {
                 .num_threads(t.max(1))
                 .build_global();
         }
+    }
+
+    /// Replaces `ds.test_pairs` by `--pair-list` when given.
+    ///
+    /// # Errors
+    /// Unreadable lists and pairs naming shapes that `ds` does not have.
+    pub fn apply_pair_list(&self, ds: &mut dataset::Dataset) -> anyhow::Result<()> {
+        let Some(path) = &self.pair_list else {
+            return Ok(());
+        };
+        let pairs = mesh_io::read_pair_list(path)?;
+        if let Some((a, b)) = pairs
+            .iter()
+            .find(|(a, b)| ds.index_of(a).is_none() || ds.index_of(b).is_none())
+        {
+            anyhow::bail!(
+                "{}: pair {a} {b} names a shape that {} does not have",
+                path.display(),
+                ds.name
+            );
+        }
+        if pairs.is_empty() {
+            anyhow::bail!("{}: no pairs", path.display());
+        }
+        ds.test_pairs = Some(pairs);
+        Ok(())
     }
 
     /// The basis cache.

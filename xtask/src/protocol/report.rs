@@ -55,6 +55,13 @@ pub struct MethodReport {
     /// Fraction of pairs flagged as flipped (when a symmetric ground truth exists).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flip_rate: Option<f64>,
+    /// Pairs whose mean geodesic error exceeds [`FAILURE_THRESHOLD`].
+    #[serde(default)]
+    pub failures: usize,
+    /// Pairs flagged as flipped against the symmetric ground truth (when
+    /// the dataset has one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flips: Option<usize>,
     /// Per-pair results.
     pub pairs: Vec<PairResult>,
 }
@@ -82,6 +89,12 @@ pub struct Report {
     #[serde(flatten)]
     pub extra: serde_json::Map<String, serde_json::Value>,
 }
+
+/// Mean geodesic error (√area units) above which a pair counts as a
+/// failure in [`MethodReport::failures`]: 0.1, the threshold of the
+/// unseen-shapes targets (a flip or a partial symmetry confusion scores
+/// 0.2–0.5, a good map 0.01–0.05 on FAUST-like data).
+pub const FAILURE_THRESHOLD: f64 = 0.1;
 
 /// Recomputes a method's aggregates from its per-pair results.
 pub fn aggregate(name: &str, refine: &str, pairs: Vec<PairResult>) -> MethodReport {
@@ -113,6 +126,11 @@ pub fn aggregate(name: &str, refine: &str, pairs: Vec<PairResult>) -> MethodRepo
         curve,
         flip_rate: (!flags.is_empty())
             .then(|| flags.iter().filter(|&&f| f).count() as f64 / flags.len() as f64),
+        failures: pairs
+            .iter()
+            .filter(|p| p.mean_geodesic_error.is_nan() || p.mean_geodesic_error > FAILURE_THRESHOLD)
+            .count(),
+        flips: (!flags.is_empty()).then(|| flags.iter().filter(|&&f| f).count()),
         pairs,
     }
 }
@@ -183,20 +201,21 @@ pub fn write_report(report: &Report, out: &Path) -> Result<()> {
 /// The markdown table of a report.
 pub fn markdown(r: &Report) -> String {
     let mut s = format!(
-        "# {} — {}\n\n{}; {} pairs.\n\n| method | refine | mean geodesic error | AUC | coverage | s/pair | flip rate |\n|---|---|---|---|---|---|---|\n",
+        "# {} — {}\n\n{}; {} pairs.\n\n| method | refine | mean geodesic error | AUC | coverage | s/pair | pairs > 0.1 | flips |\n|---|---|---|---|---|---|---|---|\n",
         r.protocol, r.dataset, r.dataset_description, r.n_pairs
     );
     for m in &r.methods {
         s += &format!(
-            "| {} | {} | {:.4} | {:.3} | {:.1} % | {:.3} | {} |\n",
+            "| {} | {} | {:.4} | {:.3} | {:.1} % | {:.3} | {} / {} | {} |\n",
             m.name,
             m.refine,
             m.mean_geodesic_error,
             m.auc,
             100.0 * m.coverage,
             m.seconds_per_pair,
-            m.flip_rate
-                .map_or("–".into(), |f| format!("{:.0} %", 100.0 * f))
+            m.failures,
+            m.pairs.len(),
+            m.flips.map_or("–".into(), |f| format!("{f}"))
         );
     }
     if !r.extra.is_empty() {

@@ -127,6 +127,14 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
             "orientation_candidates": r.candidates.iter().map(|c| json!({
                 "reversing": c.reversing, "fit_index": c.fit_index,
                 "orientation_score": c.orientation_score,
+                "refined": c.refined.as_ref().map(|f| json!({
+                    "descriptor_error": f.descriptor_error,
+                    "reversed_fraction": f.orientation.reversed,
+                    "preserved_fraction": f.orientation.preserved,
+                    "torn_fraction": f.orientation.torn,
+                    "selection_score": f.selection_score,
+                    "zoomout_residual": f.zoomout_residual,
+                })),
             })).collect::<Vec<_>>(),
             "zoomout_residual": r.zoomout_residual,
             "stage_seconds": {
@@ -226,6 +234,22 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
     let coverage = eval::coverage(&t_yx, &bx.mass)?;
     let surjectivity = eval::surjectivity(&t_yx);
     let round_trip = eval::round_trip_fraction(&t_yx, &t_xy)?;
+    // Orientation of the final map, independent of how it was made.
+    let orient = fmap_core::map_orientation::map_orientation(
+        &src,
+        &tgt,
+        &t_yx,
+        &fmap_core::map_orientation::OrientationOptions::default(),
+    )
+    .context("orientation check of the final map")?;
+    if orient.reversed > 0.2 {
+        eprintln!(
+            "warning: the map reverses orientation on {:.0} % of SRC (local check, \
+             summary.json \"orientation\"): likely a left-right flip; check the \
+             picture, or add a few --landmarks",
+            100.0 * orient.reversed
+        );
+    }
     stage("diagnostics", t);
 
     let t = Instant::now();
@@ -297,6 +321,14 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
             "coverage": coverage,
             "surjectivity": surjectivity,
             "round_trip": round_trip,
+            "orientation": {
+                "preserved_fraction": orient.preserved,
+                "reversed_fraction": orient.reversed,
+                "torn_fraction": orient.torn,
+                "mean_signed_conformality": orient.mean_conformality,
+                "patches": orient.patches.len(),
+                "about": "local check of T: SRC -> TGT on geodesic patches of radius 0.05 sqrt(area(SRC)): fraction of patches whose fitted 2x2 Jacobian preserves (reverses) orientation, or whose image is torn apart",
+            },
         },
         "evaluation": eval_json,
         "pictures": pictures,
@@ -307,6 +339,7 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
     let mut line = json!({ "coverage": coverage, "seconds": seconds, "out": a.out.display().to_string(),
         "bijectivity": surjectivity, "round_trip": round_trip,
         "area_preservation_gap": diag.area_preservation, "conformality_gap": diag.conformality,
+        "reversed_fraction": orient.reversed,
         "pictures": pictures });
     if !eval_json.is_null() {
         line["mean_geodesic_error"] = eval_json["mean_geodesic_error"].clone();
@@ -322,14 +355,15 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
                 String::new()
             } else {
                 format!(
-                    "; pictures: {} = TGT coloured by position | SRC coloured through the map",
+                    "; pictures: {} = TGT coloured by geodesic segments | SRC coloured through the map",
                     pictures.join(", ")
                 )
             }
         );
         println!(
-            "coverage {coverage:.3}, round trip {round_trip:.3}, adjoint-vs-inverse gap {:.3}",
-            diag.area_preservation
+            "coverage {coverage:.3}, round trip {round_trip:.3}, adjoint-vs-inverse gap {:.3}, orientation reversed on {:.1} % of SRC",
+            diag.area_preservation,
+            100.0 * orient.reversed
         );
         if !eval_json.is_null() {
             println!(
