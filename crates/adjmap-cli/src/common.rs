@@ -13,10 +13,34 @@ use std::time::Duration;
 
 use crate::args::{Cli, GtArgs};
 
-/// Sets up the global rayon pool with `n` threads (`n ≥ 1`).
+/// Error of a failed write to stdout (see `outln!`).
+#[derive(Debug)]
+pub struct StdoutError(pub std::io::Error);
+
+impl std::fmt::Display for StdoutError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "cannot write to standard output: {}", self.0)
+    }
+}
+
+impl std::error::Error for StdoutError {}
+
+/// Wraps a stdout write error.
+pub fn stdout_error(e: std::io::Error) -> anyhow::Error {
+    anyhow::Error::new(StdoutError(e))
+}
+
+/// Whether `e` is a write to a closed stdout (EPIPE).
+pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.downcast_ref::<StdoutError>()
+        .is_some_and(|s| s.0.kind() == std::io::ErrorKind::BrokenPipe)
+}
+
+/// Sets up the global rayon pool with `n` threads (`n ≥ 1`, already clamped
+/// by [`crate::limits::clamp_threads`]).
 pub fn init_threads(n: usize) -> Result<()> {
     if n == 0 {
-        bail!("--threads must be at least 1");
+        crate::limits::usage!("--threads must be at least 1");
     }
     // Ignore "already initialised" (only happens in tests calling twice).
     let _ = rayon::ThreadPoolBuilder::new()
@@ -195,8 +219,7 @@ pub fn read_any_map(
     path: &Path,
     n_to_expected: Option<usize>,
 ) -> Result<(Vec<u32>, Option<usize>)> {
-    let head =
-        std::fs::read(path).with_context(|| format!("{}: cannot read map file", path.display()))?;
+    let head = mesh_io::read_input(path).context("cannot read map file")?;
     if head.starts_with(b"# adjmap-map") {
         let m = mesh_io::read_map_file(path)?;
         if let Some(n) = n_to_expected {
@@ -234,10 +257,19 @@ pub fn read_point_map(path: &Path, n_src: usize, n_tgt: usize) -> Result<PointMa
     Ok(PointMap::new(t, n_tgt))
 }
 
+/// A piece of a bad input line for an error message: control characters
+/// (NUL, escape sequences) escaped, at most 60 characters.
+pub fn shown(l: &str) -> String {
+    let mut s: String = l.chars().take(60).flat_map(char::escape_debug).collect();
+    if l.chars().count() > 60 {
+        s.push('…');
+    }
+    s
+}
+
 /// Reads a per-vertex scalar field (one finite value per line) of length `n`.
 pub fn read_field(path: &Path, n: usize) -> Result<Vec<f64>> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read field", path.display()))?;
+    let text = mesh_io::read_input_to_string(path).context("cannot read field")?;
     let mut v = Vec::with_capacity(n);
     for (i, line) in text.lines().enumerate() {
         let l = line.trim();
@@ -246,13 +278,19 @@ pub fn read_field(path: &Path, n: usize) -> Result<Vec<f64>> {
         }
         let x: f64 = l.parse().with_context(|| {
             format!(
-                "{}:{}: expected one number, found `{l}`",
+                "{}:{}: expected one number, found `{}`",
                 path.display(),
-                i + 1
+                i + 1,
+                shown(l)
             )
         })?;
         if !x.is_finite() {
-            bail!("{}:{}: non-finite value `{l}`", path.display(), i + 1);
+            bail!(
+                "{}:{}: non-finite value `{}`",
+                path.display(),
+                i + 1,
+                shown(l)
+            );
         }
         v.push(x);
     }
@@ -327,20 +365,28 @@ pub fn ground_truth(gt: &GtArgs, n_src: usize, n_tgt: usize) -> Result<Option<Gr
 
 /// Reads landmark pairs `src tgt` (0-based, whitespace separated, `#` comments).
 pub fn read_landmarks(path: &Path, n_src: usize, n_tgt: usize) -> Result<Vec<(u32, u32)>> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read landmarks", path.display()))?;
+    let text = mesh_io::read_input_to_string(path).context("cannot read landmarks")?;
     let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let l = line.trim();
         if l.is_empty() || l.starts_with('#') {
             continue;
         }
+        if out.len() == crate::limits::MAX_LANDMARKS {
+            bail!(
+                "{}:{}: more than {} landmark pairs (the limit of --landmarks); keep a well-spread subset",
+                path.display(),
+                i + 1,
+                crate::limits::MAX_LANDMARKS
+            );
+        }
         let mut it = l.split_whitespace().map(str::parse::<u32>);
         let (Some(Ok(a)), Some(Ok(b)), None) = (it.next(), it.next(), it.next()) else {
             bail!(
-                "{}:{}: expected `src_vertex tgt_vertex` (two 0-based integers), found `{l}`",
+                "{}:{}: expected `src_vertex tgt_vertex` (two 0-based integers), found `{}`",
                 path.display(),
-                i + 1
+                i + 1,
+                shown(l)
             );
         };
         if a as usize >= n_src || b as usize >= n_tgt {

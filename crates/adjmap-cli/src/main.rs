@@ -8,21 +8,37 @@
 //! Non-scope: numerics (all in the library crates).
 //!
 //! Exit codes: `0` success, `1` bad input (unreadable/invalid files, size
-//! mismatches, numerical failure), `2` usage error (clap). See `docs/CLI.md`.
+//! mismatches, numerical failure), `2` usage error (clap, or an option
+//! outside its limit: [`limits::UsageError`]). A closed stdout (`adjmap eval
+//! --json | head`) ends the command quietly with `0`: every output file is
+//! committed before anything is printed. See `docs/CLI.md`.
+
+/// `println!` that returns an error instead of panicking when stdout is
+/// closed (broken pipe) or fails; use inside functions returning
+/// `anyhow::Result`.
+macro_rules! outln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($t)*).map_err(crate::common::stdout_error)?
+    }};
+}
 
 mod args;
 mod cmd;
 mod common;
+mod limits;
 mod output;
 
 use clap::Parser;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let cli = args::Cli::parse();
-    if let Err(e) = common::init_threads(cli.threads) {
-        eprintln!("error: {}", mesh_io::error_report(e.as_ref()));
-        return ExitCode::from(2);
+    let mut cli = args::Cli::parse();
+    let threads = limits::clamp_threads(cli.threads, cli.quiet)
+        .and_then(|n| common::init_threads(n).map(|()| n));
+    match threads {
+        Ok(n) => cli.threads = n,
+        Err(e) => return report(&e),
     }
     let result = match &cli.command {
         args::Command::Match(a) => cmd::matching::run(&cli, a),
@@ -35,9 +51,21 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(code) => code,
-        Err(e) => {
-            eprintln!("error: {}", mesh_io::error_report(e.as_ref()));
-            ExitCode::from(1)
-        }
+        Err(e) => report(&e),
+    }
+}
+
+/// Prints `e` on stderr and picks the exit code: 2 for a usage error, 0 for
+/// a closed stdout (the reader went away; the outputs are complete), 1 for
+/// everything else.
+fn report(e: &anyhow::Error) -> ExitCode {
+    if common::is_broken_pipe(e) {
+        return ExitCode::SUCCESS;
+    }
+    eprintln!("error: {}", mesh_io::error_report(e.as_ref()));
+    if e.downcast_ref::<limits::UsageError>().is_some() {
+        ExitCode::from(2)
+    } else {
+        ExitCode::from(1)
     }
 }

@@ -104,13 +104,44 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> ConsistencyError {
     }
 }
 
+/// Largest reduced basis size `m` a manifest may ask for.
+pub const MAX_M: usize = 500;
+
 /// Reads and parses a manifest.
 ///
 /// # Errors
-/// [`ConsistencyError::Io`] naming the file for unreadable or malformed JSON.
+/// [`ConsistencyError::Io`] naming the file for unreadable or malformed JSON,
+/// fewer than 2 shapes, `m` outside `3..=MAX_M`, `n_functions` outside `1..=m`.
 pub fn read_manifest(path: &Path) -> Result<CollectionManifest, ConsistencyError> {
-    let text = std::fs::read_to_string(path).map_err(|e| io_err(path, e))?;
+    let text = mesh_io::read_input_to_string(path).map_err(|e| io_err(path, e))?;
     let m: CollectionManifest = serde_json::from_str(&text).map_err(|e| io_err(path, e))?;
+    if m.shapes.len() < 2 {
+        return Err(io_err(
+            path,
+            format!(
+                "\"shapes\" lists {} mesh(es); a collection needs at least 2",
+                m.shapes.len()
+            ),
+        ));
+    }
+    if !(3..=MAX_M).contains(&m.m) {
+        return Err(io_err(
+            path,
+            format!(
+                "\"m\": {} must be in 3..={MAX_M} (eigenpairs per shape)",
+                m.m
+            ),
+        ));
+    }
+    if m.n_functions == 0 || m.n_functions > m.m {
+        return Err(io_err(
+            path,
+            format!(
+                "\"n_functions\": {} must be in 1..=m ({})",
+                m.n_functions, m.m
+            ),
+        ));
+    }
     if let Correspondence::Vts(v) = &m.correspondence {
         if v.len() != m.shapes.len() {
             return Err(io_err(
@@ -134,6 +165,15 @@ pub fn load_collection(
     cache: Option<&BasisCache>,
 ) -> Result<ShapeCollection, ConsistencyError> {
     let dir = manifest_path.parent().unwrap_or(Path::new("."));
+    if manifest.shapes.len() < 2 {
+        return Err(io_err(
+            manifest_path,
+            format!(
+                "{} shape(s); a collection needs at least 2",
+                manifest.shapes.len()
+            ),
+        ));
+    }
     let opts = BasisOptions::default();
     let mut shapes = Vec::new();
     for p in &manifest.shapes {

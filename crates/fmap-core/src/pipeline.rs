@@ -144,6 +144,27 @@ fn scale_cols(m: &mut Mat<f64>, norms: &[f64]) {
     }
 }
 
+/// Most descriptor columns the landmarks of [`compute_descriptors`] add in
+/// total (each landmark's wave kernel map is subsampled more coarsely when
+/// `#landmarks · n_energies / subsample` would exceed it; up to 10 landmarks
+/// with the default 100 energies and subsample 5 are unaffected). Bounds the
+/// descriptor memory to `n · (base + 200)` values and the number of
+/// commutativity operators of the fit, whatever the landmark count.
+pub const MAX_LANDMARK_DESCRIPTOR_COLUMNS: usize = 200;
+
+/// Column step for `n_landmarks` wave kernel maps of `n_energies` columns
+/// each: `subsample`, or coarser so that the total stays within
+/// [`MAX_LANDMARK_DESCRIPTOR_COLUMNS`] (at least one column per landmark).
+fn landmark_step(n_landmarks: usize, n_energies: usize, subsample: usize) -> usize {
+    let s = subsample.max(1);
+    if n_landmarks == 0 {
+        return s;
+    }
+    let per = (MAX_LANDMARK_DESCRIPTOR_COLUMNS / n_landmarks).max(1);
+    // `every(m, step)` keeps ceil(n_energies / step) columns.
+    s.max(n_energies.div_ceil(per)).max(1)
+}
+
 /// Per-vertex descriptors on both shapes (`n_X × m`, `n_Y × m`).
 ///
 /// # Errors
@@ -193,10 +214,13 @@ pub fn compute_descriptors(
                 DescriptorKind::Wks { n } | DescriptorKind::Hks { n } => n,
             };
             let (energies, sigma) = wks_energies(&tb, n, &wopts);
+            // At most MAX_LANDMARK_DESCRIPTOR_COLUMNS columns over all
+            // landmarks: memory O(n · budget), not O(n · #landmarks · n_energies).
+            let step = landmark_step(lms.len(), energies.len(), opts.subsample);
             for l in lms {
                 blocks.push(every(
                     wave_kernel_map(&tb, l as usize, &energies, sigma),
-                    opts.subsample,
+                    step,
                 ));
             }
         }
@@ -555,8 +579,25 @@ pub fn match_shapes_with(
 #[cfg(test)]
 mod tests {
     use super::normalize_columns_l2;
+    use super::{landmark_step, MAX_LANDMARK_DESCRIPTOR_COLUMNS};
     use crate::FmapError;
     use faer::Mat;
+
+    #[test]
+    fn landmark_columns_stay_within_the_budget() {
+        // Few landmarks: the configured subsampling, unchanged.
+        assert_eq!(landmark_step(1, 100, 5), 5);
+        assert_eq!(landmark_step(10, 100, 5), 5);
+        for n in [11, 50, 100, 300, 1380, 100_000] {
+            let step = landmark_step(n, 100, 5);
+            let per = 100usize.div_ceil(step);
+            assert!(per >= 1);
+            assert!(
+                n * per <= MAX_LANDMARK_DESCRIPTOR_COLUMNS.max(n),
+                "{n} landmarks: {per} columns each"
+            );
+        }
+    }
 
     #[test]
     fn columns_get_unit_l2a_norm_and_sizes_are_checked() {

@@ -58,6 +58,7 @@ fn parse_index_lines(
     base: i64,
     n: Option<usize>,
     allow_comments: bool,
+    header_limit: bool,
 ) -> Result<Vec<u32>> {
     let mut out = Vec::with_capacity(data.len() / 2);
     let mut blank_at: Option<usize> = None;
@@ -88,6 +89,32 @@ fn parse_index_lines(
         })?;
         let v0 = v - base;
         let limit = n.unwrap_or(u32::MAX as usize) as i64;
+        if base == 1 && v == 0 {
+            return Err(MeshIoError::parse(
+                file,
+                at,
+                "index 0 in a 1-based file (.vts entries count vertices from 1); \
+                 if this is a 0-based map, do not name it .vts",
+            ));
+        }
+        if v < 0 {
+            return Err(MeshIoError::parse(
+                file,
+                at,
+                format!("negative index {v} (indices are vertex numbers, base {base})"),
+            ));
+        }
+        if header_limit && v0 >= limit {
+            return Err(MeshIoError::parse(
+                file,
+                at,
+                format!(
+                    "entry {} is {v} but the header declares to={limit}: every entry must be below {} (base {base})",
+                    out.len(),
+                    limit + base
+                ),
+            ));
+        }
         if v0 < 0 || v0 >= limit {
             return Err(MeshIoError::IndexOutOfRange {
                 file: file.to_path_buf(),
@@ -102,7 +129,7 @@ fn parse_index_lines(
 }
 
 fn read_file(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).map_err(|e| MeshIoError::io(path, e))
+    crate::read_input(path)
 }
 
 /// Parses a pair list (FAUST_r's `test_pairs_in_this_split.txt`): one pair
@@ -163,7 +190,7 @@ pub fn parse_vts(
     name: impl AsRef<Path>,
     n_vertices: Option<usize>,
 ) -> Result<Vec<u32>> {
-    parse_index_lines(data, name.as_ref(), 1, 1, n_vertices, false)
+    parse_index_lines(data, name.as_ref(), 1, 1, n_vertices, false, false)
 }
 
 /// Reads a `.vts` file; see [`parse_vts`].
@@ -193,7 +220,7 @@ pub fn parse_vertex_map(
     name: impl AsRef<Path>,
     n_target: Option<usize>,
 ) -> Result<Vec<u32>> {
-    parse_index_lines(data, name.as_ref(), 1, 0, n_target, false)
+    parse_index_lines(data, name.as_ref(), 1, 0, n_target, false, false)
 }
 
 /// Reads a plain 0-based vertex map file (e.g. pyFM's `lion2cat`: line `j` is
@@ -282,7 +309,7 @@ pub fn parse_map_file(data: &[u8], name: impl AsRef<Path>) -> Result<MapFile> {
             min_bytes_each: 2,
         });
     }
-    let target = parse_index_lines(rest, file, 2, base as i64, Some(to as usize), true)?;
+    let target = parse_index_lines(rest, file, 2, base as i64, Some(to as usize), true, true)?;
     if target.len() as u64 != from {
         return Err(MeshIoError::parse(
             file,

@@ -86,7 +86,7 @@ pub enum MeshIoError {
         min_bytes_each: u64,
     },
     /// A vertex index (face corner or correspondence entry) outside `0..n`.
-    #[error("{}: {at}: index {index} out of range (valid: 0..{n}, 0-based)", file.display())]
+    #[error("{}: {at}: index {index} (0-based) out of range: only {n} vertices (valid 0-based indices: 0..{n})", file.display())]
     IndexOutOfRange {
         /// File concerned.
         file: PathBuf,
@@ -131,6 +131,25 @@ pub enum MeshIoError {
         /// What was wrong.
         msg: String,
     },
+    /// The path is not a regular file (a character or block device such as
+    /// `/dev/zero`, a FIFO, a socket, a directory): refused before reading.
+    #[error("{}: {kind}, not a regular file; refusing to read it (copy the data into a file first)", file.display())]
+    NotRegularFile {
+        /// File concerned.
+        file: PathBuf,
+        /// What it is instead.
+        kind: String,
+    },
+    /// The file is larger than [`crate::MAX_INPUT_BYTES`].
+    #[error("{}: {bytes} bytes, more than the input limit of {limit} bytes", file.display())]
+    TooLarge {
+        /// File concerned.
+        file: PathBuf,
+        /// Its size (or the bytes read before giving up).
+        bytes: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// A mesh or map handed to a writer/helper is inconsistent (index out of
     /// range, attribute length mismatch, values the format cannot encode).
     #[error("{}: invalid input: {msg}", file.display())]
@@ -155,7 +174,9 @@ impl MeshIoError {
             | MeshIoError::Unsupported { file, .. }
             | MeshIoError::UnknownFormat { file }
             | MeshIoError::Gltf { file, .. }
-            | MeshIoError::InvalidInput { file, .. } => file,
+            | MeshIoError::InvalidInput { file, .. }
+            | MeshIoError::NotRegularFile { file, .. }
+            | MeshIoError::TooLarge { file, .. } => file,
         }
     }
 

@@ -209,7 +209,7 @@ fn load_buffers(
                         )
                     })?;
                     let p = base.join(rel);
-                    std::fs::read(&p).map_err(|e| MeshIoError::io(&p, e))?
+                    crate::read_input(&p)?
                 }
             }
         };
@@ -576,6 +576,16 @@ pub fn parse_gltf(data: &[u8], name: impl AsRef<Path>, base_dir: Option<&Path>) 
             };
             match mode {
                 Mode::Triangles => {
+                    if idx.len() % 3 != 0 {
+                        return Err(gerr(
+                            file,
+                            format!(
+                                "mesh {mi}: TRIANGLES primitive with {} indices, not a multiple of 3 ({} left over); the index accessor is corrupt",
+                                idx.len(),
+                                idx.len() % 3
+                            ),
+                        ));
+                    }
                     for t in idx.chunks_exact(3) {
                         push(t[0], t[1], t[2]);
                     }

@@ -73,6 +73,7 @@ pub mod correspondence;
 mod error;
 mod format;
 pub mod gltf_io;
+mod input;
 pub mod mesh;
 pub mod obj;
 pub mod off;
@@ -95,6 +96,7 @@ pub use correspondence::{
 pub use error::{error_report, Location, MeshIoError, Result};
 pub use format::MeshFormat;
 pub use gltf_io::{parse_gltf, read_gltf_from, write_gltf_to, GltfContainer};
+pub use input::{check_input_file, read_input, read_input_to_string, MAX_INPUT_BYTES};
 pub use mesh::TriMesh;
 pub use obj::{parse_obj, read_obj_from, write_obj_to, write_obj_with_material};
 pub use off::{parse_off, read_off_from, write_off_to};

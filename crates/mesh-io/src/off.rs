@@ -105,6 +105,10 @@ struct Head {
     flags: Flags,
     nv: usize,
     nf: usize,
+    /// Vertices / faces the remaining bytes can hold at the minimal line
+    /// lengths (reservation sizes; ≤ `nv`, `nf`).
+    cap_v: usize,
+    cap_f: usize,
     /// Byte offset of the first body byte (after the counts line).
     body: usize,
     /// Lines consumed by the header.
@@ -177,9 +181,14 @@ fn parse_head(data: &[u8], total_len: u64, file: &Path) -> Result<Head> {
     let (nv, nf) = (counts[0], counts[1]);
     let remaining = total_len.saturating_sub(lines.pos() as u64);
     // A vertex line is at least "0 0 0\n" (6 bytes), a face "3 0 1 2\n" (8).
+    // Counts the file cannot hold even at 2 bytes per element ("0\n") are
+    // hostile and refused here; counts between the two bounds belong to a
+    // malformed body (a 2-vertex face, short vertex lines, a truncated
+    // file), which the body parser reports precisely. Reservations are
+    // capped at what the remaining bytes justify (`Body::new`).
     for (what, claimed, each, other) in [
-        ("vertices", nv, 6u64, 0u64),
-        ("faces", nf, 8, nv.saturating_mul(6)),
+        ("vertices", nv, 2u64, 0u64),
+        ("faces", nf, 2, nv.saturating_mul(2)),
     ] {
         let need = (claimed as u128) * (each as u128) + other as u128;
         if need > remaining as u128 + 1 {
@@ -200,6 +209,8 @@ fn parse_head(data: &[u8], total_len: u64, file: &Path) -> Result<Head> {
         flags,
         nv: nv as usize,
         nf: nf as usize,
+        cap_v: nv.min(remaining / 6 + 1) as usize,
+        cap_f: nf.min(remaining.saturating_sub(nv.saturating_mul(6)) / 8 + 1) as usize,
         body: lines.pos(),
         line: lines.line(),
     })
@@ -223,10 +234,10 @@ impl Body {
     /// Output vectors sized by the (already bounded) counts.
     fn new(h: &Head) -> Self {
         Body {
-            positions: Vec::with_capacity(h.nv),
-            normals: h.flags.normals.then(|| Vec::with_capacity(h.nv)),
-            colors: h.flags.colors.then(|| Vec::with_capacity(h.nv)),
-            faces: Vec::with_capacity(h.nf),
+            positions: Vec::with_capacity(h.cap_v),
+            normals: h.flags.normals.then(|| Vec::with_capacity(h.cap_v)),
+            colors: h.flags.colors.then(|| Vec::with_capacity(h.cap_v)),
+            faces: Vec::with_capacity(h.cap_f),
             vi: 0,
             fi: 0,
             fast: true,
@@ -338,12 +349,23 @@ impl Body {
     fn vertex(&mut self, buf: &[&[u8]], at: Location, h: &Head, file: &Path) -> Result<()> {
         let (i, flags) = (self.vi, h.flags);
         let need = 3 + if flags.normals { 3 } else { 0 } + if flags.texcoords { 2 } else { 0 };
-        if buf.len() < need + if flags.colors { 3 } else { 0 } {
+        let need_all = need + if flags.colors { 3 } else { 0 };
+        if buf.len() < need_all {
+            let layout = [
+                Some("x y z"),
+                flags.normals.then_some("nx ny nz"),
+                flags.colors.then_some("r g b [a]"),
+                flags.texcoords.then_some("u v"),
+            ]
+            .into_iter()
+            .flatten()
+            .collect::<Vec<_>>()
+            .join(" ");
             return Err(MeshIoError::parse(
                 file,
                 at,
                 format!(
-                    "vertex {i}: expected at least {need} numbers, found {}",
+                    "vertex {i}: expected at least {need_all} numbers ({layout}, as the header keyword announces), found {}",
                     buf.len()
                 ),
             ));
@@ -530,7 +552,7 @@ pub(crate) fn read_off_path(path: &Path) -> Result<TriMesh> {
     if let Some(mesh) = stream_off(path) {
         return Ok(mesh);
     }
-    let data = std::fs::read(path).map_err(|e| MeshIoError::io(path, e))?;
+    let data = crate::read_input(path)?;
     parse_off(&data, path)
 }
 

@@ -186,6 +186,8 @@ impl Body {
             flags,
             nv: 0,
             nf: 0,
+            cap_v: 0,
+            cap_f: 0,
             body: 0,
             line: 0,
         })

@@ -989,7 +989,7 @@ pub(crate) fn read_ply_path(path: &Path) -> Result<TriMesh> {
     if let Some(mesh) = stream_ply(path) {
         return Ok(mesh);
     }
-    let data = std::fs::read(path).map_err(|e| MeshIoError::io(path, e))?;
+    let data = crate::read_input(path)?;
     parse_ply(&data, path)
 }
 

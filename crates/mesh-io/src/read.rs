@@ -69,7 +69,9 @@ pub fn read_mesh_with(
     options: ReadOptions,
 ) -> Result<TriMesh> {
     let path = path.as_ref();
-    let read = || std::fs::read(path).map_err(|e| MeshIoError::io(path, e));
+    // Devices, FIFOs and oversized files are refused before any read.
+    crate::check_input_file(path)?;
+    let read = || crate::read_input(path);
     let mesh = match format {
         // Streaming readers (same results and errors as parse_off/parse_ply).
         MeshFormat::Off => crate::off::read_off_path(path)?,

@@ -109,9 +109,17 @@ impl ValidationReport {
     }
 
     /// Short descriptions of every defect found (empty for a clean mesh).
-    /// Boundaries and multiple components are not defects.
+    /// Boundaries and multiple components are not defects; a mesh without
+    /// faces (empty, or a point cloud) is.
     pub fn problems(&self) -> Vec<String> {
         let mut p = Vec::new();
+        if self.n_faces == 0 {
+            p.push(if self.n_vertices == 0 {
+                "empty mesh (0 vertices, 0 faces)".to_string()
+            } else {
+                "no faces (a point cloud, not a surface)".to_string()
+            });
+        }
         let mut add = |n: usize, what: &str| {
             if n > 0 {
                 p.push(format!("{n} {what}"));

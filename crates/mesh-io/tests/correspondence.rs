@@ -8,18 +8,20 @@ use proptest::prelude::*;
 fn vts_is_one_based_with_crlf_and_trailing_blank_lines() {
     let v = parse_vts(b"3\r\n1\r\n 2 \r\n\r\n\n", "a.vts", Some(3)).unwrap();
     assert_eq!(v, vec![2, 0, 1]);
+    // A 0 in a 1-based file says so (issue #18 row 18: it used to read
+    // "index -1 out of range").
     let e = parse_vts(b"1\n0\n", "a.vts", None).unwrap_err();
     assert!(
         matches!(
             e,
-            MeshIoError::IndexOutOfRange {
-                index: -1,
+            MeshIoError::Parse {
                 at: Location::Line(2),
                 ..
             }
         ),
         "{e}"
     );
+    assert!(e.to_string().contains("index 0 in a 1-based file"), "{e}");
     let e = parse_vts(b"1\n4\n", "a.vts", Some(3)).unwrap_err();
     assert!(matches!(
         e,
@@ -154,4 +156,18 @@ proptest! {
         write_map_file(&p, &m).unwrap();
         prop_assert_eq!(read_map_file(&p).unwrap(), m);
     }
+}
+
+/// Issue #18 row 18: an entry beyond the header's `to=` names the header.
+#[test]
+fn map_file_entry_beyond_header_to_names_the_header() {
+    let e = parse_map_file(b"# adjmap-map v1 from=2 to=10 base=0\n3\n12\n", "h.map").unwrap_err();
+    let m = e.to_string();
+    assert!(m.contains("h.map") && m.contains("line 3"), "{m}");
+    assert!(
+        m.contains("entry 1 is 12 but the header declares to=10"),
+        "{m}"
+    );
+    let e = parse_vertex_map(b"0\n-4\n", "m.txt", Some(3)).unwrap_err();
+    assert!(e.to_string().contains("negative index -4"), "{e}");
 }

@@ -235,3 +235,27 @@ fn writer_colors_normals_and_f32_rounding() {
         Err(MeshIoError::InvalidInput { .. })
     ));
 }
+
+/// Issue #18 row 14: a TRIANGLES primitive whose index count is not a
+/// multiple of 3 is an error, not silently truncated.
+#[test]
+fn triangle_index_count_not_a_multiple_of_3_is_an_error() {
+    let uri = format!(
+        "data:application/octet-stream;base64,{}",
+        b64(&tri_buffer())
+    );
+    // Non-indexed mesh 1 has 3 positions (fine); make mesh 0's index
+    // accessor count 2 (its view holds 3 u16 indices).
+    let d = doc(&uri, "").replace(
+        r#"{"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}"#,
+        r#"{"bufferView":1,"componentType":5123,"count":2,"type":"SCALAR"}"#,
+    );
+    assert!(d.contains(r#""count":2"#));
+    let e = err(d.as_bytes());
+    assert!(matches!(e, MeshIoError::Gltf { .. }), "{e}");
+    let m = e.to_string();
+    assert!(
+        m.contains("2 indices, not a multiple of 3 (2 left over)"),
+        "{m}"
+    );
+}

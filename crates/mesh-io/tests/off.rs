@@ -96,10 +96,10 @@ fn hostile_counts_fail_before_allocating() {
 fn truncated_and_malformed() {
     assert!(matches!(err(b""), MeshIoError::Truncated { .. }));
     assert!(matches!(err(b"OFF\n"), MeshIoError::Truncated { .. }));
-    assert!(matches!(
-        err(b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n"),
-        MeshIoError::HostileCount { .. }
-    ));
+    // A missing face is reported as truncation (the count is plausible for
+    // the file size; only absurd counts are `HostileCount`).
+    let e = err(b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n");
+    assert!(matches!(e, MeshIoError::Truncated { .. }), "{e}");
     let e = err(b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n# padding comment, long enough\n");
     assert!(
         matches!(
@@ -183,4 +183,40 @@ fn writer_emits_variant_keyword() {
     m.faces.push([0, 1, 9]);
     let e = mesh_io::write_off_to(Vec::new(), &m, "w.off").unwrap_err();
     assert!(matches!(e, MeshIoError::InvalidInput { .. }));
+}
+
+/// Issue #18 row 18: messages that name the actual problem.
+#[test]
+fn malformed_body_messages_name_the_problem() {
+    // A 2-vertex face: said so, not "header claims 1 faces, but only 24 bytes remain".
+    let e = err(b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n");
+    assert!(
+        e.to_string()
+            .contains("face 0: 2 vertices (need at least 3)"),
+        "{e}"
+    );
+    // COFF with colourless vertex lines: the count includes the colour.
+    let e = err(b"COFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    let m = e.to_string();
+    assert!(
+        m.contains("expected at least 6 numbers (x y z r g b [a]") && m.contains("found 3"),
+        "{m}"
+    );
+    // Short vertex lines with a plausible count: the short line is named.
+    let e = err(b"OFF\n3 1 0\n0 0\n1 0\n0 1\n3 0 1 2\n");
+    assert!(
+        matches!(
+            e,
+            MeshIoError::Parse {
+                at: mesh_io::Location::Line(3),
+                ..
+            }
+        ),
+        "{e}"
+    );
+    // Absurd counts still fail before allocating.
+    assert!(matches!(
+        err(b"OFF\n3 1000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+        MeshIoError::HostileCount { .. }
+    ));
 }

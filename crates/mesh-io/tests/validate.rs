@@ -123,3 +123,14 @@ fn report_serializes() {
     fn assert_ser<T: serde::Serialize>(_: &T) {}
     assert_ser(&validate(&common::grid(1, 1)));
 }
+
+/// Issue #18 row 12: an empty mesh and a point cloud are not "clean".
+#[test]
+fn empty_and_faceless_meshes_are_problems() {
+    let empty = mesh_io::TriMesh::default();
+    let p = mesh_io::validate(&empty).problems();
+    assert_eq!(p, vec!["empty mesh (0 vertices, 0 faces)".to_string()]);
+    let pts = mesh_io::TriMesh::new(vec![[0.0; 3], [1.0, 0.0, 0.0]], vec![]);
+    let p = mesh_io::validate(&pts).problems();
+    assert!(p[0].starts_with("no faces"), "{p:?}");
+}

@@ -52,6 +52,21 @@ pub enum VizError {
     /// A face references a vertex that does not exist.
     #[error("a face references a vertex index out of range")]
     BadIndex,
+    /// The requested image is empty or larger than [`render::MAX_RENDER_PIXELS`]
+    /// (after supersampling).
+    #[error("image size {width}×{height} with {supersample}× supersampling is empty or too large (at most {max} pixels per side and {max_pixels} pixels after supersampling)")]
+    ImageSize {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+        /// Supersampling factor.
+        supersample: u32,
+        /// Largest side after supersampling.
+        max: u32,
+        /// Largest pixel count after supersampling.
+        max_pixels: u64,
+    },
     /// PNG encoding failed.
     #[error("PNG encoding failed: {0}")]
     Encode(String),

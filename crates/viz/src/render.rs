@@ -41,6 +41,27 @@ pub enum Shading {
     Flat,
 }
 
+/// Largest side of the supersampled frame buffer [`render_mesh`] accepts.
+pub const MAX_RENDER_SIDE: u32 = 32_768;
+/// Largest pixel count of the supersampled frame buffer (2³⁰ ≈ 1.07e9
+/// pixels, ≈ 34 GiB of buffers at [`BYTES_PER_SUPERSAMPLED_PIXEL`]; callers
+/// check their memory budget first with [`render_memory_estimate`]).
+pub const MAX_RENDER_PIXELS: u64 = 1 << 30;
+/// Bytes held per supersampled pixel while rendering: depth (8), the
+/// visible face and barycentrics (24), the colour buffer (3) rounded up.
+pub const BYTES_PER_SUPERSAMPLED_PIXEL: u64 = 36;
+
+/// Peak bytes [`render_mesh`] needs for a `width × height` image at
+/// supersampling `ss` (frame buffers plus the downsampled RGB image),
+/// excluding the mesh itself. Saturates instead of overflowing.
+pub fn render_memory_estimate(width: u32, height: u32, ss: u32) -> u64 {
+    let ss = ss.max(1) as u64;
+    let px = (width as u64).saturating_mul(height as u64);
+    px.saturating_mul(ss * ss)
+        .saturating_mul(BYTES_PER_SUPERSAMPLED_PIXEL)
+        .saturating_add(px.saturating_mul(4))
+}
+
 /// Rendering options; `Default` gives a 512 × 512 smooth-shaded front view
 /// with viridis colours and 2× supersampling.
 #[derive(Clone, Debug)]
@@ -149,7 +170,26 @@ pub fn render_mesh(
         return Err(VizError::BadIndex);
     }
     let ss = opts.supersample.max(1);
-    let (w, h) = (opts.width * ss, opts.height * ss);
+    let (w, h) = match (opts.width.checked_mul(ss), opts.height.checked_mul(ss)) {
+        (Some(w), Some(h))
+            if opts.width > 0
+                && opts.height > 0
+                && w <= MAX_RENDER_SIDE
+                && h <= MAX_RENDER_SIDE
+                && w as u64 * h as u64 <= MAX_RENDER_PIXELS =>
+        {
+            (w, h)
+        }
+        _ => {
+            return Err(VizError::ImageSize {
+                width: opts.width,
+                height: opts.height,
+                supersample: ss,
+                max: MAX_RENDER_SIDE,
+                max_pixels: MAX_RENDER_PIXELS,
+            })
+        }
+    };
     let frame = camera_frame(opts.view, opts.up);
 
     // Camera-space positions, centred and scaled to fit.

@@ -11,6 +11,9 @@ use crate::common;
 /// Runs `adjmap basis`.
 pub fn run(cli: &Cli, a: &BasisArgs) -> Result<ExitCode> {
     let clock = std::time::Instant::now();
+    if a.k == 0 || a.k > crate::limits::MAX_K {
+        crate::limits::usage!("-k {}: must be in 1..={}", a.k, crate::limits::MAX_K);
+    }
     let mesh = common::load_mesh(&a.mesh)?;
     let pb = common::spinner(
         cli,
@@ -20,14 +23,14 @@ pub fn run(cli: &Cli, a: &BasisArgs) -> Result<ExitCode> {
     pb.finish_and_clear();
     let seconds = clock.elapsed().as_secs_f64();
     if cli.json {
-        println!(
+        outln!(
             "{}",
             json!({ "mesh": a.mesh.display().to_string(), "n_vertices": mesh.n_vertices(), "k": b.k(),
                 "eigenvalues": b.eigenvalues, "report": rep, "seconds": seconds,
                 "cache_dir": (!cli.no_cache).then(|| common::cache_dir(cli).display().to_string()) })
         );
     } else {
-        println!(
+        outln!(
             "{}: {} vertices, k = {} ({}{})",
             a.mesh.display(),
             mesh.n_vertices(),
@@ -35,7 +38,7 @@ pub fn run(cli: &Cli, a: &BasisArgs) -> Result<ExitCode> {
             rep.method,
             if rep.from_cache { ", from cache" } else { "" }
         );
-        println!(
+        outln!(
             "max residual {:.2e} (relative {:.2e}, tolerance {:.0e}{}), near-zero eigenvalues {}",
             rep.max_residual,
             rep.max_relative_residual,
@@ -48,9 +51,9 @@ pub fn run(cli: &Cli, a: &BasisArgs) -> Result<ExitCode> {
             rep.near_zero_eigenvalues
         );
         for (i, l) in b.eigenvalues.iter().enumerate() {
-            println!("lambda_{i:<3} {l:.6e}");
+            outln!("lambda_{i:<3} {l:.6e}");
         }
-        println!("{seconds:.2} s");
+        outln!("{seconds:.2} s");
     }
     Ok(ExitCode::SUCCESS)
 }

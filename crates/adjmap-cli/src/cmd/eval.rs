@@ -13,6 +13,9 @@ use crate::{cmd::matching::eval_params, common, output};
 /// Runs `adjmap eval`.
 pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
     let clock = std::time::Instant::now();
+    if let Some(p) = &a.plot {
+        output::check_extension("--plot", p, output::CURVE_EXTENSIONS)?;
+    }
     let src = common::load_mesh(&a.src)?;
     let tgt = common::load_mesh(&a.tgt)?;
     let (n_src, n_tgt) = (src.n_vertices(), tgt.n_vertices());
@@ -45,35 +48,40 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
             .file_name()
             .map(|s| s.to_string_lossy().into_owned())
             .unwrap_or_default();
-        output::write_curve(p, &r.curve, &label)?;
+        let mut set = output::OutputSet::new();
+        output::write_curve(&mut set, p, &r.curve, &label)?;
+        set.commit()?;
     }
     let seconds = clock.elapsed().as_secs_f64();
     if cli.json {
         let mut v = serde_json::to_value(&r)?;
         v["seconds"] = json!(seconds);
-        println!("{v}");
+        outln!("{v}");
     } else {
-        println!("evaluated {} ground-truth pairs", r.n_evaluated);
-        println!(
+        outln!("evaluated {} ground-truth pairs", r.n_evaluated);
+        outln!(
             "mean geodesic error {:.4} (units of sqrt(area) of TGT)",
             r.mean_geodesic_error
         );
-        println!(
+        outln!(
             "AUC {:.4}, coverage {:.4}, bijectivity {:.4}, smoothness {:.4}",
-            r.auc, r.coverage, r.bijectivity, r.smoothness
+            r.auc,
+            r.coverage,
+            r.bijectivity,
+            r.smoothness
         );
         if let (Some(ms), Some(mt), Some(f)) = (
             r.mean_symmetric_error,
             r.mean_symmetry_tolerant_error,
             r.flipped,
         ) {
-            println!(
+            outln!(
                 "symmetric ground truth: error {ms:.4}, symmetry-tolerant error {mt:.4}, flipped: {}",
                 if f { "yes" } else { "no" }
             );
         }
         if let Some(p) = &a.plot {
-            println!("accuracy curve: {}", p.display());
+            outln!("accuracy curve: {}", p.display());
         }
     }
     Ok(ExitCode::SUCCESS)

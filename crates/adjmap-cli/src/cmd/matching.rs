@@ -30,6 +30,7 @@ use std::time::Instant;
 
 use crate::args::{Cli, MatchArgs, MethodArg, RecoveryArg, RefineArg, UpArg};
 use crate::common;
+use crate::limits::{usage, MAX_K, MAX_K_INIT, MAX_K_INIT_ADJOINT};
 use crate::output;
 
 /// Runs `adjmap match`.
@@ -41,6 +42,15 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         stages.insert(name.into(), json!(t.elapsed().as_secs_f64()));
     };
 
+    // Limits that do not depend on the input: usage errors before any work.
+    check_k_options(a)?;
+    if a.out.exists() && !a.out.is_dir() {
+        usage!(
+            "-o {}: exists and is not a directory; --out names the output directory",
+            a.out.display()
+        );
+    }
+
     let t = Instant::now();
     let pb = common::spinner(cli, "loading meshes");
     let src = common::load_mesh(&a.src)?;
@@ -51,35 +61,28 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         Some(p) => common::read_landmarks(p, n_src, n_tgt)?,
         None => Vec::new(),
     };
-    if a.k_init == 0 || a.k_final < a.k_init {
-        anyhow::bail!(
-            "need 0 < --k-init ≤ --k-final (got {} and {})",
-            a.k_init,
-            a.k_final
-        );
-    }
     stage("load", t);
 
     let zoom = a.refine == RefineArg::Zoomout;
-    // ZoomOut needs k_final; the flip check of the pipeline methods needs
-    // 2·k_init; the raw estimators only k_init.
-    let k_basis = if zoom {
-        a.k_final
-    } else if a.method.is_pipeline() {
-        2 * a.k_init
-    } else {
-        a.k_init
+    let k_basis = basis_size(a);
+    // k against the meshes: refused (not silently cut) like `adjmap basis`.
+    for (path, n) in [(&a.src, n_src), (&a.tgt, n_tgt)] {
+        if k_basis > n {
+            anyhow::bail!(
+                "{}: {} needs {k_basis} eigenpairs but the mesh has only {n} vertices; lower {}",
+                path.display(),
+                k_option_text(a),
+                if zoom { "--k-final" } else { "--k-init" }
+            );
+        }
     }
-    .max(a.k_init)
-    .min(n_src)
-    .min(n_tgt);
     let t = Instant::now();
     pb.set_message(format!("eigenbases (k = {k_basis})"));
     let (bx, rep_x) = common::basis(cli, &tgt, &a.tgt, k_basis)?;
     let (by, rep_y) = common::basis(cli, &src, &a.src, k_basis)?;
     stage("basis", t);
-    let k_init = a.k_init.min(k_basis);
-    let k_final = if zoom { a.k_final.min(k_basis) } else { k_init };
+    let k_init = a.k_init;
+    let k_final = if zoom { a.k_final } else { k_init };
 
     // Landmarks as (x, y) = (tgt, src).
     let lm_xy: Vec<(u32, u32)> = landmarks.iter().map(|&(s, t)| (t, s)).collect();
@@ -230,20 +233,24 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
 
     let t = Instant::now();
     pb.set_message("writing outputs");
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("{}: cannot create output directory", a.out.display()))?;
-    output::write_maps(&a.out, &t_yx)?;
+    // Every output is staged and renamed into place only at the end (see
+    // `output::OutputSet`): a failure leaves nothing new behind.
+    let mut set = output::OutputSet::new();
+    set.dir(&a.out)?;
+    output::write_maps(&mut set, &a.out, &t_yx)?;
     output::write_matrix(
+        &mut set,
         &a.out.join("C_tgt_to_src.txt"),
         &c_xy.c,
         "C_{X,Y}: L2(TGT) -> L2(SRC), k_SRC x k_TGT, induced by T: SRC -> TGT",
     )?;
     output::write_matrix(
+        &mut set,
         &a.out.join("C_src_to_tgt.txt"),
         &c_yx.c,
         "C_{Y,X}: L2(SRC) -> L2(TGT), k_TGT x k_SRC, induced by T': TGT -> SRC",
     )?;
-    output::write_vertex_map_reverse(&a.out, &t_xy)?;
+    output::write_vertex_map_reverse(&mut set, &a.out, &t_xy)?;
     let mut pictures = Vec::new();
     if !a.no_pictures {
         pb.set_message("pictures");
@@ -251,7 +258,8 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
             UpArg::Y => viz::render::UpAxis::Y,
             UpArg::Z => viz::render::UpAxis::Z,
         };
-        pictures = output::write_correspondence_pictures(&a.out, &src, &tgt, &t_yx.target, up)?;
+        pictures =
+            output::write_correspondence_pictures(&mut set, &a.out, &src, &tgt, &t_yx.target, up)?;
     }
     stage("write", t);
 
@@ -268,7 +276,7 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
             back_map: Some(&t_xy),
         };
         let r = eval::evaluate(&input, &eval_params(a.gt.samples, n_src, par))?;
-        output::write_curve(&a.out.join("accuracy.svg"), &r.curve, "adjmap")?;
+        output::write_curve(&mut set, &a.out.join("accuracy.svg"), &r.curve, "adjmap")?;
         eval_json = serde_json::to_value(&r)?;
         stage("eval", t);
     }
@@ -303,7 +311,8 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         "stage_seconds": stages,
         "seconds": seconds,
     });
-    output::write_json(&a.out.join("summary.json"), &summary)?;
+    output::write_json(&mut set, &a.out.join("summary.json"), &summary)?;
+    set.commit()?;
     let mut line = json!({ "coverage": coverage, "seconds": seconds, "out": a.out.display().to_string(),
         "bijectivity": surjectivity, "round_trip": round_trip,
         "area_preservation_gap": diag.area_preservation, "conformality_gap": diag.conformality,
@@ -313,9 +322,9 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         line["auc"] = eval_json["auc"].clone();
     }
     if cli.json {
-        println!("{line}");
+        outln!("{line}");
     } else {
-        println!(
+        outln!(
             "wrote {} (map.map, map.vts, map.txt, map_tgt_to_src.map, C_*.txt, summary.json{})",
             a.out.display(),
             if pictures.is_empty() {
@@ -327,12 +336,12 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
                 )
             }
         );
-        println!(
+        outln!(
             "coverage {coverage:.3}, round trip {round_trip:.3}, adjoint-vs-inverse gap {:.3}",
             diag.area_preservation
         );
         if !eval_json.is_null() {
-            println!(
+            outln!(
                 "mean geodesic error {:.4} (units of sqrt(area) of TGT), AUC {:.3}",
                 eval_json["mean_geodesic_error"]
                     .as_f64()
@@ -340,7 +349,7 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
                 eval_json["auc"].as_f64().unwrap_or(f64::NAN)
             );
         }
-        println!("{seconds:.2} s");
+        outln!("{seconds:.2} s");
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -350,6 +359,55 @@ fn value_name(v: impl clap::ValueEnum) -> String {
     v.to_possible_value()
         .map(|p| p.get_name().to_string())
         .unwrap_or_default()
+}
+
+/// Eigenpairs needed per shape: ZoomOut needs `k_final`; the flip check
+/// of the pipeline methods `2·k_init`; the raw estimators only `k_init`.
+fn basis_size(a: &MatchArgs) -> usize {
+    if a.refine == RefineArg::Zoomout {
+        a.k_final
+    } else if a.method.is_pipeline() {
+        2 * a.k_init
+    } else {
+        a.k_init
+    }
+    .max(a.k_init)
+}
+
+/// The k options as given, for messages.
+fn k_option_text(a: &MatchArgs) -> String {
+    if a.refine == RefineArg::Zoomout {
+        format!("--k-final {}", a.k_final)
+    } else if a.method.is_pipeline() {
+        format!("--k-init {} (2·k_init for the flip check)", a.k_init)
+    } else {
+        format!("--k-init {}", a.k_init)
+    }
+}
+
+/// Usage limits of the k options (independent of the meshes): `1 ≤ k_init
+/// ≤ MAX_K_INIT` (the dense-solve limit of the fits), `k_init ≤ k_final ≤
+/// MAX_K`.
+fn check_k_options(a: &MatchArgs) -> Result<()> {
+    let (max, why) = if a.method == MethodArg::Adjoint {
+        (
+            MAX_K_INIT_ADJOINT,
+            "--method adjoint solves 2·k_init² unknowns densely, six times",
+        )
+    } else {
+        (MAX_K_INIT, "the cost of the initial fit grows like k_init⁴")
+    };
+    if a.k_init == 0 || a.k_init > max {
+        usage!("--k-init {}: must be in 1..={max} ({why})", a.k_init);
+    }
+    if a.k_final < a.k_init || a.k_final > MAX_K {
+        usage!(
+            "--k-final {}: must be in --k-init..={MAX_K} ({}..={MAX_K})",
+            a.k_final,
+            a.k_init
+        );
+    }
+    Ok(())
 }
 
 /// ICP or no refinement of a `k_init` map `C_{X,Y}`; returns the map and,

@@ -9,6 +9,10 @@ use crate::common;
 
 /// Runs `adjmap render`.
 pub fn run(cli: &Cli, a: &RenderArgs) -> Result<ExitCode> {
+    // Limits and the output format before any work.
+    let o_default = RenderOptions::default();
+    crate::limits::check_render_size(a.size, o_default.supersample)?;
+    crate::output::check_extension("-o", &a.out, &["png"])?;
     let mesh = mesh_io::read_mesh(&a.mesh).context("cannot read mesh")?;
     mesh_io::check_finite(&mesh, &a.mesh)?;
     let field = a
@@ -16,7 +20,7 @@ pub fn run(cli: &Cli, a: &RenderArgs) -> Result<ExitCode> {
         .as_ref()
         .map(|p| common::read_field(p, mesh.n_vertices()))
         .transpose()?;
-    let mut o = RenderOptions::default();
+    let mut o = o_default;
     o.width = a.size;
     o.height = a.size;
     o.view = match a.view {
@@ -30,15 +34,16 @@ pub fn run(cli: &Cli, a: &RenderArgs) -> Result<ExitCode> {
     };
     let img = render_mesh(&mesh, field.as_deref(), &o)
         .with_context(|| format!("{}: rendering", a.mesh.display()))?;
-    img.save_png(&a.out)
-        .with_context(|| format!("{}: cannot write PNG", a.out.display()))?;
+    let mut set = crate::output::OutputSet::new();
+    set.write(&a.out, |p| Ok(img.save_png(p)?))?;
+    set.commit()?;
     if cli.json {
-        println!(
+        outln!(
             "{}",
             serde_json::json!({ "out": a.out.display().to_string(), "width": a.size, "height": a.size })
         );
     } else {
-        println!("wrote {}", a.out.display());
+        outln!("wrote {}", a.out.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -60,6 +60,7 @@ fn push_forward(f: &[Vec<f64>], t: &[u32], tgt: &TriMesh) -> Vec<Vec<f64>> {
 /// references `texture` (`map_Kd`, path relative to the OBJ when possible),
 /// both atomically.
 fn write_textured_obj(
+    set: &mut crate::output::OutputSet,
     out: &std::path::Path,
     mesh: &TriMesh,
     texture: &std::path::Path,
@@ -78,7 +79,7 @@ fn write_textured_obj(
         "# written by adjmap transfer\nnewmtl adjmap\nKa 1 1 1\nKd 1 1 1\nmap_Kd {}\n",
         tex.display()
     );
-    crate::output::write_bytes(&mtl, text.as_bytes())?;
+    set.write_bytes(&mtl, text.as_bytes())?;
     let mtl_name = mtl
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
@@ -86,11 +87,75 @@ fn write_textured_obj(
     let mut buf = Vec::new();
     mesh_io::write_obj_with_material(&mut buf, mesh, out, Some((&mtl_name, "adjmap")))
         .with_context(|| format!("{}: cannot write", out.display()))?;
-    crate::output::write_bytes(out, &buf)
+    set.write_bytes(out, &buf)
+}
+
+/// Output formats of `transfer`: checked before any work (usage error).
+fn check_output(a: &TransferArgs) -> Result<()> {
+    let allowed: &[&str] = if a.uv {
+        &["ply", "gltf", "glb", "obj"]
+    } else {
+        &["ply", "gltf", "glb"]
+    };
+    let is_obj = a
+        .out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
+    if is_obj && !a.uv {
+        crate::limits::usage!(
+            "-o {}: OBJ keeps no per-vertex colours readable by most tools; write .ply, .gltf or .glb (.obj only with --uv)",
+            a.out.display()
+        );
+    }
+    crate::output::check_extension("-o", &a.out, allowed)?;
+    if a.texture.is_some() && !is_obj {
+        crate::limits::usage!(
+            "-o {}: --texture needs an .obj output (the image is referenced from <out>.mtl)",
+            a.out.display()
+        );
+    }
+    Ok(())
+}
+
+/// Why `t` (read from `map`) is neither a map SRC → TGT nor TGT → SRC.
+fn misfit(
+    map: &std::path::Path,
+    t: &[u32],
+    n_to: Option<usize>,
+    n_src: usize,
+    n_tgt: usize,
+) -> String {
+    let m = map.display();
+    let direction = |len: usize, n_into: usize, from: &str, into: &str| -> Option<String> {
+        if t.len() != len {
+            return None;
+        }
+        if let Some(n) = n_to.filter(|&n| n != n_into) {
+            return Some(format!(
+                "{m}: as a map {from} → {into}: its header says to={n} but {into} has {n_into} vertices"
+            ));
+        }
+        t.iter().position(|&x| x as usize >= n_into).map(|i| {
+            format!(
+                "{m}: as a map {from} → {into}: entry {i} (line {}) is {} but {into} has only {n_into} vertices (0-based indices 0..{n_into})",
+                i + 1,
+                t[i]
+            )
+        })
+    };
+    direction(n_src, n_tgt, "SRC", "TGT")
+        .or_else(|| direction(n_tgt, n_src, "TGT", "SRC"))
+        .unwrap_or_else(|| {
+            format!(
+                "{m}: {} entries, but SRC has {n_src} and TGT {n_tgt} vertices (a map has one entry per vertex of its source); pass the meshes the map was computed for",
+                t.len()
+            )
+        })
 }
 
 /// Runs `adjmap transfer`.
 pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
+    check_output(a)?;
     let src = common::load_mesh(&a.src)?;
     let mut tgt = common::load_mesh(&a.tgt)?;
     let (n_src, n_tgt) = (src.n_vertices(), tgt.n_vertices());
@@ -109,11 +174,7 @@ pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
     {
         true
     } else {
-        bail!(
-            "{}: {} entries does not fit SRC ({n_src} vertices) → TGT ({n_tgt} vertices) or the reverse; pass the meshes the map was computed for",
-            a.map.display(),
-            t.len()
-        );
+        bail!("{}", misfit(&a.map, &t, n_to, n_src, n_tgt));
     };
     let (values, dim): (Vec<Vec<f64>>, usize) = match &a.function {
         Some(p) => (common::read_field(p, n_src)?.into_iter().map(|v| vec![v]).collect(), 1),
@@ -132,6 +193,8 @@ pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
             ),
         },
     };
+    // All outputs (mesh, values, material) are written as one set.
+    let mut set = crate::output::OutputSet::new();
     let out: Vec<Vec<f64>> = if tgt_to_src {
         if t.len() != n_tgt || t.iter().any(|&y| y as usize >= n_src) {
             bail!(
@@ -156,7 +219,7 @@ pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
         ));
         let vp = a.out.with_extension("values.txt");
         let text: String = f.iter().map(|v| format!("{v:e}\n")).collect();
-        std::fs::write(&vp, text).with_context(|| format!("{}: cannot write", vp.display()))?;
+        set.write_bytes(&vp, text.as_bytes())?;
     } else {
         tgt.colors = Some(
             out.iter()
@@ -164,37 +227,18 @@ pub fn run(cli: &Cli, a: &TransferArgs) -> Result<ExitCode> {
                 .collect(),
         );
     }
-    let is_obj = a
-        .out
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
-    if dim != 2 && is_obj {
-        bail!(
-            "{}: OBJ keeps no per-vertex colours readable by most tools; write .ply, .gltf or .glb",
-            a.out.display()
-        );
+    match &a.texture {
+        Some(tex) => write_textured_obj(&mut set, &a.out, &tgt, tex)?,
+        None => set.write(&a.out, |p| Ok(mesh_io::write_mesh(p, &tgt)?))?,
     }
-    match (&a.texture, is_obj) {
-        (Some(tex), true) => write_textured_obj(&a.out, &tgt, tex)?,
-        (Some(_), false) => bail!(
-            "{}: --texture needs an .obj output (the image is referenced from <out>.mtl)",
-            a.out.display()
-        ),
-        (None, _) => mesh_io::write_mesh(&a.out, &tgt).with_context(|| {
-            format!(
-                "{}: cannot write mesh (use .ply, .gltf or .glb{})",
-                a.out.display(),
-                if dim == 2 { ", or .obj" } else { "" }
-            )
-        })?,
-    }
+    set.commit()?;
     if cli.json {
-        println!(
+        outln!(
             "{}",
             serde_json::json!({ "out": a.out.display().to_string(), "direction": if tgt_to_src { "pull-back (map TGT -> SRC)" } else { "push-forward (map SRC -> TGT)" } })
         );
     } else {
-        println!("wrote {}", a.out.display());
+        outln!("wrote {}", a.out.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -54,17 +54,52 @@ fn clean_paths(path: &Path, out: Option<&PathBuf>) -> (PathBuf, PathBuf) {
 }
 
 /// Runs `adjmap validate`.
+///
+/// Every file is reported, also after an unreadable one (which counts as a
+/// problem: exit 1, and an `"error"` entry with `--json`). With `--fix` the
+/// cleaned meshes and re-indexings of all inputs are written as one set
+/// after the last file was checked; two inputs whose outputs would have the
+/// same name are a usage error (exit 2) before anything is read, and a mesh
+/// that has no faces left after cleaning is not written.
 pub fn run(cli: &Cli, a: &ValidateArgs) -> Result<ExitCode> {
+    if a.fix {
+        let mut seen = std::collections::HashMap::new();
+        for path in &a.meshes {
+            let (mp, _) = clean_paths(path, a.out.as_ref());
+            if let Some(first) = seen.insert(mp.clone(), path) {
+                crate::limits::usage!(
+                    "--fix: {} and {} would both be cleaned into {}; fix them in separate runs or with different -o",
+                    first.display(),
+                    path.display(),
+                    mp.display()
+                );
+            }
+        }
+    }
     let mut all_ok = true;
     let mut reports = Vec::new();
+    let mut set = crate::output::OutputSet::new();
     for path in &a.meshes {
-        let mesh = mesh_io::read_mesh(path).context("cannot read mesh")?;
+        let mesh = match mesh_io::read_mesh(path).context("cannot read mesh") {
+            Ok(m) => m,
+            Err(e) => {
+                let msg = mesh_io::error_report(e.as_ref());
+                if cli.json {
+                    reports.push(json!({ "mesh": path.display().to_string(), "error": msg }));
+                } else {
+                    outln!("{}: unreadable", path.display());
+                    outln!("  problem: {msg}");
+                }
+                all_ok = false;
+                continue;
+            }
+        };
         let r = mesh_io::validate(&mesh);
         let problems = r.problems();
         let mut entry =
             json!({ "mesh": path.display().to_string(), "report": r, "problems": problems });
         if !cli.json {
-            println!(
+            outln!(
                 "{}: {} vertices, {} faces, {} components, {} boundary loops, genus {}",
                 path.display(),
                 r.n_vertices,
@@ -76,40 +111,50 @@ pub fn run(cli: &Cli, a: &ValidateArgs) -> Result<ExitCode> {
                     .unwrap_or_else(|| "n/a".into())
             );
             if problems.is_empty() {
-                println!("  ok");
+                outln!("  ok");
             }
             for p in &problems {
-                println!("  problem: {p}");
+                outln!("  problem: {p}");
             }
         }
         let mut ok = problems.is_empty();
-        if a.fix && !ok {
+        if a.fix && !ok && mesh.n_faces() > 0 {
             let (m, re) = fix(&mesh);
             let (mp, rp) = clean_paths(path, a.out.as_ref());
-            if let Some(d) = mp.parent().filter(|d| !d.as_os_str().is_empty()) {
-                std::fs::create_dir_all(d)
-                    .with_context(|| format!("{}: cannot create directory", d.display()))?;
+            if m.n_faces() == 0 {
+                // Nothing usable is left (every face degenerate: all
+                // vertices equal, collinear, or coordinates that underflow):
+                // a 0-face "clean" mesh would only fail later.
+                if !cli.json {
+                    outln!(
+                        "  not fixable: all {} faces are degenerate (zero area or repeated index); {} not written",
+                        mesh.n_faces(),
+                        mp.display()
+                    );
+                }
+                entry["fixed"] = json!({ "mesh": null, "reason": "every face is degenerate; nothing left after cleaning" });
+                all_ok = false;
+                reports.push(entry);
+                continue;
             }
-            mesh_io::write_mesh(&mp, &m)
-                .with_context(|| format!("{}: cannot write cleaned mesh", mp.display()))?;
+            set.write(&mp, |p| Ok(mesh_io::write_mesh(p, &m)?))?;
             let text: String = re
                 .new_index
                 .iter()
                 .map(|o| o.map(|i| i as i64).unwrap_or(-1).to_string() + "\n")
                 .collect();
-            std::fs::write(&rp, text)
-                .with_context(|| format!("{}: cannot write re-indexing", rp.display()))?;
+            set.write_bytes(&rp, text.as_bytes())?;
             let after = mesh_io::validate(&m).problems();
             ok = after.is_empty();
             if !cli.json {
-                println!("  wrote {} and {}", mp.display(), rp.display());
+                outln!("  cleaned into {} and {}", mp.display(), rp.display());
                 for p in &after {
-                    println!("  still: {p} (not fixable automatically)");
+                    outln!("  still: {p} (not fixable automatically)");
                 }
             }
             entry["fixed"] = json!({ "mesh": mp.display().to_string(), "reindex": rp.display().to_string(), "remaining_problems": after });
         } else if !ok && !cli.json {
-            println!(
+            outln!(
                 "  run `adjmap validate --fix {}` to write a cleaned copy",
                 path.display()
             );
@@ -117,8 +162,9 @@ pub fn run(cli: &Cli, a: &ValidateArgs) -> Result<ExitCode> {
         all_ok &= ok;
         reports.push(entry);
     }
+    set.commit()?;
     if cli.json {
-        println!("{}", json!({ "meshes": reports, "ok": all_ok }));
+        outln!("{}", json!({ "meshes": reports, "ok": all_ok }));
     }
     Ok(if all_ok {
         ExitCode::SUCCESS
