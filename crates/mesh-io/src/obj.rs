@@ -61,6 +61,8 @@ pub fn parse_obj(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
     let mut forward: Vec<(usize, usize, i64, usize)> = Vec::new();
     let mut corners: Vec<i64> = Vec::with_capacity(8);
     let mut vnormals: Vec<[f64; 3]> = Vec::new();
+    // Largest normal index named by a face corner (0-based) and its line.
+    let mut max_vn: Option<(i64, usize)> = None;
     let mut normals_match = true;
     let mut vts: Vec<[f64; 2]> = Vec::new();
     // (vertex, vt index, line) of every corner naming a texture coordinate.
@@ -158,16 +160,36 @@ pub fn parse_obj(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
                             n: positions.len(),
                         });
                     }
-                    if normals_match && !ntok.is_empty() {
+                    if !ntok.is_empty() {
                         let ni = parse_i64(ntok).ok_or_else(|| {
                             MeshIoError::parse(file, at, format!("bad face corner `{}`", show(t)))
                         })?;
-                        let ni = if ni < 0 {
-                            vnormals.len() as i64 + ni
-                        } else {
-                            ni - 1
+                        let ni = match ni {
+                            0 => {
+                                return Err(MeshIoError::parse(
+                                    file,
+                                    at,
+                                    "normal index 0 (OBJ indices are 1-based)",
+                                ))
+                            }
+                            ni if ni < 0 => vnormals.len() as i64 + ni,
+                            ni => ni - 1,
                         };
-                        normals_match = ni == idx;
+                        if ni < 0 {
+                            return Err(MeshIoError::parse(
+                                file,
+                                at,
+                                format!(
+                                    "normal index {} out of range: only {} `vn` lines so far",
+                                    show(ntok),
+                                    vnormals.len()
+                                ),
+                            ));
+                        }
+                        if max_vn.is_none_or(|(m, _)| ni > m) {
+                            max_vn = Some((ni, ln));
+                        }
+                        normals_match = normals_match && ni == idx;
                     }
                     if uv_usable {
                         if ttok.is_empty() {
@@ -213,6 +235,17 @@ pub fn parse_obj(data: &[u8], name: impl AsRef<Path>) -> Result<TriMesh> {
         }
     }
     let n = positions.len();
+    if let Some((ni, ln)) = max_vn.filter(|&(ni, _)| ni >= vnormals.len() as i64) {
+        return Err(MeshIoError::parse(
+            file,
+            Location::Line(ln),
+            format!(
+                "normal index {} out of range: the file has {} `vn` lines",
+                ni + 1,
+                vnormals.len()
+            ),
+        ));
+    }
     if let Some(&(_, _, i, ln)) = forward.iter().find(|f| f.2 >= n as i64) {
         return Err(MeshIoError::IndexOutOfRange {
             file: file.to_path_buf(),

@@ -222,10 +222,21 @@ fn parse_header(data: &[u8], file: &Path) -> Result<Header> {
                     let s = toks.get(1).and_then(|t| Scalar::parse(t)).ok_or_else(bad)?;
                     (Kind::Scalar(s), toks.get(2).ok_or_else(bad)?)
                 };
-                el.props.push(Property {
-                    name: String::from_utf8_lossy(name).into_owned(),
-                    kind,
-                });
+                let name = String::from_utf8_lossy(name).into_owned();
+                // Two properties of one name make the file ambiguous (which
+                // `x` is the coordinate?): refused, not resolved silently.
+                if el.props.iter().any(|p| p.name == name) {
+                    return Err(MeshIoError::parse(
+                        file,
+                        at,
+                        format!(
+                            "duplicate property `{}` in element `{}`",
+                            show(name.as_bytes()),
+                            el.name
+                        ),
+                    ));
+                }
+                el.props.push(Property { name, kind });
             }
             b"end_header" => break,
             other => {

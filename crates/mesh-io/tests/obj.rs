@@ -154,3 +154,27 @@ f 1/1 2/2 3/3\nf 2/4 4/1 3/3\n";
     assert!(s.contains("mtllib t.mtl\nusemtl tex\n") && s.contains("f 1/1 2/2 3/3"));
     assert_eq!(mesh_io::parse_obj(&buf, "t.obj").unwrap(), tex);
 }
+
+#[test]
+fn normal_index_out_of_range_is_an_error() {
+    // Like an out-of-range `vt`, a corner naming a `vn` that does not exist
+    // is a malformed file (docs/CLI.md, "Borderline inputs"); forward
+    // references to later `vn` lines stay valid.
+    let base = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\n";
+    for (corner, needle) in [
+        ("1//9", "normal index 9"),
+        ("1//-3", "normal index -3"),
+        ("1//0", "normal index 0"),
+    ] {
+        let text = format!("{base}f {corner} 3 2\nf 1 2 4\n");
+        let e = parse_obj(text.as_bytes(), "vn.obj")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("vn.obj") && e.contains(needle), "{corner}: {e}");
+    }
+    let forward = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//2 2//2 3//2\nvn 0 0 1\nvn 0 0 1\n";
+    assert_eq!(
+        parse_obj(forward.as_bytes(), "fw.obj").unwrap().n_faces(),
+        1
+    );
+}

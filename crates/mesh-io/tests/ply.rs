@@ -227,3 +227,33 @@ fn writer_encodings_round_trip_exactly() {
         assert_eq!(parse_ply(&buf, "w.ply").unwrap(), m, "{enc:?}");
     }
 }
+
+#[test]
+fn duplicate_property_is_an_error_naming_it() {
+    // Which `x` is the coordinate? Ambiguous, so refused (docs/CLI.md,
+    // "Borderline inputs").
+    let dup = ASCII.replacen("property int extra\r\n", "property float x\r\n", 1);
+    let e = parse_ply(dup.as_bytes(), "dup.ply").unwrap_err();
+    let msg = e.to_string();
+    assert!(matches!(e, MeshIoError::Parse { .. }), "{msg}");
+    assert!(
+        msg.contains("dup.ply") && msg.contains("duplicate property `x`"),
+        "{msg}"
+    );
+    assert!(msg.contains("vertex"), "{msg}");
+}
+
+#[test]
+fn bytes_after_the_last_binary_element_are_ignored() {
+    // Documented decision (docs/CLI.md): the PLY format defines no footer;
+    // padding after the last element is accepted.
+    let ok = binary(false, 0);
+    let mut padded = ok.clone();
+    padded.extend_from_slice(b"JUNK\0\0\0\0");
+    let (a, b) = (
+        parse_ply(&ok, "b.ply").unwrap(),
+        parse_ply(&padded, "p.ply").unwrap(),
+    );
+    assert_eq!(a.positions, b.positions);
+    assert_eq!(a.faces, b.faces);
+}
