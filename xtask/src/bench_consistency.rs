@@ -202,7 +202,13 @@ fn figure4(args: &Args, cache: &BasisCache, out: &Path) -> Result<serde_json::Va
     }))
 }
 
-fn collection(args: &Args, cache: &BasisCache, out: &Path) -> Result<serde_json::Value> {
+/// Algorithm 1 on a collection; its JSON summary, the data folder and the
+/// files read (for the report's provenance).
+fn collection(
+    args: &Args,
+    cache: &BasisCache,
+    out: &Path,
+) -> Result<(serde_json::Value, PathBuf, Vec<PathBuf>)> {
     let root: PathBuf = match &args.common.data {
         Some(d) => d.clone(),
         None => PathBuf::from("fixtures/full/faust"),
@@ -222,6 +228,11 @@ fn collection(args: &Args, cache: &BasisCache, out: &Path) -> Result<serde_json:
             .collect::<Result<_>>()?
     };
     let opts = BasisOptions::default();
+    let files: Vec<PathBuf> = idx
+        .iter()
+        .flat_map(|&i| [Some(ds.shapes[i].mesh.clone()), ds.shapes[i].vts.clone()])
+        .flatten()
+        .collect();
     let mut shapes = Vec::new();
     let mut vts = Vec::new();
     for &i in &idx {
@@ -293,7 +304,7 @@ fn collection(args: &Args, cache: &BasisCache, out: &Path) -> Result<serde_json:
         fo.up = viz::render::UpAxis::Z;
     }
     let figs = write_highlight_figures(&col, &h, &out.join("collection"), &fo)?;
-    Ok(json!({
+    let summary = json!({
         "dataset": ds.name,
         "shapes": col.shapes.iter().map(|s| s.name.clone()).collect::<Vec<_>>(),
         "k": h.k,
@@ -306,11 +317,13 @@ fn collection(args: &Args, cache: &BasisCache, out: &Path) -> Result<serde_json:
         "map_fit": args.fit,
         "fit_report": fit,
         "contact_sheet": figs.contact_sheet.display().to_string(),
-    }))
+    });
+    Ok((summary, root, files))
 }
 
 /// Entry point; `args[0]` is the command name.
 pub fn run(args: Vec<String>) -> Result<ExitCode> {
+    let raw_args = args.clone();
     let args = Args::parse_from(args);
     let rule = epsilon_rule(&args)?;
     args.common.init_threads();
@@ -323,7 +336,7 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         "  top highlight mass in the deformed regions: {:.3}",
         fig4["mass_fraction"]
     ));
-    let coll = collection(&args, &cache, &out)?;
+    let (coll, root, files) = collection(&args, &cache, &out)?;
     args.common
         .progress(format!("  contact sheet: {}", coll["contact_sheet"]));
     let n_shapes = coll["shapes"].as_array().map_or(0, |a| a.len());
@@ -345,6 +358,14 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         methods: vec![],
         stage_seconds: stages,
         peak_memory_bytes: peak_memory_bytes(),
+        provenance: Some(crate::protocol::provenance::Provenance::collect(
+            "bench-consistency",
+            &raw_args,
+            Some(&root),
+            &files,
+            Vec::new(),
+            t0,
+        )),
         extra,
     };
     write_report(&report, &out)?;

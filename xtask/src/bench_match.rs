@@ -28,6 +28,7 @@
 use crate::protocol::dataset::{self, Dataset, Layout};
 use crate::protocol::geodesic_cache::{Geodesics, RowTable};
 use crate::protocol::pairs::select_pairs;
+use crate::protocol::provenance::Provenance;
 use crate::protocol::report::{aggregate, peak_memory_bytes, write_report, PairResult, Report};
 use crate::protocol::{ground_truth, load_shape, CommonArgs, LoadedShape};
 use anyhow::{Context, Result};
@@ -329,6 +330,8 @@ fn run_pair(
 
 /// Runs the protocol `name` (`bench-faust`, `bench-scape`, `bench-tosca`).
 pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Result<ExitCode> {
+    let started = std::time::Instant::now();
+    let raw_args = args.clone();
     let args = Args::parse_from(args);
     args.common.init_threads();
     let root: PathBuf = args
@@ -517,6 +520,24 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
         methods,
         stage_seconds: stages.into_inner().expect("stages"),
         peak_memory_bytes: peak_memory_bytes(),
+        provenance: Some(Provenance::collect(
+            name,
+            &raw_args,
+            Some(&root),
+            &needed
+                .iter()
+                .flat_map(|&i| {
+                    let s = &ds.shapes[i];
+                    [Some(s.mesh.clone()), s.vts.clone(), s.sym_vts.clone()]
+                })
+                .flatten()
+                .collect::<Vec<_>>(),
+            pairs
+                .iter()
+                .map(|&(a, b)| [ds.shapes[a].name.clone(), ds.shapes[b].name.clone()])
+                .collect(),
+            started,
+        )),
         extra: Default::default(),
     };
     let out = args.common.out_dir(name);

@@ -179,7 +179,11 @@ fn push(per_method: &mut PerMethod, rows: Vec<Vec<(String, PairResult, bool)>>) 
 
 /// Entry point; `args[0]` is the command name.
 pub fn run(args: Vec<String>) -> Result<ExitCode> {
+    let raw_args = args.clone();
     let args = Args::parse_from(args);
+    // Files and pairs read from --data (none for the generated spheres).
+    let mut read_files: Vec<std::path::PathBuf> = Vec::new();
+    let mut read_pairs: Vec<[String; 2]> = Vec::new();
     args.common.init_threads();
     let cache = args.common.basis_cache();
     let t_all = Instant::now();
@@ -264,6 +268,15 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         let mut idx: Vec<usize> = pairs.iter().flat_map(|&(a, b)| [a, b]).collect();
         idx.sort_unstable();
         idx.dedup();
+        read_files = idx
+            .iter()
+            .flat_map(|&i| [Some(ds.shapes[i].mesh.clone()), ds.shapes[i].vts.clone()])
+            .flatten()
+            .collect();
+        read_pairs = pairs
+            .iter()
+            .map(|&(a, b)| [ds.shapes[a].name.clone(), ds.shapes[b].name.clone()])
+            .collect();
         let loaded: Vec<(usize, crate::protocol::LoadedShape)> = idx
             .par_iter()
             .map(|&i| load_shape(&ds, i, args.k, &cache).map(|s| (i, s)))
@@ -337,6 +350,14 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         methods,
         stage_seconds: stages,
         peak_memory_bytes: peak_memory_bytes(),
+        provenance: Some(crate::protocol::provenance::Provenance::collect(
+            "bench-recovery",
+            &raw_args,
+            args.common.data.as_deref(),
+            &read_files,
+            read_pairs,
+            t_all,
+        )),
         extra,
     };
     let out = args.common.out_dir("bench-recovery");

@@ -175,9 +175,9 @@ const CLAIMS: &[Claim] = &[
     Claim {
         id: "C14",
         source: "§6, Fig. 4",
-        text: "the top highlight function concentrates on the two deformed regions (≥ 50 % of its L² mass)",
+        text: "the top highlight function concentrates on the two deformed regions (≥ 80 % of its L² mass; a structureless field scores about 25 %)",
         protocol: "bench-consistency",
-        rule: Rule::ExtraAtLeast("synthetic_mass_fraction", 0.5),
+        rule: Rule::ExtraAtLeast("synthetic_mass_fraction", 0.8),
     },
 ];
 
@@ -186,7 +186,11 @@ const CLAIMS: &[Claim] = &[
 enum Verdict {
     Holds(String),
     DoesNotHold(String),
+    /// The report lacks what the rule needs ("not decided": neither holding
+    /// nor a failure).
     NotRun(String),
+    /// No report, or one whose provenance does not match the run.
+    Invalid(String),
 }
 
 fn method<'a>(r: &'a Report, key: &str) -> Option<&'a crate::protocol::report::MethodReport> {
@@ -344,7 +348,11 @@ const BEGIN: &str = "<!-- reproduce:begin -->";
 const END: &str = "<!-- reproduce:end -->";
 
 /// The generated section (between the markers, markers included).
-fn section(reports: &[(String, String, Option<Report>)], timing: &str) -> String {
+/// A protocol's report as `reproduce` found it: usable, or why not.
+type Found = std::result::Result<Report, String>;
+
+/// The section and whether every claim judged holds on a valid report.
+fn section(reports: &[(String, String, Found)], timing: &str) -> (String, bool) {
     let mut s = String::new();
     let _ = writeln!(s, "{BEGIN}");
     let _ = writeln!(
@@ -357,21 +365,23 @@ fn section(reports: &[(String, String, Option<Report>)], timing: &str) -> String
     );
     let _ = writeln!(s, "| claim | paper | statement | data | ours | verdict |");
     let _ = writeln!(s, "|---|---|---|---|---|---|");
-    let (mut holds, mut total) = (0, 0);
+    let (mut holds, mut total, mut all_hold) = (0, 0, true);
     for c in CLAIMS {
         for (protocol, label, rep) in reports {
             if protocol != c.protocol {
                 continue;
             }
             let v = match rep {
-                Some(r) => judge(c.rule, r),
-                None => Verdict::NotRun("no report".into()),
+                Ok(r) => judge(c.rule, r),
+                Err(why) => Verdict::Invalid(why.clone()),
             };
             let (ours, word) = match &v {
                 Verdict::Holds(x) => (x.clone(), "**holds**"),
                 Verdict::DoesNotHold(x) => (x.clone(), "**does not hold**"),
-                Verdict::NotRun(x) => (x.clone(), "not run"),
+                Verdict::NotRun(x) => (x.clone(), "not decided"),
+                Verdict::Invalid(x) => (x.clone(), "**no valid report**"),
             };
+            all_hold &= matches!(v, Verdict::Holds(_) | Verdict::NotRun(_));
             if !matches!(v, Verdict::NotRun(_)) {
                 total += 1;
                 holds += usize::from(matches!(v, Verdict::Holds(_)));
@@ -385,7 +395,7 @@ fn section(reports: &[(String, String, Option<Report>)], timing: &str) -> String
     }
     let _ = writeln!(s, "\n{holds} of {total} checked claims hold.\n");
     let _ = writeln!(s, "{END}");
-    s
+    (s, all_hold)
 }
 
 /// `doc` with the generated section replaced (or appended).
@@ -415,20 +425,26 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
     let t0 = Instant::now();
     let runs = plan(&a);
     let mut reports = Vec::new();
+    let mut failed_runs = Vec::new();
+    let code = crate::protocol::provenance::code_state();
     for r in &runs {
+        let path = run_dir(&a.out, r).join("report.json");
         if !a.no_run {
             if !a.quiet {
                 eprintln!("== reproduce: {} on {}", r.protocol, r.label);
             }
+            // Never judge a report left by an earlier run.
+            let _ = std::fs::remove_file(&path);
             if let Err(e) = execute(&a, r) {
-                eprintln!("warning: {}", mesh_io::error_report(e.as_ref()));
+                eprintln!("error: {}", mesh_io::error_report(e.as_ref()));
+                failed_runs.push(format!("{} on {}", r.protocol, r.label));
             }
         }
-        let path = run_dir(&a.out, r).join("report.json");
-        let rep = std::fs::read_to_string(&path)
-            .ok()
-            .and_then(|t| serde_json::from_str::<Report>(&t).ok());
-        reports.push((r.protocol.to_string(), r.label.clone(), rep));
+        reports.push((
+            r.protocol.to_string(),
+            r.label.clone(),
+            find_report(&path, r, &code),
+        ));
     }
     let timing = if a.no_run {
         format!("{} protocol reports re-checked with `--no-run`", runs.len())
@@ -439,7 +455,7 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
             t0.elapsed().as_secs_f64()
         )
     };
-    let generated = section(&reports, &timing);
+    let (generated, all_hold) = section(&reports, &timing);
     let doc = std::fs::read_to_string(&a.doc).unwrap_or_default();
     let bytes = splice(&doc, &generated);
     viz::image::write_atomic(&a.doc, bytes.as_bytes())
@@ -448,7 +464,38 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         eprint!("{generated}");
         eprintln!("updated {}", a.doc.display());
     }
+    for f in &failed_runs {
+        eprintln!("reproduce: protocol {f} failed");
+    }
+    if !all_hold || !failed_runs.is_empty() {
+        eprintln!(
+            "reproduce: FAILED (a claim does not hold, a report is missing or stale, or a protocol failed; see the table)"
+        );
+        return Ok(ExitCode::FAILURE);
+    }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The report at `path` if it was made by exactly run `r` on the current
+/// code (provenance checked), else why not.
+fn find_report(path: &Path, r: &Run, code: &(Option<String>, bool, Option<String>)) -> Found {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("no report ({}: {e})", path.display()))?;
+    let rep: Report = serde_json::from_str(&text)
+        .map_err(|e| format!("unreadable report {}: {e}", path.display()))?;
+    let p = rep.provenance.as_ref().ok_or_else(|| {
+        format!(
+            "{}: no provenance (written by an older xtask)",
+            path.display()
+        )
+    })?;
+    if let Some(why) = p.mismatch(r.protocol, &r.args, code) {
+        return Err(format!(
+            "stale or mismatched report {}: {why}",
+            path.display()
+        ));
+    }
+    Ok(rep)
 }
 
 #[cfg(test)]
@@ -548,5 +595,53 @@ mod tests {
         assert!(doc2.contains("\nB\n") && !doc2.contains("\nA\n"));
         assert_eq!(doc2.matches(BEGIN).count(), 1);
         assert_eq!(splice(&doc2, &g2), doc2);
+    }
+
+    #[test]
+    fn only_a_report_of_this_run_on_this_code_is_judged() {
+        let d = tempfile::tempdir().unwrap();
+        let path = d.path().join("report.json");
+        let run = Run {
+            protocol: "bench-faust",
+            label: "fixtures".into(),
+            args: vec!["--pairs".into(), "3".into()],
+        };
+        let code = (Some("abc".to_string()), false, None);
+        let write = |r: &Report| std::fs::write(&path, serde_json::to_string(r).unwrap()).unwrap();
+        let e = find_report(&path, &run, &code).unwrap_err();
+        assert!(e.starts_with("no report"), "{e}");
+        let mut r = report(vec![], serde_json::json!({}));
+        write(&r);
+        let e = find_report(&path, &run, &code).unwrap_err();
+        assert!(e.contains("no provenance"), "{e}");
+        r.provenance = Some(crate::protocol::provenance::Provenance {
+            protocol: "bench-faust".into(),
+            args: vec!["--pairs".into(), "3".into(), "--out".into(), "x".into()],
+            git_commit: Some("abc".into()),
+            ..Default::default()
+        });
+        write(&r);
+        assert!(find_report(&path, &run, &code).is_ok());
+        let later = (Some("def".to_string()), false, None);
+        let e = find_report(&path, &run, &later).unwrap_err();
+        assert!(e.contains("git_commit"), "{e}");
+        let other = Run {
+            args: vec!["--pairs".into(), "10".into()],
+            ..run
+        };
+        let e = find_report(&path, &other, &code).unwrap_err();
+        assert!(e.contains("args"), "{e}");
+    }
+
+    #[test]
+    fn a_claim_that_does_not_hold_fails_the_section() {
+        let good = report(vec![], serde_json::json!({"synthetic_mass_fraction": 0.9}));
+        let weak = report(vec![], serde_json::json!({"synthetic_mass_fraction": 0.6}));
+        let one = |r: Found| vec![("bench-consistency".to_string(), "fixtures".to_string(), r)];
+        assert!(section(&one(Ok(good)), "t").1);
+        let (text, ok) = section(&one(Ok(weak)), "t");
+        assert!(!ok && text.contains("does not hold"), "{text}");
+        let (text, ok) = section(&one(Err("stale".into())), "t");
+        assert!(!ok && text.contains("no valid report"), "{text}");
     }
 }

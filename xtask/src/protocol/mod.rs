@@ -5,6 +5,7 @@
 pub mod dataset;
 pub mod geodesic_cache;
 pub mod pairs;
+pub mod provenance;
 pub mod report;
 
 use anyhow::{Context, Result};

@@ -85,6 +85,10 @@ pub struct Report {
     pub stage_seconds: std::collections::BTreeMap<String, f64>,
     /// Peak resident memory of the process in bytes (VmHWM), if known.
     pub peak_memory_bytes: Option<u64>,
+    /// Where the report came from (absent in reports written before it
+    /// existed; `reproduce` refuses those).
+    #[serde(default)]
+    pub provenance: Option<super::provenance::Provenance>,
     /// Extra protocol-specific numbers (e.g. `spheres_exact_pairs`).
     #[serde(flatten)]
     pub extra: serde_json::Map<String, serde_json::Value>,
