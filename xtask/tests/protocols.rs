@@ -151,14 +151,33 @@ fn bench_recovery_reports_sphere_counts() {
             "--sphere-pairs",
             "1",
             "--k",
-            "20",
+            "60",
             "--no-rmc15",
         ],
         &dir.path().join("rec"),
     );
     check_methods(&r);
     assert_eq!(r["spheres_total_pairs"].as_u64(), Some(1));
-    assert!(r["spheres_exact_pairs"].as_u64().unwrap() <= 1);
+    // The change of basis recovers the deformed-sphere map exactly at the
+    // paper's k = 60 (Figure 8: 24 of 25 pairs); one pair at the fixed seed
+    // must (at k = 20 it does not: 0 of 1).
+    assert_eq!(
+        r["spheres_exact_pairs"].as_u64(),
+        Some(1),
+        "{}",
+        r["spheres_exact_pairs"]
+    );
+    let p = &r["provenance"];
+    assert_eq!(p["protocol"], "bench-recovery");
+    assert!(p["args"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|a| a == "--sphere-pairs"));
+    assert_eq!(
+        p["git_commit"].is_string(),
+        workspace_root().join(".git").exists()
+    );
 }
 
 #[test]
@@ -179,8 +198,11 @@ fn bench_consistency_reports_mass_fraction() {
         ],
         &out,
     );
+    // Figure 4: the top highlight function concentrates on the two deformed
+    // regions (claim C14's 80 %; a structureless field scores about 25 %).
     let f = r["synthetic_mass_fraction"].as_f64().unwrap();
-    assert!((0.0..=1.0).contains(&f));
+    assert!((0.8..=1.0).contains(&f), "mass fraction {f}");
+    assert!(r["provenance"]["files_hashed"].as_u64().unwrap() >= 2);
     assert!(out.join("collection/contact_sheet.png").is_file());
     assert!(out.join("figure4/spectrum.svg").is_file());
     assert!(all_finite(&r));

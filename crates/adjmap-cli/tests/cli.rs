@@ -84,6 +84,7 @@ fn match_writes_parseable_outputs_and_recovers_identity() {
     assert_eq!(back.target.len(), N_TINY);
 
     // Functional maps: k_final × k_final text matrices, finite, near-orthogonal-ish.
+    let mut mats: Vec<Vec<Vec<f64>>> = Vec::new();
     for name in ["C_tgt_to_src.txt", "C_src_to_tgt.txt"] {
         let text = std::fs::read_to_string(out.join(name)).unwrap();
         let mut lines = text.lines();
@@ -102,6 +103,7 @@ fn match_writes_parseable_outputs_and_recovers_identity() {
             "{name}: C_00 = {}",
             rows[0][0]
         );
+        mats.push(rows);
     }
 
     let s: serde_json::Value =
@@ -118,7 +120,24 @@ fn match_writes_parseable_outputs_and_recovers_identity() {
     let gap = s["diagnostics"]["adjoint_vs_inverse"]["area_preservation"]
         .as_f64()
         .unwrap();
-    assert!(gap.is_finite() && gap >= 0.0);
+    // The reported gap is ‖C_{Y,X} − C_{X,Y}ᵀ‖_F / ‖C_{Y,X}‖_F of the written
+    // matrices (C_tgt_to_src = C_{X,Y}, C_src_to_tgt = C_{Y,X}) ...
+    let (cxy, cyx) = (&mats[0], &mats[1]);
+    let (mut num, mut den) = (0.0f64, 0.0f64);
+    for i in 0..30 {
+        for j in 0..30 {
+            num += (cyx[i][j] - cxy[j][i]).powi(2);
+            den += cyx[i][j].powi(2);
+        }
+    }
+    let want = (num / den).sqrt();
+    assert!(
+        (gap - want).abs() <= 1e-6 * want,
+        "gap {gap} vs recomputed {want}"
+    );
+    // ... and on this near-isometric pair far from that of unrelated maps
+    // (two independent orthogonal 30 × 30 maps give ≈ √2).
+    assert!(gap < 0.8, "gap {gap}");
     assert!((s["evaluation"]["mean_geodesic_error"].as_f64().unwrap() - err).abs() < 1e-12);
     assert!(out.join("accuracy.svg").exists());
 

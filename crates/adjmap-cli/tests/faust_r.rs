@@ -1,7 +1,9 @@
 //! Real-data check on FAUST_r (needs /work/shared/data; skipped otherwise):
 //! `adjmap match` with default settings on tr_reg_000 → tr_reg_001.
-//! Measured 0.0147 mean geodesic error (√area units, 1000 FPS samples);
-//! fmap-core's `match_shapes` gives the same map (the default *is* it).
+//! The default is the adjoint multi-start pipeline
+//! (`coupled_solve::match_shapes_adjoint`, docs/CLI.md). Measured 0.0152
+//! mean geodesic error (√area units, 1000 FPS samples; release build of
+//! 2026-12-23, `adjmap --json match … --gt-vts …`).
 
 use assert_cmd::Command;
 use std::path::Path;

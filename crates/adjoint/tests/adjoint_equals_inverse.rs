@@ -42,7 +42,7 @@ fn case(seed: u64, g: impl Fn([f64; 3]) -> [f64; 3], k: usize) -> Case {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 5, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(2017), .. ProptestConfig::default() })]
 
     #[test]
     fn rigid_motion_adjoints_are_the_inverse(seed in 0u64..1_000_000, a in 0.0f64..6.0) {
@@ -83,8 +83,14 @@ fn diagnostics_serialise_to_json() {
     let c = case(3, |p| [2.0 * p[0], p[1], p[2]], 10);
     let d = adjoint_diagnostics(&c.c_xy, &c.c_yx, &c.lx, &c.ly).unwrap();
     let s = serde_json::to_string(&d).unwrap();
-    assert!(
-        s.contains("area_preservation") && s.contains("conformality"),
+    let v: serde_json::Value = serde_json::from_str(&s).unwrap();
+    // The serialised numbers are the computed ones ...
+    assert_eq!(
+        v["area_preservation"].as_f64(),
+        Some(d.area_preservation),
         "{s}"
     );
+    assert_eq!(v["conformality"].as_f64(), Some(d.conformality), "{s}");
+    // ... and a 2× stretch along x is neither area-preserving nor conformal.
+    assert!(d.area_preservation > 1e-2 && d.conformality > 1e-2, "{d:?}");
 }

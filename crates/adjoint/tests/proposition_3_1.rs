@@ -12,7 +12,7 @@ use fmap_core::FunctionalMap;
 use proptest::prelude::*;
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 5, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(2017), .. ProptestConfig::default() })]
 
     #[test]
     fn adjoint_is_shape_difference_times_inverse(seed in 0u64..1_000_000, sx in 1.0f64..1.8) {

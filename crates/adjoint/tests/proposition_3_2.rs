@@ -8,7 +8,7 @@ use fmap_core::FunctionalMap;
 use proptest::prelude::*;
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 5, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(2017), .. ProptestConfig::default() })]
 
     #[test]
     fn kappa_corrected_adjoint_reproduces_the_map(seed in 0u64..1_000_000, s in 1.1f64..1.8) {

@@ -16,7 +16,7 @@ fn compose(t_ij: &[u32], t_jk: &[u32]) -> Vec<u32> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 4, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(2017), .. ProptestConfig::default() })]
 
     #[test]
     fn adjoints_are_cycle_consistent(seed in 0u64..1_000_000) {

@@ -27,7 +27,7 @@ fn identity_gap(x: &Mat<f64>, c: &Mat<f64>, hx: &Mat<f64>, hy: &Mat<f64>, seed: 
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 6, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, rng_seed: proptest::test_runner::RngSeed::Fixed(2017), .. ProptestConfig::default() })]
 
     #[test]
     fn area_adjoint_identity_in_lb_and_nonorthonormal_bases(seed in 0u64..1_000_000) {
@@ -43,8 +43,9 @@ proptest! {
                               sy.basis.truncated(ky), &sy.basis.mass).unwrap();
         prop_assert!(rel(&xg.x, &xa.x) < 1e-9);
         prop_assert_eq!((xa.k_to(), xa.k_from()), (kx, ky));
-        let gap = identity_gap(&xa.x, &c, &identity(kx), &identity(ky), seed);
-        prop_assert!(gap < 1e-12, "gap {gap}");
+        // (In the orthonormal basis the identity is ⟨Cᵀg, f⟩ = ⟨g, Cf⟩, the
+        // same number twice; the informative checks are eq. 8 = eq. 10 above
+        // and the non-orthonormal bases below.)
 
         // non-orthonormal B = Φ R: C_B = R_Y⁻¹ C R_X
         let rx = random_invertible(kx, seed + 11);

@@ -32,7 +32,8 @@ proptest! {
         let start = solve_ergb16(&data, &eff, &p0).unwrap();
         prop_assert!(out.energy <= start.energy * (1.0 + 1e-12));
         prop_assert!((out.energy - ergb16_energy(&data, &eff, alpha, out.c12.as_ref(), out.c21.as_ref())).abs() <= 1e-9 * out.energy.max(1e-12));
-        let _ = eye;
+        let at_identity = ergb16_energy(&data, &eff, alpha, eye.as_ref(), eye.as_ref());
+        prop_assert!(out.energy <= at_identity * (1.0 + 1e-12), "{} > identity pair {}", out.energy, at_identity);
         // more sweeps never increase the energy (MM is monotone)
         let mut p5 = p;
         p5.ergb16_max_iter = 5;
