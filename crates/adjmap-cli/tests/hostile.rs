@@ -106,50 +106,15 @@ fn small_match(c: &mut Command) -> &mut Command {
     ])
 }
 
-/// A regular icosahedron (12 vertices, 20 faces), closed and clean.
+/// A regular icosahedron (12 vertices, 20 faces), closed and clean, as OFF
+/// text (`mesh_gen::icosphere(0)`).
 fn icosahedron() -> String {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let v = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ];
-    let f = [
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    let mut s = format!("OFF\n{} {} 0\n", v.len(), f.len());
-    for p in v {
+    let m = mesh_gen::icosphere(0);
+    let mut s = format!("OFF\n{} {} 0\n", m.n_vertices(), m.n_faces());
+    for p in &m.positions {
         s += &format!("{} {} {}\n", p[0], p[1], p[2]);
     }
-    for t in f {
+    for t in &m.faces {
         s += &format!("3 {} {} {}\n", t[0], t[1], t[2]);
     }
     s
