@@ -1,11 +1,7 @@
-//! Fuzz the OBJ reader: any input must give Ok (with in-range indices) or a typed error.
+//! cargo-fuzz target `obj`: the same entry point as `cargo xtask fuzz --target obj`.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    if let Ok(m) = mesh_io::parse_obj(data, "fuzz.obj") {
-        let n = m.n_vertices();
-        assert!(m.faces.iter().flatten().all(|&i| (i as usize) < n));
-        let _ = mesh_io::validate(&m);
-    }
+    let _ = fuzz_targets::run_obj(data);
 });

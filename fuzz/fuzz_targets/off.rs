@@ -1,11 +1,7 @@
-//! Fuzz the OFF reader: any input must give Ok (with in-range indices) or a typed error.
+//! cargo-fuzz target `off`: the same entry point as `cargo xtask fuzz --target off`.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
-    if let Ok(m) = mesh_io::parse_off(data, "fuzz.off") {
-        let n = m.n_vertices();
-        assert!(m.faces.iter().flatten().all(|&i| (i as usize) < n));
-        let _ = mesh_io::validate(&m);
-    }
+    let _ = fuzz_targets::run_off(data);
 });

@@ -13,6 +13,7 @@ mod bench_match;
 mod bench_recovery;
 mod bench_scale;
 mod fixtures;
+mod fuzz;
 mod merge_reports;
 mod protocol;
 mod reproduce;
@@ -92,6 +93,11 @@ const COMMANDS: &[(&str, &str, Cmd)] = &[
         "tune-matcher",
         "every candidate of the default matcher with its scores and true error (JSON lines)",
         tune_matcher::run,
+    ),
+    (
+        "fuzz",
+        "fuzz every input parser for --seconds N (stable, in-process), print JSON",
+        fuzz::run,
     ),
     (
         "merge-reports",

@@ -1,5 +1,7 @@
 //! Command-line arguments (clap derive). Every subcommand has an example in
-//! its `after_help`.
+//! its `after_help`. Numeric options accept a leading `-` so that a negative
+//! value is refused as an invalid value *of that option* (exit 2, naming it)
+//! rather than as an unexpected argument.
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -15,7 +17,12 @@ pub struct Cli {
     #[arg(long, global = true)]
     pub json: bool,
     /// Worker threads (rayon) for nearest-neighbour searches and products; 1 = sequential.
-    #[arg(long, global = true, default_value_t = 1)]
+    #[arg(
+        long,
+        global = true,
+        default_value_t = 1,
+        allow_negative_numbers = true
+    )]
     pub threads: usize,
     /// Basis cache directory (default `$ADJMAP_CACHE`, else `~/.cache/adjmap`).
     #[arg(long, global = true)]
@@ -129,7 +136,7 @@ pub struct GtArgs {
     #[arg(long, conflicts_with = "gt")]
     pub gt_identity: bool,
     /// Evaluated source vertices (farthest-point samples); 0 = every ground-truth vertex.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, allow_negative_numbers = true)]
     pub samples: usize,
 }
 
@@ -153,13 +160,13 @@ pub struct MatchArgs {
     #[arg(long, value_enum, default_value = "nn")]
     pub recovery: RecoveryArg,
     /// Size of the initial estimate k_init × k_init.
-    #[arg(long, default_value_t = 20)]
+    #[arg(long, default_value_t = 20, allow_negative_numbers = true)]
     pub k_init: usize,
     /// ZoomOut target size k_final × k_final.
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, allow_negative_numbers = true)]
     pub k_final: usize,
     /// Farthest-point samples per shape used by ZoomOut (0 = all vertices).
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, allow_negative_numbers = true)]
     pub zoomout_samples: usize,
     /// Landmark pairs: text file with lines `src_vertex tgt_vertex` (0-based).
     #[arg(long)]
@@ -265,7 +272,7 @@ pub struct RenderArgs {
     #[arg(long, value_enum, default_value = "y")]
     pub up: UpArg,
     /// Image size in pixels (square).
-    #[arg(long, default_value_t = 512)]
+    #[arg(long, default_value_t = 512, allow_negative_numbers = true)]
     pub size: u32,
 }
 
@@ -285,7 +292,7 @@ pub struct BasisArgs {
     /// Mesh.
     pub mesh: PathBuf,
     /// Number of eigenpairs.
-    #[arg(short, long, default_value_t = 100)]
+    #[arg(short, long, default_value_t = 100, allow_negative_numbers = true)]
     pub k: usize,
 }
 

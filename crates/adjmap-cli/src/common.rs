@@ -363,40 +363,9 @@ pub fn ground_truth(gt: &GtArgs, n_src: usize, n_tgt: usize) -> Result<Option<Gr
     Ok(None)
 }
 
-/// Reads landmark pairs `src tgt` (0-based, whitespace separated, `#` comments).
+/// Reads landmark pairs `src tgt` (0-based, whitespace separated, `#`
+/// comments), at most `limits::MAX_LANDMARKS`; see `mesh_io::parse_landmarks`.
 pub fn read_landmarks(path: &Path, n_src: usize, n_tgt: usize) -> Result<Vec<(u32, u32)>> {
-    let text = mesh_io::read_input_to_string(path).context("cannot read landmarks")?;
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let l = line.trim();
-        if l.is_empty() || l.starts_with('#') {
-            continue;
-        }
-        if out.len() == crate::limits::MAX_LANDMARKS {
-            bail!(
-                "{}:{}: more than {} landmark pairs (the limit of --landmarks); keep a well-spread subset",
-                path.display(),
-                i + 1,
-                crate::limits::MAX_LANDMARKS
-            );
-        }
-        let mut it = l.split_whitespace().map(str::parse::<u32>);
-        let (Some(Ok(a)), Some(Ok(b)), None) = (it.next(), it.next(), it.next()) else {
-            bail!(
-                "{}:{}: expected `src_vertex tgt_vertex` (two 0-based integers), found `{}`",
-                path.display(),
-                i + 1,
-                shown(l)
-            );
-        };
-        if a as usize >= n_src || b as usize >= n_tgt {
-            bail!(
-                "{}:{}: landmark ({a}, {b}) out of range (SRC has {n_src}, TGT {n_tgt} vertices)",
-                path.display(),
-                i + 1
-            );
-        }
-        out.push((a, b));
-    }
-    Ok(out)
+    mesh_io::read_landmarks(path, n_src, n_tgt, crate::limits::MAX_LANDMARKS)
+        .context("cannot read landmarks")
 }

@@ -4,17 +4,14 @@
 //! option and the problem, 2 usage error; never a signal or a hang) and that
 //! a failing command leaves nothing new behind in its working directory.
 
+mod common;
+
 use assert_cmd::Command;
+use common::{adjmap, expect, fixture, icosahedron, run, write};
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 use tempfile::TempDir;
-
-fn fixture(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../fixtures/tiny")
-        .join(rel)
-}
 
 fn src() -> PathBuf {
     fixture("faust/tr_reg_010.off")
@@ -26,74 +23,6 @@ fn tgt() -> PathBuf {
 
 const N_TINY: usize = 1380;
 
-/// `adjmap --no-cache -q` with a generous timeout: a hang fails the test.
-fn adjmap(dir: &Path) -> Command {
-    let mut c = Command::cargo_bin("adjmap").expect("binary");
-    c.current_dir(dir)
-        .arg("--no-cache")
-        .arg("--quiet")
-        .timeout(Duration::from_secs(120));
-    c
-}
-
-/// Every path below `dir` (relative), hidden files included.
-fn tree(dir: &Path) -> BTreeSet<PathBuf> {
-    let mut out = BTreeSet::new();
-    let mut stack = vec![dir.to_path_buf()];
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap() {
-            let p = e.unwrap().path();
-            out.insert(p.strip_prefix(dir).unwrap().to_path_buf());
-            if p.is_dir() && !p.is_symlink() {
-                stack.push(p);
-            }
-        }
-    }
-    out
-}
-
-/// Output of one run: exit code (None = killed by a signal), stdout+stderr.
-struct Run {
-    code: Option<i32>,
-    text: String,
-    stdout: String,
-}
-
-fn run(c: &mut Command) -> Run {
-    let o = c.output().expect("run adjmap");
-    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
-    Run {
-        code: o.status.code(),
-        text: format!("{stdout}{}", String::from_utf8_lossy(&o.stderr)),
-        stdout,
-    }
-}
-
-/// Runs `c` in `dir`, checks the exit code, that the output names every
-/// needle, that there is no panic message, and — for a failure — that `dir`
-/// holds exactly what it held before.
-fn expect(dir: &Path, c: &mut Command, code: i32, needles: &[&str]) -> Run {
-    let before = tree(dir);
-    let r = run(c);
-    assert_eq!(r.code, Some(code), "{}", r.text);
-    assert!(!r.text.contains("panicked"), "{}", r.text);
-    for n in needles {
-        assert!(r.text.contains(n), "`{n}` not in: {}", r.text);
-    }
-    if code != 0 {
-        let after = tree(dir);
-        let new: Vec<_> = after.difference(&before).collect();
-        assert!(new.is_empty(), "left behind: {new:?}\n{}", r.text);
-    }
-    r
-}
-
-fn write(dir: &Path, name: &str, bytes: impl AsRef<[u8]>) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, bytes).unwrap();
-    p
-}
-
 fn small_match(c: &mut Command) -> &mut Command {
     c.args([
         "--k-init",
@@ -104,55 +33,6 @@ fn small_match(c: &mut Command) -> &mut Command {
         "200",
         "--no-pictures",
     ])
-}
-
-/// A regular icosahedron (12 vertices, 20 faces), closed and clean.
-fn icosahedron() -> String {
-    let t = (1.0 + 5f64.sqrt()) / 2.0;
-    let v = [
-        [-1.0, t, 0.0],
-        [1.0, t, 0.0],
-        [-1.0, -t, 0.0],
-        [1.0, -t, 0.0],
-        [0.0, -1.0, t],
-        [0.0, 1.0, t],
-        [0.0, -1.0, -t],
-        [0.0, 1.0, -t],
-        [t, 0.0, -1.0],
-        [t, 0.0, 1.0],
-        [-t, 0.0, -1.0],
-        [-t, 0.0, 1.0],
-    ];
-    let f = [
-        [0, 11, 5],
-        [0, 5, 1],
-        [0, 1, 7],
-        [0, 7, 10],
-        [0, 10, 11],
-        [1, 5, 9],
-        [5, 11, 4],
-        [11, 10, 2],
-        [10, 7, 6],
-        [7, 1, 8],
-        [3, 9, 4],
-        [3, 4, 2],
-        [3, 2, 6],
-        [3, 6, 8],
-        [3, 8, 9],
-        [4, 9, 5],
-        [2, 4, 11],
-        [6, 2, 10],
-        [8, 6, 7],
-        [9, 8, 1],
-    ];
-    let mut s = format!("OFF\n{} {} 0\n", v.len(), f.len());
-    for p in v {
-        s += &format!("{} {} {}\n", p[0], p[1], p[2]);
-    }
-    for t in f {
-        s += &format!("3 {} {} {}\n", t[0], t[1], t[2]);
-    }
-    s
 }
 
 // Row 1.

@@ -113,8 +113,17 @@ pub const MAX_M: usize = 500;
 /// [`ConsistencyError::Io`] naming the file for unreadable or malformed JSON,
 /// fewer than 2 shapes, `m` outside `3..=MAX_M`, `n_functions` outside `1..=m`.
 pub fn read_manifest(path: &Path) -> Result<CollectionManifest, ConsistencyError> {
-    let text = mesh_io::read_input_to_string(path).map_err(|e| io_err(path, e))?;
-    let m: CollectionManifest = serde_json::from_str(&text).map_err(|e| io_err(path, e))?;
+    let data = mesh_io::read_input(path).map_err(|e| io_err(path, e))?;
+    parse_manifest(&data, path)
+}
+
+/// Parses and checks a manifest's bytes; `path` is only used in messages
+/// (the file is not opened and the shapes are not looked up).
+///
+/// # Errors
+/// As [`read_manifest`], without the I/O errors.
+pub fn parse_manifest(data: &[u8], path: &Path) -> Result<CollectionManifest, ConsistencyError> {
+    let m: CollectionManifest = serde_json::from_slice(data).map_err(|e| io_err(path, e))?;
     if m.shapes.len() < 2 {
         return Err(io_err(
             path,

@@ -8,6 +8,7 @@
 //! | plain vertex map (pyFM `lion2cat`) | source vertex `i` | 0 | none |
 //! | `adjmap-map` (ours) | source vertex `i` | given | `# adjmap-map v1 from=<n_from> to=<n_to> base=<0\|1>` |
 //! | pair list (`test_pairs_in_this_split.txt`, `test_pairs.txt`) | pair of shape names | — | none |
+//! | landmarks (`adjmap match --landmarks`) | pair `src tgt` | 0 | none (`#` comments) |
 //!
 //! All readers return **0-based** `u32` indices. Each non-empty line holds one
 //! integer (surrounding whitespace and CRLF allowed); blank lines are only
@@ -177,6 +178,78 @@ pub fn parse_pair_list(data: &[u8], name: impl AsRef<Path>) -> Result<Vec<(Strin
 pub fn read_pair_list(path: impl AsRef<Path>) -> Result<Vec<(String, String)>> {
     let path = path.as_ref();
     parse_pair_list(&read_file(path)?, path)
+}
+
+/// Parses landmark pairs `src tgt` (two 0-based vertex indices per line,
+/// whitespace separated; blank lines and `#` comment lines skipped), each
+/// checked against the vertex counts `n_src` and `n_tgt`; at most
+/// `max_pairs` pairs.
+///
+/// # Errors
+/// [`MeshIoError::Parse`] (with the line number) for text that is not UTF-8,
+/// a line that is not two integers, an index out of range, or more than
+/// `max_pairs` pairs.
+pub fn parse_landmarks(
+    data: &[u8],
+    name: impl AsRef<Path>,
+    n_src: usize,
+    n_tgt: usize,
+    max_pairs: usize,
+) -> Result<Vec<(u32, u32)>> {
+    let file = name.as_ref();
+    let text = std::str::from_utf8(data).map_err(|e| {
+        MeshIoError::parse(file, Location::Byte(e.valid_up_to() as u64), "not UTF-8")
+    })?;
+    let mut out = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if l.is_empty() || l.starts_with('#') {
+            continue;
+        }
+        let at = Location::Line(i + 1);
+        if out.len() == max_pairs {
+            return Err(MeshIoError::parse(
+                file,
+                at,
+                format!(
+                    "more than {max_pairs} landmark pairs (the limit of --landmarks); keep a well-spread subset"
+                ),
+            ));
+        }
+        let mut it = l.split_whitespace().map(str::parse::<u32>);
+        let (Some(Ok(a)), Some(Ok(b)), None) = (it.next(), it.next(), it.next()) else {
+            let shown: String = l.chars().take(60).flat_map(char::escape_debug).collect();
+            return Err(MeshIoError::parse(
+                file,
+                at,
+                format!("expected `src_vertex tgt_vertex` (two 0-based integers), found `{shown}`"),
+            ));
+        };
+        if a as usize >= n_src || b as usize >= n_tgt {
+            return Err(MeshIoError::parse(
+                file,
+                at,
+                format!("landmark ({a}, {b}) out of range (SRC has {n_src}, TGT {n_tgt} vertices)"),
+            ));
+        }
+        out.push((a, b));
+    }
+    Ok(out)
+}
+
+/// Reads a landmark file; see [`parse_landmarks`].
+///
+/// # Errors
+/// As [`parse_landmarks`], plus [`MeshIoError::Io`] and the refusals of
+/// [`crate::read_input`] (non-regular or oversized files).
+pub fn read_landmarks(
+    path: impl AsRef<Path>,
+    n_src: usize,
+    n_tgt: usize,
+    max_pairs: usize,
+) -> Result<Vec<(u32, u32)>> {
+    let path = path.as_ref();
+    parse_landmarks(&read_file(path)?, path, n_src, n_tgt, max_pairs)
 }
 
 /// Parses `.vts` text (1-based, one index per line) into 0-based indices.

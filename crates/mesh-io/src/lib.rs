@@ -89,9 +89,9 @@ mod write;
 pub use atomic::write_atomic;
 pub use clean::{apply_reindex, apply_reindex_pairs, Reindex};
 pub use correspondence::{
-    gt_dense_from_vts, gt_pairs_from_vts, parse_map_file, parse_pair_list, parse_vertex_map,
-    parse_vts, read_map_file, read_pair_list, read_vertex_map, read_vts, write_map_file,
-    write_vertex_map, write_vts, MapFile,
+    gt_dense_from_vts, gt_pairs_from_vts, parse_landmarks, parse_map_file, parse_pair_list,
+    parse_vertex_map, parse_vts, read_landmarks, read_map_file, read_pair_list, read_vertex_map,
+    read_vts, write_map_file, write_vertex_map, write_vts, MapFile,
 };
 pub use error::{error_report, Location, MeshIoError, Result};
 pub use format::MeshFormat;

@@ -171,3 +171,22 @@ fn map_file_entry_beyond_header_to_names_the_header() {
     let e = parse_vertex_map(b"0\n-4\n", "m.txt", Some(3)).unwrap_err();
     assert!(e.to_string().contains("negative index -4"), "{e}");
 }
+
+#[test]
+fn landmarks_parse_and_refuse_with_the_line() {
+    let ok = mesh_io::parse_landmarks(b"# src tgt\n0 1\r\n\n 5\t7 \n", "l.txt", 6, 8, 10).unwrap();
+    assert_eq!(ok, vec![(0, 1), (5, 7)]);
+    for (data, needle) in [
+        (
+            &b"0 1\n1 2 3\n"[..],
+            "l.txt: line 2: expected `src_vertex tgt_vertex`",
+        ),
+        (b"0 8\n", "l.txt: line 1: landmark (0, 8) out of range"),
+        (b"-1 0\n", "line 1: expected"),
+        (b"0 0\n1 1\n2 2\n", "line 3: more than 2 landmark pairs"),
+        (b"\xff 0\n", "l.txt: byte 0: not UTF-8"),
+    ] {
+        let e = mesh_io::parse_landmarks(data, "l.txt", 6, 8, 2).unwrap_err();
+        assert!(e.to_string().contains(needle), "{e}");
+    }
+}

@@ -1,7 +1,7 @@
 //! Inputs that crashed a reader during fuzzing, kept as regressions.
 
 /// gltf-json 1.4.1's validation hook indexes `accessors[POSITION]` before
-/// checking it exists (found by `tests/smoke_fuzz.rs`: a mutation renamed the
+/// checking it exists (found by the smoke fuzzer, now `crates/fuzz-targets`: a mutation renamed the
 /// `accessors` key). Must be a typed error, not a panic.
 #[test]
 fn gltf_position_refers_to_missing_accessor() {

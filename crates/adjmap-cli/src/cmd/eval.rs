@@ -16,6 +16,11 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
     if let Some(p) = &a.plot {
         output::check_extension("--plot", p, output::CURVE_EXTENSIONS)?;
     }
+    if a.gt.gt.is_none() && a.gt.gt_vts.is_none() && !a.gt.gt_identity {
+        crate::limits::usage!(
+            "no ground truth: pass --gt MAPFILE, --gt-vts SRC.vts TGT.vts or --gt-identity"
+        );
+    }
     let src = common::load_mesh(&a.src)?;
     let tgt = common::load_mesh(&a.tgt)?;
     let (n_src, n_tgt) = (src.n_vertices(), tgt.n_vertices());
@@ -28,7 +33,9 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
             let (s, t) = common::read_vts_pair(&v[0], sp, n_src, n_tgt, "symmetric ground truth")?;
             Some(GroundTruth::from_index_lists(&s, &t)?)
         }
-        (Some(_), None) => bail!("--sym-vts needs --gt-vts SRC.vts TGT.vts (same template order)"),
+        (Some(_), None) => {
+            crate::limits::usage!("--sym-vts needs --gt-vts SRC.vts TGT.vts (same template order)")
+        }
         (None, _) => None,
     };
     let pb = common::spinner(cli, "evaluating (exact geodesics on TGT)");
