@@ -6,7 +6,8 @@
 //! orientation / fit index, its check-size orientation score, and — for the
 //! candidates the pipeline refined — the selection features (descriptor
 //! error, reversed / preserved / torn fractions, mean signed conformality,
-//! ZoomOut residual) next to the mean geodesic error and the error against
+//! ZoomOut residual, metric distortion of the refined and of the check-size
+//! map) next to the mean geodesic error and the error against
 //! the symmetric ground truth. `chosen` marks the pipeline's pick.
 
 use crate::bench_match::{evaluate_map, sampled_ground_truth};
@@ -90,6 +91,7 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
                     "source": src.name, "target": tgt.name, "candidate": i,
                     "chosen": i == 0, "reversing": c.reversing, "fit_index": c.fit_index,
                     "orientation_score": c.orientation_score,
+                    "check_distortion": c.check_distortion,
                 });
                 if let Some(f) = &c.refined {
                     let e =
@@ -106,6 +108,14 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
                         json!(f.orientation.mean_conformality),
                     );
                     m.insert("zoomout_residual".into(), json!(f.zoomout_residual));
+                    m.insert(
+                        "distortion".into(),
+                        json!(f.distortion.as_ref().map(|d| d.mean)),
+                    );
+                    m.insert(
+                        "distortion_max".into(),
+                        json!(f.distortion.as_ref().map(|d| d.max)),
+                    );
                 }
                 out.push(line.to_string());
             }

@@ -54,6 +54,7 @@ pub mod error;
 pub mod estimate;
 pub mod eval;
 pub mod geodesic;
+pub mod map_distortion;
 pub mod map_orientation;
 pub mod nn_search;
 pub mod operators;

@@ -21,7 +21,7 @@
 use crate::convert::nn_rows;
 use crate::error::FmapError;
 use crate::estimate::{EstimateOptions, FmapProblem, FmapSolver};
-use crate::geodesic::{fps, Metric};
+use crate::geodesic::{canonical_seed, fps, Metric};
 use crate::operators::orientation_operator;
 use crate::refine::{zoomout_refine, ZoomOutOptions};
 use crate::types::{FunctionalMap, PointMap};
@@ -306,6 +306,29 @@ pub enum Selection {
         /// Orientation-check options.
         orientation: crate::map_orientation::OrientationOptions,
     },
+    /// Every distinct candidate is refined to `k_final` as under
+    /// [`Selection::Refined`]; the winner is the candidate of least metric
+    /// distortion ([`crate::map_distortion`], intrinsic, blind to a global
+    /// mirror image) among those whose local orientation check
+    /// ([`crate::map_orientation`]) finds less reversed than preserved
+    /// area (which sees exactly the mirror images); if no candidate passes,
+    /// the one with the least reversed fraction.
+    ///
+    /// Not the default: on the 22 FAUST_r training pairs (tr_reg_000–019,
+    /// `cargo xtask tune-matcher --samples 200`) it chose worse maps than
+    /// [`Selection::OrientationScore`] (mean geodesic error 0.0525 vs
+    /// 0.0488, 2 vs 2 pairs above 0.1). The failures that remain there are
+    /// front–back confusions (a half-turn about the body axis: orientation
+    /// preserving and, at 32 samples of edge-graph distance, nearly
+    /// isometric, distortion 0.026 against 0.02–0.06 for good maps), which
+    /// neither feature sees; the candidate pool holds no good map for them
+    /// (best 0.092 and 0.198).
+    Distortion {
+        /// Orientation-check options.
+        orientation: crate::map_orientation::OrientationOptions,
+        /// Distortion options.
+        distortion: crate::map_distortion::DistortionOptions,
+    },
 }
 
 impl Default for PipelineOptions {
@@ -340,6 +363,11 @@ pub struct Candidate {
     /// Orientation score `E₊/(E₊+E₋)` of `checked` (below ½:
     /// orientation-preserving).
     pub orientation_score: f64,
+    /// Metric distortion ([`crate::map_distortion`]) of the check-size
+    /// pointwise map (under [`Selection::Refined`] and
+    /// [`Selection::Distortion`]; `None` otherwise or if a mesh's edge graph
+    /// was rejected).
+    pub check_distortion: Option<f64>,
     /// Scores of the candidate refined to `k_final` ([`Selection::Refined`];
     /// `None` for near-duplicates and under [`Selection::OrientationScore`]).
     pub refined: Option<RefinedScore>,
@@ -359,7 +387,14 @@ pub struct RefinedScore {
     pub descriptor_error: f64,
     /// Local orientation check of the refined map.
     pub orientation: crate::map_orientation::OrientationReport,
-    /// `descriptor_error + reversed_weight · orientation.reversed`.
+    /// Metric distortion of the refined map ([`crate::map_distortion`];
+    /// `None` if the edge graph of a mesh was rejected).
+    pub distortion: Option<crate::map_distortion::DistortionReport>,
+    /// The score the selection rule minimised (lower is better):
+    /// `descriptor_error + reversed_weight · orientation.reversed` under
+    /// [`Selection::Refined`]; under [`Selection::Distortion`] the
+    /// distortion for candidates passing the orientation check, else
+    /// `1 + orientation.reversed`.
     pub selection_score: f64,
 }
 
@@ -637,6 +672,7 @@ pub fn match_shapes_with(
                 init,
                 orientation_score: orientation_score(checked.as_ref(), &pres),
                 checked: FunctionalMap::new(checked),
+                check_distortion: None,
                 refined: None,
             });
         }
@@ -648,17 +684,13 @@ pub fn match_shapes_with(
             let z = zoomout_refine(&candidates[0].checked, basis_x, basis_y, &zo)?;
             (z.point_map, z.map, z.fixed_point_residual)
         }
-        Selection::Refined {
-            reversed_weight,
-            orientation,
-        } => {
+        Selection::Refined { .. } | Selection::Distortion { .. } => {
             select_refined(
                 &mut candidates,
                 (mesh_x, basis_x),
                 (mesh_y, basis_y),
                 &zo,
-                *reversed_weight,
-                orientation,
+                &opts.selection,
             )?;
             let r = candidates[0]
                 .refined
@@ -706,24 +738,6 @@ fn unit_area(mesh: &TriMesh, basis: &LbBasis, a: f64) -> (TriMesh, LbBasis) {
             mass: basis.mass.iter().map(|w| w / a).collect(),
         },
     )
-}
-
-/// A seed for farthest-point sampling that does not depend on the vertex
-/// order, position or rotation of the mesh: the vertex farthest from the
-/// vertex centroid (ties: smallest index).
-fn canonical_seed(mesh: &TriMesh) -> u32 {
-    let n = mesh.n_vertices().max(1) as f64;
-    let c = mesh.positions.iter().fold([0.0; 3], |a, p| {
-        [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]
-    });
-    let d = |p: &[f64; 3]| (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2);
-    let mut best = (0u32, f64::NEG_INFINITY);
-    for (i, p) in mesh.positions.iter().enumerate() {
-        if d(p) > best.1 {
-            best = (i as u32, d(p));
-        }
-    }
-    best.0
 }
 
 /// Full-band WKS of a basis (all its eigenpairs, 100 energies), columns
@@ -778,9 +792,20 @@ fn select_refined(
     (mesh_x, basis_x): (&TriMesh, &LbBasis),
     (mesh_y, basis_y): (&TriMesh, &LbBasis),
     zo: &ZoomOutOptions,
-    reversed_weight: f64,
-    orientation: &crate::map_orientation::OrientationOptions,
+    selection: &Selection,
 ) -> Result<(), FmapError> {
+    let default_distortion = crate::map_distortion::DistortionOptions {
+        par: zo.par,
+        ..Default::default()
+    };
+    let (orientation, distortion_opts) = match selection {
+        Selection::Refined { orientation, .. } => (orientation, &default_distortion),
+        Selection::Distortion {
+            orientation,
+            distortion,
+        } => (orientation, distortion),
+        Selection::OrientationScore => unreachable!("select_refined under OrientationScore"),
+    };
     let f = full_band_wks(&truncated_basis(basis_x, zo.k_final_x))?;
     let g = full_band_wks(&truncated_basis(basis_y, zo.k_final_y))?;
     let ny = basis_y.n_vertices();
@@ -803,6 +828,16 @@ fn select_refined(
         );
         check_maps.push(t);
     }
+    for (c, t) in candidates.iter_mut().zip(&check_maps) {
+        c.check_distortion = crate::map_distortion::map_distortion(
+            mesh_y,
+            mesh_x,
+            &PointMap::new(t.clone(), mesh_x.n_vertices()),
+            distortion_opts,
+        )
+        .ok()
+        .map(|d| d.mean);
+    }
     let mut kept: Vec<usize> = Vec::new();
     for i in 0..candidates.len() {
         let dup = kept
@@ -815,8 +850,24 @@ fn select_refined(
         let z = zoomout_refine(&candidates[i].checked, basis_x, basis_y, zo)?;
         let e = descriptor_error(f.as_ref(), g.as_ref(), &basis_y.mass, &z.point_map);
         let o = crate::map_orientation::map_orientation(mesh_y, mesh_x, &z.point_map, orientation)?;
+        // The edge graph needs an edge-manifold mesh; without it the
+        // distortion is unknown (and the candidate falls back to its
+        // orientation).
+        let d =
+            crate::map_distortion::map_distortion(mesh_y, mesh_x, &z.point_map, distortion_opts)
+                .ok();
+        let selection_score = match selection {
+            Selection::Refined {
+                reversed_weight, ..
+            } => e + reversed_weight * o.reversed,
+            _ => match &d {
+                Some(d) if o.reversed < o.preserved => d.mean,
+                _ => 1.0 + o.reversed,
+            },
+        };
         candidates[i].refined = Some(RefinedScore {
-            selection_score: e + reversed_weight * o.reversed,
+            selection_score,
+            distortion: d,
             point_map: z.point_map,
             fmap: z.map,
             zoomout_residual: z.fixed_point_residual,

@@ -115,3 +115,21 @@ pub fn fps(
     }
     Ok(samples)
 }
+
+/// A seed for farthest-point sampling that does not depend on the vertex
+/// order, position or rotation of the mesh: the vertex farthest from the
+/// vertex centroid (ties: smallest index). Cost `O(n)`.
+pub fn canonical_seed(mesh: &TriMesh) -> u32 {
+    let n = mesh.n_vertices().max(1) as f64;
+    let c = mesh.positions.iter().fold([0.0; 3], |a, p| {
+        [a[0] + p[0] / n, a[1] + p[1] / n, a[2] + p[2] / n]
+    });
+    let d = |p: &[f64; 3]| (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2);
+    let mut best = (0u32, f64::NEG_INFINITY);
+    for (i, p) in mesh.positions.iter().enumerate() {
+        if d(p) > best.1 {
+            best = (i as u32, d(p));
+        }
+    }
+    best.0
+}

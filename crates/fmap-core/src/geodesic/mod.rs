@@ -24,6 +24,6 @@ mod topology;
 
 pub use dijkstra::{dijkstra_distances, EdgeGraph};
 pub use exact::{exact_geodesic_distances, ExactGeodesic, ExactInfo};
-pub use fps::{fps, Metric};
+pub use fps::{canonical_seed, fps, Metric};
 pub use heat::{heat_geodesic_distances, HeatSolver};
 pub use rows::{distance_matrix, distance_rows, DistanceSolver};
