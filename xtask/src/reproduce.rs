@@ -68,6 +68,13 @@ enum Rule {
     /// Extra field `a` is at least `fraction` of extra field `b` (e.g. exact
     /// pairs out of all pairs).
     ExtraFraction(&'static str, &'static str, f64),
+    /// `|coverage(a) − paper| ≤ tol` (a reconstructed baseline reproduces
+    /// the paper's magnitude).
+    CoverageWithin(&'static str, f64, f64),
+    /// `coverage(a) ≥ min` (ours reaches the paper's magnitude).
+    CoverageAtLeast(&'static str, f64),
+    /// `seconds(slow) ≥ factor · seconds(fast)` per pair.
+    FasterBy(&'static str, &'static str, f64),
 }
 
 /// One claim of the paper: where it is, what it says, which protocol checks
@@ -78,6 +85,10 @@ struct Claim {
     text: &'static str,
     protocol: &'static str,
     rule: Rule,
+    /// A magnitude of the paper's own data sets: decided on real-data runs
+    /// only ("not decided" on the generated fixtures, whose numbers are not
+    /// comparable).
+    real_data_only: bool,
 }
 
 const CLAIMS: &[Claim] = &[
@@ -87,6 +98,7 @@ const CLAIMS: &[Claim] = &[
         text: "adjoint regularisation has a lower mean error than the standard pipeline (no ICP)",
         protocol: "bench-faust",
         rule: Rule::LowerError("adjoint/none", "standard/none"),
+        real_data_only: false,
     },
     Claim {
         id: "C2",
@@ -94,6 +106,7 @@ const CLAIMS: &[Claim] = &[
         text: "… and after ICP",
         protocol: "bench-faust",
         rule: Rule::LowerError("adjoint/icp", "standard/icp"),
+        real_data_only: false,
     },
     Claim {
         id: "C3",
@@ -101,6 +114,7 @@ const CLAIMS: &[Claim] = &[
         text: "adjoint's accuracy curve lies above the standard pipeline's (AUC, no ICP)",
         protocol: "bench-faust",
         rule: Rule::HigherAuc("adjoint/none", "standard/none"),
+        real_data_only: false,
     },
     Claim {
         id: "C4",
@@ -108,6 +122,7 @@ const CLAIMS: &[Claim] = &[
         text: "coverage before ICP far above the standard pipeline's (5 % vs 49.8 %; rule: ≥ 2×)",
         protocol: "bench-faust",
         rule: Rule::CoverageRatio("adjoint/none", "standard/none", 2.0),
+        real_data_only: false,
     },
     Claim {
         id: "C5",
@@ -115,6 +130,31 @@ const CLAIMS: &[Claim] = &[
         text: "coverage before ICP above Coupled Functional Maps' (38.3 % vs 49.8 %)",
         protocol: "bench-faust",
         rule: Rule::CoverageRatio("adjoint/none", "ergb16/none", 1.0),
+        real_data_only: false,
+    },
+    Claim {
+        id: "C4a",
+        source: "§5, Fig. 3",
+        text: "magnitude: the standard pipeline's coverage before ICP is the paper's 5 % (rule: within ±10 points)",
+        protocol: "bench-faust",
+        rule: Rule::CoverageWithin("standard/none", 0.05, 0.10),
+        real_data_only: true,
+    },
+    Claim {
+        id: "C4b",
+        source: "§5, Fig. 3",
+        text: "magnitude: the adjoint estimate's coverage before ICP reaches the paper's 49.8 % (rule: ≥ 39.8 %)",
+        protocol: "bench-faust",
+        rule: Rule::CoverageAtLeast("adjoint/none", 0.398),
+        real_data_only: true,
+    },
+    Claim {
+        id: "C5a",
+        source: "§5, Fig. 3",
+        text: "magnitude: Coupled Functional Maps' coverage before ICP is the paper's 38.3 % (rule: within ±10 points)",
+        protocol: "bench-faust",
+        rule: Rule::CoverageWithin("ergb16/none", 0.383, 0.10),
+        real_data_only: true,
     },
     Claim {
         id: "C6",
@@ -122,6 +162,7 @@ const CLAIMS: &[Claim] = &[
         text: "adjoint regularisation has a lower mean error than Coupled Functional Maps (no ICP)",
         protocol: "bench-faust",
         rule: Rule::LowerError("adjoint/none", "ergb16/none"),
+        real_data_only: false,
     },
     Claim {
         id: "C7",
@@ -129,6 +170,7 @@ const CLAIMS: &[Claim] = &[
         text: "SCAPE: adjoint beats the standard pipeline (no ICP)",
         protocol: "bench-scape",
         rule: Rule::LowerError("adjoint/none", "standard/none"),
+        real_data_only: false,
     },
     Claim {
         id: "C8",
@@ -136,6 +178,7 @@ const CLAIMS: &[Claim] = &[
         text: "SCAPE: … and after ICP",
         protocol: "bench-scape",
         rule: Rule::LowerError("adjoint/icp", "standard/icp"),
+        real_data_only: false,
     },
     Claim {
         id: "C9",
@@ -143,6 +186,7 @@ const CLAIMS: &[Claim] = &[
         text: "TOSCA: adjoint beats the standard pipeline (no ICP)",
         protocol: "bench-tosca",
         rule: Rule::LowerError("adjoint/none", "standard/none"),
+        real_data_only: false,
     },
     Claim {
         id: "C10",
@@ -150,6 +194,7 @@ const CLAIMS: &[Claim] = &[
         text: "TOSCA: … and after ICP",
         protocol: "bench-tosca",
         rule: Rule::LowerError("adjoint/icp", "standard/icp"),
+        real_data_only: false,
     },
     Claim {
         id: "C11",
@@ -157,6 +202,7 @@ const CLAIMS: &[Claim] = &[
         text: "the adjoint change of basis recovers the deformed-sphere maps exactly on 24 of 25 pairs (rule: ≥ 96 %)",
         protocol: "bench-recovery",
         rule: Rule::ExtraFraction("spheres_exact_pairs", "spheres_total_pairs", 0.96),
+        real_data_only: false,
     },
     Claim {
         id: "C12",
@@ -164,6 +210,7 @@ const CLAIMS: &[Claim] = &[
         text: "change of basis recovers the deformed-sphere maps more accurately than nearest neighbours",
         protocol: "bench-recovery",
         rule: Rule::LowerError("basis-change@spheres/none", "nn@spheres/none"),
+        real_data_only: false,
     },
     Claim {
         id: "C13",
@@ -171,6 +218,15 @@ const CLAIMS: &[Claim] = &[
         text: "change of basis is more accurate than RMC15 on the deformed spheres",
         protocol: "bench-recovery",
         rule: Rule::LowerError("basis-change@spheres/none", "rmc15@spheres/none"),
+        real_data_only: false,
+    },
+    Claim {
+        id: "C13a",
+        source: "§8.2, Fig. 9",
+        text: "magnitude: the change of basis is much faster than RMC15 with 10 iterations (3 s vs 63 s; rule: ≥ 5×)",
+        protocol: "bench-recovery",
+        rule: Rule::FasterBy("basis-change@spheres/none", "rmc15@spheres/none", 5.0),
+        real_data_only: false,
     },
     Claim {
         id: "C14",
@@ -178,6 +234,7 @@ const CLAIMS: &[Claim] = &[
         text: "the top highlight function concentrates on the two deformed regions (≥ 80 % of its L² mass; a structureless field scores about 25 %)",
         protocol: "bench-consistency",
         rule: Rule::ExtraAtLeast("synthetic_mass_fraction", 0.8),
+        real_data_only: false,
     },
 ];
 
@@ -247,6 +304,36 @@ fn judge(rule: Rule, r: &Report) -> Verdict {
             ),
             Err(v) => v,
         },
+        Rule::CoverageWithin(a, paper, tol) => match method(r, a) {
+            Some(x) => verdict(
+                (x.coverage - paper).abs() <= tol,
+                format!(
+                    "coverage {a} {:.1} % (paper {:.1} %)",
+                    100.0 * x.coverage,
+                    100.0 * paper
+                ),
+            ),
+            None => Verdict::NotRun(format!("{a} missing from the report")),
+        },
+        Rule::CoverageAtLeast(a, min) => match method(r, a) {
+            Some(x) => verdict(
+                x.coverage >= min,
+                format!("coverage {a} {:.1} %", 100.0 * x.coverage),
+            ),
+            None => Verdict::NotRun(format!("{a} missing from the report")),
+        },
+        Rule::FasterBy(fast, slow, f) => match pair(fast, slow) {
+            Ok((x, y)) => verdict(
+                x.seconds_per_pair > 0.0 && y.seconds_per_pair >= f * x.seconds_per_pair,
+                format!(
+                    "{fast} {:.3} s vs {slow} {:.3} s per pair ({:.1}×)",
+                    x.seconds_per_pair,
+                    y.seconds_per_pair,
+                    y.seconds_per_pair / x.seconds_per_pair.max(f64::MIN_POSITIVE)
+                ),
+            ),
+            Err(v) => v,
+        },
         Rule::ExtraAtLeast(k, min) => match extra(r, k) {
             Some(x) => verdict(x >= min, format!("{k} = {x:.3}")),
             None => Verdict::NotRun(format!("{k} missing from the report")),
@@ -257,6 +344,9 @@ fn judge(rule: Rule, r: &Report) -> Verdict {
         },
     }
 }
+
+/// The label of the runs on the generated fixtures.
+const FIXTURES: &str = "fixtures";
 
 /// One protocol run of the plan.
 struct Run {
@@ -269,27 +359,27 @@ fn plan(a: &Args) -> Vec<Run> {
     let mut runs = vec![
         Run {
             protocol: "bench-faust",
-            label: "fixtures".into(),
+            label: FIXTURES.into(),
             args: vec!["--pairs".into(), a.fixture_pairs.to_string()],
         },
         Run {
             protocol: "bench-scape",
-            label: "fixtures".into(),
+            label: FIXTURES.into(),
             args: vec![],
         },
         Run {
             protocol: "bench-tosca",
-            label: "fixtures".into(),
+            label: FIXTURES.into(),
             args: vec![],
         },
         Run {
             protocol: "bench-recovery",
-            label: "fixtures".into(),
+            label: FIXTURES.into(),
             args: vec![],
         },
         Run {
             protocol: "bench-consistency",
-            label: "fixtures".into(),
+            label: FIXTURES.into(),
             args: vec![],
         },
     ];
@@ -372,6 +462,9 @@ fn section(reports: &[(String, String, Found)], timing: &str) -> (String, bool) 
                 continue;
             }
             let v = match rep {
+                Ok(_) if c.real_data_only && label == FIXTURES => Verdict::NotRun(
+                    "a magnitude of the paper's data sets: the fixtures cannot decide it".into(),
+                ),
                 Ok(r) => judge(c.rule, r),
                 Err(why) => Verdict::Invalid(why.clone()),
             };
@@ -603,7 +696,7 @@ mod tests {
         let path = d.path().join("report.json");
         let run = Run {
             protocol: "bench-faust",
-            label: "fixtures".into(),
+            label: FIXTURES.into(),
             args: vec!["--pairs".into(), "3".into()],
         };
         let code = (Some("abc".to_string()), false, None);
@@ -643,5 +736,64 @@ mod tests {
         assert!(!ok && text.contains("does not hold"), "{text}");
         let (text, ok) = section(&one(Err("stale".into())), "t");
         assert!(!ok && text.contains("no valid report"), "{text}");
+    }
+
+    #[test]
+    fn magnitudes_are_checked_on_real_data_and_not_decided_on_fixtures() {
+        let mut fast = m("basis-change@spheres", "none", 0.0, 1.0, 1.0);
+        fast.seconds_per_pair = 0.1;
+        let mut slow = m("rmc15@spheres", "none", 0.0, 1.0, 1.0);
+        slow.seconds_per_pair = 0.4;
+        let rec = report(vec![fast, slow], serde_json::json!({}));
+        let faster = |f| {
+            judge(
+                Rule::FasterBy("basis-change@spheres/none", "rmc15@spheres/none", f),
+                &rec,
+            )
+        };
+        assert!(matches!(faster(4.0), Verdict::Holds(_)));
+        assert!(matches!(faster(5.0), Verdict::DoesNotHold(_)));
+        // The paper's Fig. 3 magnitudes: standard 5 %, ERGB16 38.3 %, ours 49.8 %.
+        let far = report(
+            vec![
+                m("standard", "none", 0.3, 0.5, 0.30),
+                m("adjoint", "none", 0.1, 0.8, 0.35),
+                m("ergb16", "none", 0.2, 0.6, 0.40),
+            ],
+            serde_json::json!({}),
+        );
+        let near = report(
+            vec![
+                m("standard", "none", 0.3, 0.5, 0.08),
+                m("adjoint", "none", 0.1, 0.8, 0.55),
+                m("ergb16", "none", 0.2, 0.6, 0.40),
+            ],
+            serde_json::json!({}),
+        );
+        let faust = |r: &Report, label: &str| {
+            section(
+                &[("bench-faust".to_string(), label.to_string(), Ok(r.clone()))],
+                "t",
+            )
+        };
+        let row = |text: &str, id: &str| {
+            text.lines()
+                .find(|l| l.starts_with(&format!("| {id} |")))
+                .unwrap_or_default()
+                .to_string()
+        };
+        // Orderings hold on both; the magnitudes only on `near`.
+        let (text, ok) = faust(&far, "FAUST_r");
+        assert!(!ok, "{text}");
+        assert!(row(&text, "C4a").contains("does not hold"), "{text}");
+        assert!(row(&text, "C4b").contains("does not hold"), "{text}");
+        assert!(row(&text, "C5a").contains("**holds**"), "{text}");
+        let (text, ok) = faust(&near, "FAUST_r");
+        assert!(ok, "{text}");
+        // On the fixtures the magnitudes are not decided, never "holds".
+        let (text, ok) = faust(&far, FIXTURES);
+        assert!(row(&text, "C4a").contains("not decided"), "{text}");
+        assert!(!row(&text, "C4b").contains("holds"), "{text}");
+        assert!(!ok, "C4 (2x ordering) still fails on `far`: {text}");
     }
 }
