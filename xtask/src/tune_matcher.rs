@@ -32,7 +32,7 @@ struct Args {
     #[arg(long, default_value_t = 500)]
     samples: usize,
     /// Initial fit size.
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, default_value_t = 20)]
     k_init: usize,
     /// Descriptor eigenpairs.
     #[arg(long, default_value_t = 50)]

@@ -159,9 +159,8 @@ pub struct MatchArgs {
     /// Pointwise recovery (used with refine icp/none; ZoomOut recovers by NN).
     #[arg(long, value_enum, default_value = "nn")]
     pub recovery: RecoveryArg,
-    /// Size of the initial estimate k_init × k_init (default chosen on the
-    /// FAUST_r training pairs tr_reg_000–019; see `PipelineOptions::k_init`).
-    #[arg(long, default_value_t = 30, allow_negative_numbers = true)]
+    /// Size of the initial estimate k_init × k_init.
+    #[arg(long, default_value_t = 20, allow_negative_numbers = true)]
     pub k_init: usize,
     /// ZoomOut target size k_final × k_final.
     #[arg(long, default_value_t = 100, allow_negative_numbers = true)]

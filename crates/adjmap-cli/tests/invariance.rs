@@ -255,7 +255,7 @@ fn permuted_vertex_order_of_the_source() {
 }
 
 #[test]
-#[ignore = "pending #17: at k_init 30 measured 0.02741 on the target remeshed 1380 -> 2200 vs 0.00905 for the transported original map (change +0.01836; at k_init 20 it was +0.00990)"]
+#[ignore = "pending #17: measured 0.02710 on the target remeshed 1380 -> 2200 vs 0.01720 for the transported original map (change +0.00990; raw +0.01049)"]
 fn target_remeshed_to_another_resolution() {
     let v = variant(TGT, "remesh2200", |m| {
         let r = remesh::remesh_isotropic(m, &IsotropicParams::new(Resolution::Vertices(2200)))
@@ -266,7 +266,7 @@ fn target_remeshed_to_another_resolution() {
 }
 
 #[test]
-#[ignore = "pending #17: at k_init 30 measured 0.04053 vs 0.01396 for the transported original map (change +0.02656; at k_init 20 it was +0.00438, and it passed within the bound before the pipeline worked at unit area)"]
+#[ignore = "pending #17: measured 0.02499 vs 0.02060 for the transported original map (change +0.00438; raw +0.00838) since the pipeline works at unit area (it passed within the bound before, when the effective weights depended on the mesh scale)"]
 fn anisotropic_source_with_a_non_manifold_edge() {
     let v = variant(SRC, "aniso-nm", |m| {
         let a =

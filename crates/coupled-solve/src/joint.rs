@@ -457,7 +457,7 @@ pub fn default_fits() -> Vec<AdjointFitOptions> {
 ///
 /// # Performance
 /// As `match_shapes` plus, per setting and orientation, one dense joint
-/// solve (≈ 25 ms at `k_init = 20`, ≈ 0.2 s at 30) and one ZoomOut to the check size.
+/// solve (≈ 25 ms at `k_init = 20`) and one ZoomOut to the check size.
 ///
 /// # Example
 /// ```

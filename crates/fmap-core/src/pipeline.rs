@@ -257,14 +257,16 @@ pub fn compute_descriptors(
 pub struct PipelineOptions {
     /// Descriptor options.
     pub descriptors: DescriptorOptions,
-    /// Size of the initial fit `k_init × k_init`. Default 30, chosen on the
-    /// 22 FAUST_r training pairs (tr_reg_000–019, `cargo xtask tune-matcher
-    /// --k-init {10,20,30} --samples 200`, adjoint fit, orientation-score
-    /// selection): mean geodesic error 0.0948 / 0.0488 / 0.0297, worst pair
-    /// 0.358 / 0.490 / 0.113. The larger fit separates the front–back
-    /// confusions (a half-turn about the body axis) that 20 eigenpairs could
-    /// not. Cost: the dense joint solve grows as `k_init⁶` (≈ +1 s per
-    /// FAUST_r pair on one thread).
+    /// Size of the initial fit `k_init × k_init`. Default 20.
+    ///
+    /// 30 was tried and not adopted: on the 22 FAUST_r training pairs
+    /// (tr_reg_000–019, `cargo xtask tune-matcher --k-init {10,20,30}
+    /// --samples 200`, orientation-score selection) it was better (mean
+    /// geodesic error 0.0948 / 0.0488 / 0.0297, worst pair 0.358 / 0.490 /
+    /// 0.113), but on the 47 held-out listed pairs it was worse (0.0627, 8
+    /// pairs above 0.1, against 0.0486 and 5 for the default `adjmap match`)
+    /// and the fixture remeshing invariances degraded (+0.018 / +0.027
+    /// against +0.010 / +0.004).
     pub k_init: usize,
     /// Estimation options (default `ScaleFree` preset).
     pub estimate: EstimateOptions,
@@ -342,7 +344,7 @@ impl Default for PipelineOptions {
     fn default() -> Self {
         Self {
             descriptors: DescriptorOptions::default(),
-            k_init: 30,
+            k_init: 20,
             estimate: EstimateOptions::default(),
             k_final: 100,
             zoomout_step: 1,

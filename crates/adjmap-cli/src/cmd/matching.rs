@@ -7,7 +7,7 @@
 //! Default (`--method adjoint --refine zoomout`):
 //! `coupled_solve::match_shapes_adjoint` — fmap-core's orientation-aware
 //! pipeline (WKS, orientation term, flip check between the
-//! orientation-preserving and -reversing candidates) whose `k_init = 30` fit
+//! orientation-preserving and -reversing candidates) whose `k_init = 20` fit
 //! is the paper's adjoint-coupled bidirectional estimate, then ZoomOut to
 //! `k_final = 100` on 1000 farthest-point samples per shape. `standard` is
 //! the same pipeline with the one-directional fit (`fmap_core::match_shapes`);
