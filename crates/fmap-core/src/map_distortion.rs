@@ -75,32 +75,133 @@ pub struct DistortionReport {
     pub samples: usize,
 }
 
-fn total_area(mesh: &TriMesh) -> f64 {
-    mesh.faces
-        .iter()
-        .map(|f| {
-            let [a, b, c] = f.map(|v| mesh.positions[v as usize]);
-            let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-            let w = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-            let x = [
-                u[1] * w[2] - u[2] * w[1],
-                u[2] * w[0] - u[0] * w[2],
-                u[0] * w[1] - u[1] * w[0],
-            ];
-            0.5 * (x[0] * x[0] + x[1] * x[1] + x[2] * x[2]).sqrt()
-        })
-        .sum()
+/// The precomputed part of [`map_distortion`] for one pair of meshes: the
+/// samples of Y with their pairwise distances and the edge graph of X, so
+/// that many maps `Y → X` (e.g. the candidates of the matching pipeline) are
+/// scored at `samples` Dijkstra rows each instead of `2·samples`.
+#[derive(Clone, Debug)]
+pub struct MapDistortion {
+    graph_x: EdgeGraph,
+    n_y: usize,
+    samples_y: Vec<u32>,
+    /// `d_Y(y_i, y_j)/√area(Y)`, row-major `s × s`.
+    dist_y: Vec<f64>,
+    sqrt_area_x: f64,
+    par: Par,
 }
 
-/// Metric distortion `D(T)` of `T : Y → X` (module docs).
-///
-/// Unreachable sample pairs (disconnected shapes) count with the larger of
-/// the two normalised distances set to 1 (a full-size change).
+impl MapDistortion {
+    /// Samples Y and computes their distances.
+    ///
+    /// # Errors
+    /// Meshes the edge graph rejects, zero-area meshes
+    /// ([`FmapError::NonFinite`]).
+    ///
+    /// # Performance
+    /// `samples` Dijkstra rows on Y (`O(samples · n_Y log n_Y)`), memory
+    /// `samples · n_Y` f64 while building, `samples²` kept.
+    pub fn new(
+        mesh_y: &TriMesh,
+        mesh_x: &TriMesh,
+        opts: &DistortionOptions,
+    ) -> Result<Self, FmapError> {
+        let (sy, sx) = (mesh_y.surface_area().sqrt(), mesh_x.surface_area().sqrt());
+        if !(sy.is_finite() && sy > 0.0 && sx.is_finite() && sx > 0.0) {
+            return Err(FmapError::NonFinite {
+                what: "mesh area in map_distortion",
+            });
+        }
+        let graph_x = EdgeGraph::new(mesh_x)?;
+        let n_y = mesh_y.n_vertices();
+        let s = opts.samples.clamp(2, n_y.max(2)).min(n_y);
+        let (samples_y, dist_y) = if s < 2 {
+            (Vec::new(), Vec::new())
+        } else {
+            let samples_y = fps(mesh_y, s, canonical_seed(mesh_y), Metric::Euclidean)?;
+            let rows_y = distance_rows(&EdgeGraph::new(mesh_y)?, &samples_y, opts.par)?;
+            let dist_y = rows_y
+                .iter()
+                .flat_map(|row| samples_y.iter().map(move |&v| row[v as usize] / sy))
+                .collect();
+            (samples_y, dist_y)
+        };
+        Ok(Self {
+            graph_x,
+            n_y,
+            samples_y,
+            dist_y,
+            sqrt_area_x: sx,
+            par: opts.par,
+        })
+    }
+
+    /// `D(T)` of `T : Y → X` given as `target[y] = x` (module docs).
+    ///
+    /// Unreachable sample pairs (disconnected shapes) count as a change of
+    /// at least 1 (a full-size change).
+    ///
+    /// # Errors
+    /// `target` not of length `n_Y` or pointing outside X
+    /// ([`FmapError::SizeMismatch`], [`FmapError::IndexOutOfRange`]).
+    ///
+    /// # Performance
+    /// `samples` Dijkstra rows on X (`O(samples · n_X log n_X)`), memory
+    /// `samples · n_X` f64.
+    pub fn evaluate(&self, target: &[u32]) -> Result<DistortionReport, FmapError> {
+        let nx = self.graph_x.n_vertices();
+        if target.len() != self.n_y {
+            return Err(FmapError::SizeMismatch {
+                what: "point map entries vs vertices of Y",
+                expected: self.n_y,
+                got: target.len(),
+            });
+        }
+        if let Some(&x) = target.iter().find(|&&x| x as usize >= nx) {
+            return Err(FmapError::IndexOutOfRange {
+                what: "point map image",
+                index: x as usize,
+                bound: nx,
+            });
+        }
+        let s = self.samples_y.len();
+        if s < 2 {
+            return Ok(DistortionReport {
+                mean: 0.0,
+                max: 0.0,
+                samples: s,
+            });
+        }
+        let images: Vec<u32> = self.samples_y.iter().map(|&y| target[y as usize]).collect();
+        let rows_x = distance_rows(&self.graph_x, &images, self.par)?;
+        let (mut sum, mut max, mut pairs) = (0.0, 0.0f64, 0usize);
+        for (i, row_x) in rows_x.iter().enumerate() {
+            for j in i + 1..s {
+                let dy = self.dist_y[i * s + j];
+                let dx = row_x[images[j] as usize] / self.sqrt_area_x;
+                let e = match (dy.is_finite(), dx.is_finite()) {
+                    (true, true) => (dy - dx).abs(),
+                    (false, false) => 0.0,
+                    (true, false) => (1.0 - dy).abs().max(1.0),
+                    (false, true) => (1.0 - dx).abs().max(1.0),
+                };
+                sum += e;
+                max = max.max(e);
+                pairs += 1;
+            }
+        }
+        Ok(DistortionReport {
+            mean: sum / pairs as f64,
+            max,
+            samples: s,
+        })
+    }
+}
+
+/// Metric distortion `D(T)` of `T : Y → X` (module docs): builds a
+/// [`MapDistortion`] and evaluates `t` once.
 ///
 /// # Errors
-/// `t` not of length `n_Y` or pointing outside X
-/// ([`FmapError::SizeMismatch`], [`FmapError::IndexOutOfRange`]), meshes
-/// the edge graph rejects, zero-area meshes ([`FmapError::NonFinite`]).
+/// As [`MapDistortion::new`] and [`MapDistortion::evaluate`].
 ///
 /// # Performance
 /// `2·samples` Dijkstra rows (`O(samples · n log n)`), memory
@@ -111,58 +212,5 @@ pub fn map_distortion(
     t: &PointMap,
     opts: &DistortionOptions,
 ) -> Result<DistortionReport, FmapError> {
-    let (ny, nx) = (mesh_y.n_vertices(), mesh_x.n_vertices());
-    if t.target.len() != ny {
-        return Err(FmapError::SizeMismatch {
-            what: "point map entries vs vertices of Y",
-            expected: ny,
-            got: t.target.len(),
-        });
-    }
-    if let Some(&x) = t.target.iter().find(|&&x| x as usize >= nx) {
-        return Err(FmapError::IndexOutOfRange {
-            what: "point map image",
-            index: x as usize,
-            bound: nx,
-        });
-    }
-    let (sy, sx) = (total_area(mesh_y).sqrt(), total_area(mesh_x).sqrt());
-    if !(sy.is_finite() && sy > 0.0 && sx.is_finite() && sx > 0.0) {
-        return Err(FmapError::NonFinite {
-            what: "mesh area in map_distortion",
-        });
-    }
-    let s = opts.samples.clamp(2, ny.max(2)).min(ny);
-    if s < 2 {
-        return Ok(DistortionReport {
-            mean: 0.0,
-            max: 0.0,
-            samples: s,
-        });
-    }
-    let samples_y = fps(mesh_y, s, canonical_seed(mesh_y), Metric::Euclidean)?;
-    let images: Vec<u32> = samples_y.iter().map(|&y| t.target[y as usize]).collect();
-    let rows_y = distance_rows(&EdgeGraph::new(mesh_y)?, &samples_y, opts.par)?;
-    let rows_x = distance_rows(&EdgeGraph::new(mesh_x)?, &images, opts.par)?;
-    let (mut sum, mut max, mut pairs) = (0.0, 0.0f64, 0usize);
-    for i in 0..s {
-        for j in i + 1..s {
-            let dy = rows_y[i][samples_y[j] as usize] / sy;
-            let dx = rows_x[i][images[j] as usize] / sx;
-            let e = match (dy.is_finite(), dx.is_finite()) {
-                (true, true) => (dy - dx).abs(),
-                (false, false) => 0.0,
-                (true, false) => (1.0 - dy).abs().max(1.0),
-                (false, true) => (1.0 - dx).abs().max(1.0),
-            };
-            sum += e;
-            max = max.max(e);
-            pairs += 1;
-        }
-    }
-    Ok(DistortionReport {
-        mean: sum / pairs as f64,
-        max,
-        samples: s,
-    })
+    MapDistortion::new(mesh_y, mesh_x, opts)?.evaluate(&t.target)
 }

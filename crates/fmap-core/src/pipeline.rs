@@ -837,15 +837,13 @@ fn select_refined(
         );
         check_maps.push(t);
     }
+    // The edge graph needs an edge-manifold mesh; without it the
+    // distortion is unknown (and a candidate falls back to its orientation).
+    let distortion =
+        crate::map_distortion::MapDistortion::new(mesh_y, mesh_x, distortion_opts).ok();
+    let distortion_of = |t: &[u32]| distortion.as_ref().and_then(|d| d.evaluate(t).ok());
     for (c, t) in candidates.iter_mut().zip(&check_maps) {
-        c.check_distortion = crate::map_distortion::map_distortion(
-            mesh_y,
-            mesh_x,
-            &PointMap::new(t.clone(), mesh_x.n_vertices()),
-            distortion_opts,
-        )
-        .ok()
-        .map(|d| d.mean);
+        c.check_distortion = distortion_of(t).map(|d| d.mean);
     }
     let mut kept: Vec<usize> = Vec::new();
     for i in 0..candidates.len() {
@@ -859,12 +857,7 @@ fn select_refined(
         let z = zoomout_refine(&candidates[i].checked, basis_x, basis_y, zo)?;
         let e = descriptor_error(f.as_ref(), g.as_ref(), &basis_y.mass, &z.point_map);
         let o = crate::map_orientation::map_orientation(mesh_y, mesh_x, &z.point_map, orientation)?;
-        // The edge graph needs an edge-manifold mesh; without it the
-        // distortion is unknown (and the candidate falls back to its
-        // orientation).
-        let d =
-            crate::map_distortion::map_distortion(mesh_y, mesh_x, &z.point_map, distortion_opts)
-                .ok();
+        let d = distortion_of(&z.point_map.target);
         let selection_score = match selection {
             Selection::Refined {
                 reversed_weight, ..

@@ -82,3 +82,50 @@ fn bad_maps_are_typed_errors() {
     let short = PointMap::new(vec![0; 3], s.n_vertices());
     assert!(map_distortion(&s, &s, &short, &o).is_err());
 }
+
+/// `Selection::Distortion` in the pipeline: the winner is the candidate of
+/// least distortion among those that pass the orientation check, and its
+/// score is that distortion.
+#[test]
+fn distortion_selection_picks_the_least_distorted_orientation_preserving_candidate() {
+    use fmap_core::pipeline::{match_shapes, PipelineOptions, Selection};
+    use spectral_basis::{compute_basis, BasisOptions};
+    let tiny = |n: &str| {
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join(format!("../../fixtures/tiny/faust/{n}.off"));
+        mesh_io::read_mesh(&p).unwrap()
+    };
+    let (x, y) = (tiny("tr_reg_010"), tiny("tr_reg_017"));
+    let k = 30;
+    let (bx, _) = compute_basis(&x, k, &BasisOptions::default()).unwrap();
+    let (by, _) = compute_basis(&y, k, &BasisOptions::default()).unwrap();
+    let mut o = PipelineOptions::default();
+    o.descriptors.k_descr = k;
+    o.k_init = 15;
+    o.k_final = k;
+    o.zoomout_samples = Some(300);
+    o.selection = Selection::Distortion {
+        orientation: Default::default(),
+        distortion: DistortionOptions::default(),
+    };
+    let r = match_shapes(&x, &bx, &y, &by, &o).unwrap();
+    let scored: Vec<_> = r
+        .candidates
+        .iter()
+        .filter_map(|c| c.refined.as_ref())
+        .collect();
+    assert!(scored.len() >= 2, "both orientations refined");
+    let w = scored[0];
+    let d = w
+        .distortion
+        .as_ref()
+        .expect("manifold fixture has a distortion");
+    assert!(w.orientation.reversed < w.orientation.preserved);
+    assert_eq!(w.selection_score, d.mean);
+    assert!(scored
+        .iter()
+        .all(|s| s.selection_score >= w.selection_score));
+    // Two poses of one body: the chosen map is near-isometric, not exact.
+    assert!(d.mean > 0.0 && d.mean < 0.08, "{d:?}");
+    assert!(r.candidates.iter().all(|c| c.check_distortion.is_some()));
+}
