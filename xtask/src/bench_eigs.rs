@@ -121,10 +121,7 @@ fn write_coo(dir: &Path, name: &str, m: &SparseColMat<usize, f64>) -> anyhow::Re
 
 /// Peak resident set size of this process so far (Linux `VmHWM`), in MiB.
 fn peak_rss_mb() -> Option<f64> {
-    let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb / 1024.0)
+    crate::protocol::report::peak_memory_bytes().map(|b| b as f64 / (1024.0 * 1024.0))
 }
 
 /// Entry point; `args[0]` is the command name.

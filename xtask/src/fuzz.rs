@@ -89,23 +89,11 @@ impl Memory {
         if self.resettable {
             Self::reset_raw();
         }
-        Self::status("VmRSS:")
+        crate::protocol::report::proc_status_bytes("VmRSS:")
     }
 
     fn peak() -> Option<u64> {
-        Self::status("VmHWM:")
-    }
-
-    fn status(key: &str) -> Option<u64> {
-        let s = std::fs::read_to_string("/proc/self/status").ok()?;
-        let line = s.lines().find(|l| l.starts_with(key))?;
-        let kb: u64 = line[key.len()..]
-            .trim()
-            .trim_end_matches("kB")
-            .trim()
-            .parse()
-            .ok()?;
-        Some(kb * 1024)
+        crate::protocol::report::peak_memory_bytes()
     }
 
     fn label(&self) -> &'static str {

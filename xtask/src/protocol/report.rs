@@ -158,9 +158,15 @@ pub fn curve_auc(curve: &[[f64; 2]]) -> f64 {
 
 /// Peak resident set size (VmHWM from `/proc/self/status`), in bytes.
 pub fn peak_memory_bytes() -> Option<u64> {
+    proc_status_bytes("VmHWM:")
+}
+
+/// A `kB` field of `/proc/self/status` (`key` with its colon, e.g.
+/// `"VmRSS:"`), in bytes; `None` off Linux or if absent.
+pub fn proc_status_bytes(key: &str) -> Option<u64> {
     let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    let line = s.lines().find(|l| l.starts_with(key))?;
+    let kb: u64 = line[key.len()..].split_whitespace().next()?.parse().ok()?;
     Some(kb * 1024)
 }
 
