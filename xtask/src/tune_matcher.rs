@@ -37,11 +37,125 @@ struct Args {
     /// Descriptor eigenpairs.
     #[arg(long, default_value_t = 50)]
     k_descr: usize,
+    /// Instead of running: read the JSON lines of an earlier run from this
+    /// file and print, per selection rule, the mean error of the candidate
+    /// it picks, the pairs above 0.1 and the worst pair (JSON on stdout).
+    #[arg(long)]
+    summarize: Option<PathBuf>,
+}
+
+/// Rules compared by `--summarize` (the error of the candidate each picks).
+const RULES: &[&str] = &[
+    "orientation_score",
+    "distortion",
+    "check_distortion",
+    "oracle",
+];
+
+/// The candidate of one pair that `rule` picks (an index into `c`), or
+/// `None` if the rule has nothing to pick from. Mirrors the pipeline:
+/// `orientation_score` is the default [`fmap_core::pipeline::Selection`],
+/// `distortion` is `Selection::Distortion`; `check_distortion` the same
+/// on the check-size maps among candidates with orientation score below ½;
+/// `oracle` the least true error.
+fn pick(rule: &str, c: &[serde_json::Value]) -> Option<usize> {
+    let f = |r: &serde_json::Value, k: &str| r.get(k).and_then(|v| v.as_f64());
+    let refined: Vec<usize> = (0..c.len())
+        .filter(|&i| f(&c[i], "error").is_some())
+        .collect();
+    let argmin = |ids: &[usize], key: &dyn Fn(usize) -> f64| {
+        ids.iter()
+            .copied()
+            .min_by(|&a, &b| key(a).total_cmp(&key(b)))
+    };
+    let all: Vec<usize> = (0..c.len()).collect();
+    let os = |i: usize| f(&c[i], "orientation_score").unwrap_or(f64::INFINITY);
+    match rule {
+        "orientation_score" => argmin(&all, &os),
+        "oracle" => argmin(&refined, &|i| f(&c[i], "error").unwrap_or(f64::INFINITY)),
+        "distortion" => {
+            let ok: Vec<usize> = refined
+                .iter()
+                .copied()
+                .filter(|&i| {
+                    f(&c[i], "distortion").is_some() && f(&c[i], "reversed") < f(&c[i], "preserved")
+                })
+                .collect();
+            if ok.is_empty() {
+                argmin(&refined, &|i| f(&c[i], "reversed").unwrap_or(f64::INFINITY))
+            } else {
+                argmin(&ok, &|i| f(&c[i], "distortion").unwrap_or(f64::INFINITY))
+            }
+        }
+        "check_distortion" => {
+            let ok: Vec<usize> = refined
+                .iter()
+                .copied()
+                .filter(|&i| f(&c[i], "check_distortion").is_some() && os(i) < 0.5)
+                .collect();
+            if ok.is_empty() {
+                argmin(&all, &os)
+            } else {
+                argmin(&ok, &|i| {
+                    f(&c[i], "check_distortion").unwrap_or(f64::INFINITY)
+                })
+            }
+        }
+        _ => None,
+    }
+}
+
+/// `--summarize`: per rule, mean / pairs above 0.1 / worst over the pairs.
+fn summarize(path: &std::path::Path) -> Result<serde_json::Value> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let mut by_pair: std::collections::BTreeMap<(String, String), Vec<serde_json::Value>> =
+        Default::default();
+    for (n, line) in text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+    {
+        let v: serde_json::Value = serde_json::from_str(line)
+            .with_context(|| format!("{}: line {}: not JSON", path.display(), n + 1))?;
+        let key = |k: &str| {
+            v.get(k)
+                .and_then(|s| s.as_str())
+                .unwrap_or_default()
+                .to_string()
+        };
+        by_pair
+            .entry((key("source"), key("target")))
+            .or_default()
+            .push(v);
+    }
+    let mut rules = serde_json::Map::new();
+    for &rule in RULES {
+        let errors: Vec<f64> = by_pair
+            .values()
+            .filter_map(|c| pick(rule, c).and_then(|i| c[i].get("error")?.as_f64()))
+            .collect();
+        let n = errors.len().max(1) as f64;
+        rules.insert(
+            rule.into(),
+            json!({
+                "pairs": errors.len(),
+                "mean_error": errors.iter().sum::<f64>() / n,
+                "pairs_above_0.1": errors.iter().filter(|&&e| e > 0.1).count(),
+                "max_error": errors.iter().copied().fold(0.0, f64::max),
+            }),
+        );
+    }
+    Ok(json!({ "file": path.display().to_string(), "pairs": by_pair.len(), "rules": rules }))
 }
 
 /// Runs the command.
 pub fn run(args: Vec<String>) -> Result<ExitCode> {
     let args = Args::parse_from(args);
+    if let Some(p) = &args.summarize {
+        println!("{}", serde_json::to_string_pretty(&summarize(p)?)?);
+        return Ok(ExitCode::SUCCESS);
+    }
     args.common.init_threads();
     let root: PathBuf = args
         .common
@@ -128,4 +242,45 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         println!("{l}");
     }
     Ok(ExitCode::SUCCESS)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rules_pick_the_candidates_they_describe() {
+        // Candidate 0: best orientation score but wrong; 1: least distortion
+        // among the orientation-preserving ones (and the truth); 2: a mirror
+        // with the least distortion overall; 3: a near-duplicate, not
+        // refined (no error).
+        let c: Vec<serde_json::Value> = vec![
+            json!({"orientation_score": 0.1, "check_distortion": 0.05, "error": 0.4, "distortion": 0.05, "reversed": 0.1, "preserved": 0.9}),
+            json!({"orientation_score": 0.2, "check_distortion": 0.02, "error": 0.03, "distortion": 0.02, "reversed": 0.2, "preserved": 0.8}),
+            json!({"orientation_score": 0.9, "check_distortion": 0.01, "error": 0.45, "distortion": 0.01, "reversed": 0.9, "preserved": 0.1}),
+            json!({"orientation_score": 0.3, "check_distortion": 0.04}),
+        ];
+        assert_eq!(pick("orientation_score", &c), Some(0));
+        assert_eq!(pick("distortion", &c), Some(1));
+        assert_eq!(pick("check_distortion", &c), Some(1));
+        assert_eq!(pick("oracle", &c), Some(1));
+        assert_eq!(pick("nonsense", &c), None);
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("t.jsonl");
+        let lines: Vec<String> = c
+            .iter()
+            .map(|v| {
+                let mut v = v.clone();
+                v["source"] = json!("a");
+                v["target"] = json!("b");
+                v.to_string()
+            })
+            .collect();
+        std::fs::write(&p, lines.join("\n")).unwrap();
+        let s = summarize(&p).unwrap();
+        assert_eq!(s["pairs"], 1);
+        assert_eq!(s["rules"]["orientation_score"]["mean_error"], 0.4);
+        assert_eq!(s["rules"]["orientation_score"]["pairs_above_0.1"], 1);
+        assert_eq!(s["rules"]["distortion"]["mean_error"], 0.03);
+    }
 }
