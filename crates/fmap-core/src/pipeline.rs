@@ -263,10 +263,11 @@ pub struct PipelineOptions {
     /// (tr_reg_000–019, `cargo xtask tune-matcher --k-init {10,20,30}
     /// --samples 200`, orientation-score selection) it was better (mean
     /// geodesic error 0.0948 / 0.0488 / 0.0297, worst pair 0.358 / 0.490 /
-    /// 0.113), but on the 47 held-out listed pairs it was worse (0.0627, 8
-    /// pairs above 0.1, against 0.0486 and 5 for the default `adjmap match`)
-    /// and the fixture remeshing invariances degraded (+0.018 / +0.027
-    /// against +0.010 / +0.004).
+    /// 0.113), but on the 47 held-out listed pairs, same command, it was
+    /// worse (0.0627, 8 pairs above 0.1, worst 0.476, against 0.0568, 5,
+    /// 0.477 at 20) and the fixture remeshing invariances degraded (+0.018 /
+    /// +0.027 against +0.010 / +0.004). Numbers: docs/BENCHMARKS.md,
+    /// "Matcher selection on the FAUST_r split".
     pub k_init: usize,
     /// Estimation options (default `ScaleFree` preset).
     pub estimate: EstimateOptions,
