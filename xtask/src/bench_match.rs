@@ -11,7 +11,12 @@
 //! spectral ICP; plus `zoomout`, fmap-core's default pipeline (WKS +
 //! orientation term + ZoomOut 20 → 100), as the modern reference, and
 //! `adjoint-zoomout` (reported as `adjoint` / `zoomout`), the same pipeline
-//! with the adjoint-coupled multi-start fit of `coupled_solve::joint`. Only the
+//! with the adjoint-coupled multi-start fit of `coupled_solve::joint`, and
+//! `paper-adjoint`, the paper's configuration as published: the same
+//! descriptors, no orientation term, and the paper's weights
+//! `(α, β, γ) = (0.01, 5000, 1.13)` used literally (`Params::paper()`)
+//! whatever `--weights` says, so every report shows what the paper's method
+//! does next to what the project's defaults add. Only the
 //! map `source → target` is evaluated (`C₁₂` in the paper), with exact
 //! geodesics on the target at farthest-point samples of the ground truth
 //! (the paper's code evaluates on samples too; `--samples 0` evaluates every
@@ -29,7 +34,9 @@ use crate::protocol::dataset::{self, Dataset, Layout};
 use crate::protocol::geodesic_cache::{Geodesics, RowTable};
 use crate::protocol::pairs::select_pairs;
 use crate::protocol::provenance::Provenance;
-use crate::protocol::report::{aggregate, peak_memory_bytes, write_report, PairResult, Report};
+use crate::protocol::report::{
+    aggregate, peak_memory_bytes, write_report, PairResult, Report, SolverInfo,
+};
 use crate::protocol::{ground_truth, load_shape, CommonArgs, LoadedShape};
 use anyhow::{Context, Result};
 use clap::Parser;
@@ -42,6 +49,7 @@ use fmap_core::pipeline::{
 };
 use fmap_core::refine::{icp_refine, IcpOptions};
 use fmap_core::PointMap;
+use mesh_io::TriMesh;
 use rayon::prelude::*;
 use serde_json::json;
 use std::collections::BTreeMap;
@@ -80,7 +88,7 @@ struct Args {
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "standard,ergb16,adjoint,zoomout,adjoint-zoomout"
+        default_value = "standard,ergb16,adjoint,paper-adjoint,zoomout,adjoint-zoomout"
     )]
     methods: Vec<String>,
     /// Weight preset of the coupled methods: scale-free (default), paper
@@ -92,6 +100,16 @@ struct Args {
     /// off-diagonal penalty of ERGB16); the adjoint coupling β, γ stays.
     #[arg(long)]
     no_diagonality: bool,
+    /// Override the preset's α (Laplacian commutativity) of the coupled
+    /// methods (not `paper-adjoint`); for tuning on a training split.
+    #[arg(long)]
+    alpha: Option<f64>,
+    /// Override the preset's β (area-adjoint coupling).
+    #[arg(long)]
+    beta: Option<f64>,
+    /// Override the preset's γ (conformal-adjoint coupling).
+    #[arg(long)]
+    gamma: Option<f64>,
 }
 
 /// One shape pair's results per `(method, refine)`.
@@ -100,8 +118,8 @@ type PairOut = Vec<((String, String), PairResult)>;
 /// Ground-truth pairs `(source vertex, target vertex)`.
 pub(crate) type GtPairs = Vec<(u32, u32)>;
 
-/// `((method, refine), T : source → target, seconds)`.
-type MethodMap = ((String, String), PointMap, f64);
+/// `((method, refine), T : source → target, seconds, solver diagnostics)`.
+type MethodMap = ((String, String), PointMap, f64, Option<SolverInfo>);
 
 /// One shape pair's maps, before evaluation.
 struct PairMaps {
@@ -126,7 +144,18 @@ impl PairMaps {
     }
 }
 
-fn params_for(method: Method, preset: &str) -> Result<Params> {
+/// The parameters of one estimator row: `name` (`standard`, `ergb16`,
+/// `adjoint`, `paper-adjoint`), the `--weights` preset and overrides, and
+/// `--no-diagonality`.
+fn params_for(name: &str, args: &Args) -> Result<Params> {
+    let (method, preset) = match name {
+        "standard" => (Method::Standard, args.weights.as_str()),
+        "ergb16" => (Method::Ergb16, args.weights.as_str()),
+        "adjoint" => (Method::Adjoint, args.weights.as_str()),
+        // the paper's configuration as published, whatever --weights says
+        "paper-adjoint" => (Method::Adjoint, "paper"),
+        other => anyhow::bail!("unknown method `{other}`"),
+    };
     let mut p = match preset {
         "scale-free" => Params::default(),
         "paper" => Params::paper(),
@@ -134,6 +163,21 @@ fn params_for(method: Method, preset: &str) -> Result<Params> {
         other => anyhow::bail!("unknown weight preset `{other}` (scale-free, paper, authors)"),
     };
     p.method = method;
+    if name != "paper-adjoint" {
+        if let Some(a) = args.alpha {
+            p.weights.alpha = a;
+        }
+        if let Some(b) = args.beta {
+            p.weights.beta = b;
+        }
+        if let Some(g) = args.gamma {
+            p.weights.gamma = g;
+        }
+    }
+    if args.no_diagonality {
+        p.weights.alpha = 0.0;
+        p.ergb16_diagonality = false;
+    }
     Ok(p)
 }
 
@@ -142,14 +186,11 @@ fn params_for(method: Method, preset: &str) -> Result<Params> {
 /// `x*` therefore depend on the target shape only (for a fixed ground-truth
 /// layout), so the exact distance rows from them are shared by every pair and
 /// method landing on that target ([`RowTable`]). Deterministic.
-fn sample_pairs(tgt: &LoadedShape, gt: &[(u32, u32)], n: usize) -> Vec<(u32, u32)> {
+pub(crate) fn sample_pairs(tgt: &TriMesh, gt: &[(u32, u32)], n: usize) -> Vec<(u32, u32)> {
     if n == 0 || n >= gt.len() {
         return gt.to_vec();
     }
-    let pts: Vec<[f64; 3]> = gt
-        .iter()
-        .map(|&(_, x)| tgt.mesh.positions[x as usize])
-        .collect();
+    let pts: Vec<[f64; 3]> = gt.iter().map(|&(_, x)| tgt.positions[x as usize]).collect();
     let mut chosen = vec![0usize];
     let mut d: Vec<f64> = pts.iter().map(|p| dist2(*p, pts[0])).collect();
     while chosen.len() < n {
@@ -179,6 +220,7 @@ pub(crate) fn evaluate_map(
     gt: &GroundTruth,
     sym: Option<&GroundTruth>,
     seconds: f64,
+    diagnostics: Option<SolverInfo>,
 ) -> Result<PairResult> {
     let input = EvalInput {
         mesh_x: &tgt.mesh,
@@ -199,6 +241,7 @@ pub(crate) fn evaluate_map(
         curve: r.curve,
         symmetric_error: r.mean_symmetric_error,
         flipped: r.flipped,
+        solver: diagnostics,
     })
 }
 
@@ -211,7 +254,7 @@ pub(crate) fn sampled_ground_truth(
     samples: usize,
 ) -> Result<(GtPairs, Option<GtPairs>)> {
     let gt_all = ground_truth(ds.layout, src, tgt)?;
-    let sampled = sample_pairs(tgt, &gt_all, samples);
+    let sampled = sample_pairs(&tgt.mesh, &gt_all, samples);
     let sym = match (&src.vts, &tgt.sym_vts) {
         (Some(sv), Some(tsym)) => {
             let all: Vec<(u32, u32)> = mesh_io::gt_pairs_from_vts(tsym, sv)?;
@@ -260,46 +303,8 @@ fn run_pair(
 
     let mut out = Vec::new();
     for name in &args.methods {
-        let method = match name.as_str() {
-            "standard" => Some(Method::Standard),
-            "ergb16" => Some(Method::Ergb16),
-            "adjoint" => Some(Method::Adjoint),
-            "zoomout" | "adjoint-zoomout" => None,
-            other => anyhow::bail!("unknown method `{other}`"),
-        };
-        match method {
-            Some(m) => {
-                let t = Instant::now();
-                let (c12, _c21, _rep) = coupled_solve::estimate_pair(
-                    f.as_ref(),
-                    g.as_ref(),
-                    &tgt.basis.eigenvalues[..k],
-                    &src.basis.eigenvalues[..k],
-                    &{
-                        let mut p = params_for(m, &args.weights)?;
-                        if args.no_diagonality {
-                            p.weights.alpha = 0.0;
-                            p.ergb16_diagonality = false;
-                        }
-                        p
-                    },
-                )
-                .with_context(|| format!("{name} on {} → {}", src.name, tgt.name))?;
-                let fit = t.elapsed().as_secs_f64();
-                add("fit", fit);
-                let t = Instant::now();
-                let pm =
-                    fmap_to_pointwise(&c12, &tgt.basis, &src.basis, Recovery::Spectral, Par::Seq)?;
-                let nn = t.elapsed().as_secs_f64();
-                add("pointwise", nn);
-                out.push(((name.clone(), "none".into()), pm, fit + nn));
-                let t = Instant::now();
-                let icp = icp_refine(&c12, &tgt.basis, &src.basis, &IcpOptions::default())?;
-                let ti = t.elapsed().as_secs_f64();
-                add("icp", ti);
-                out.push(((name.clone(), "icp".into()), icp.point_map, fit + nn + ti));
-            }
-            None => {
+        match name.as_str() {
+            "zoomout" | "adjoint-zoomout" => {
                 // `zoomout`: fmap-core's pipeline (the modern reference);
                 // `adjoint-zoomout`: the same pipeline with the adjoint-coupled
                 // multi-start fit, reported as method `adjoint`, refine `zoomout`.
@@ -321,7 +326,42 @@ fn run_pair(
                 };
                 let secs = t.elapsed().as_secs_f64();
                 add(&format!("{name}_pipeline"), secs);
-                out.push(((label.into(), "zoomout".into()), res.point_map, secs));
+                out.push(((label.into(), "zoomout".into()), res.point_map, secs, None));
+            }
+            _ => {
+                let p = params_for(name, args)?;
+                let t = Instant::now();
+                let (c12, _c21, rep) = coupled_solve::estimate_pair(
+                    f.as_ref(),
+                    g.as_ref(),
+                    &tgt.basis.eigenvalues[..k],
+                    &src.basis.eigenvalues[..k],
+                    &p,
+                )
+                .with_context(|| format!("{name} on {} → {}", src.name, tgt.name))?;
+                let fit = t.elapsed().as_secs_f64();
+                add("fit", fit);
+                let solver = Some(SolverInfo {
+                    iterations: rep.iterations,
+                    residual: rep.relative_residual,
+                    converged: rep.method != Method::Ergb16 || rep.iterations < p.ergb16_max_iter,
+                });
+                let t = Instant::now();
+                let pm =
+                    fmap_to_pointwise(&c12, &tgt.basis, &src.basis, Recovery::Spectral, Par::Seq)?;
+                let nn = t.elapsed().as_secs_f64();
+                add("pointwise", nn);
+                out.push(((name.clone(), "none".into()), pm, fit + nn, solver));
+                let t = Instant::now();
+                let icp = icp_refine(&c12, &tgt.basis, &src.basis, &IcpOptions::default())?;
+                let ti = t.elapsed().as_secs_f64();
+                add("icp", ti);
+                out.push((
+                    (name.clone(), "icp".into()),
+                    icp.point_map,
+                    fit + nn + ti,
+                    solver,
+                ));
             }
         }
     }
@@ -468,10 +508,19 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
             .par_iter()
             .map(|&(p, m)| {
                 let pm = &all_maps[p];
-                let (key, map, secs) = &pm.maps[m];
+                let (key, map, secs, solver) = &pm.maps[m];
                 let gt = GroundTruth::Pairs(pm.gt.clone());
                 let sym = pm.sym.clone().map(GroundTruth::Pairs);
-                let r = evaluate_map(shape(pm.src), tgt, &table, map, &gt, sym.as_ref(), *secs)?;
+                let r = evaluate_map(
+                    shape(pm.src),
+                    tgt,
+                    &table,
+                    map,
+                    &gt,
+                    sym.as_ref(),
+                    *secs,
+                    *solver,
+                )?;
                 Ok((p, key.clone(), r))
             })
             .collect::<Result<_>>()?;
@@ -512,6 +561,7 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
             "k": args.k, "k_basis": k_basis, "wks_energies": args.wks, "subsample": args.subsample,
             "landmarks": args.landmarks, "samples": args.samples, "weights": args.weights, "geodesics": geodesics,
             "no_diagonality": args.no_diagonality,
+            "weight_overrides": {"alpha": args.alpha, "beta": args.beta, "gamma": args.gamma},
             "pairs": n_pairs, "seed": args.common.seed,
             "shard": args.common.shard, "data": root.display().to_string(),
             "pointwise": "nearest neighbours (spectral)", "sampling": "farthest points among the target-side ground-truth images",

@@ -60,6 +60,11 @@ struct Args {
     /// Skip RMC15 (the slowest method).
     #[arg(long)]
     no_rmc15: bool,
+    /// Ground-truth vertices whose geodesic errors are evaluated per pair
+    /// (farthest-point samples among the target images); 0 = all. A pair's
+    /// "exact" count always checks every vertex.
+    #[arg(long, default_value_t = 0)]
+    samples: usize,
 }
 
 struct Shape<'a> {
@@ -89,7 +94,11 @@ fn recover_pair(
             pointwise_to_fmap_lstsq(&ys, &xs, tgt.basis, k, src.basis, k)?
         }
     };
-    let gt = GroundTruth::Pairs(gt_pairs.to_vec());
+    let gt = GroundTruth::Pairs(crate::bench_match::sample_pairs(
+        tgt.mesh,
+        gt_pairs,
+        args.samples,
+    ));
     let mut out = Vec::new();
     let mut run = |name: &str, f: &mut dyn FnMut() -> Result<PointMap>| -> Result<()> {
         let t = Instant::now();
@@ -117,6 +126,7 @@ fn recover_pair(
                 curve: r.curve,
                 symmetric_error: None,
                 flipped: None,
+                solver: None,
             },
             exact,
         ));
@@ -344,7 +354,7 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         dataset: dataset_name,
         dataset_description: description,
         n_pairs,
-        settings: json!({"k": args.k, "sphere_pairs": args.sphere_pairs, "sphere_columns": args.sphere_columns,
+        settings: json!({"k": args.k, "sphere_pairs": args.sphere_pairs, "sphere_columns": args.sphere_columns, "samples": args.samples,
             "columns": args.columns, "rmc15_iterations": args.rmc15_iterations, "seed": args.common.seed,
             "maps": "ground-truth induced C_{M,N} (least squares for sparse ground truth)"}),
         methods,

@@ -12,6 +12,7 @@ mod bench_invariance;
 mod bench_match;
 mod bench_recovery;
 mod bench_scale;
+mod docs_check;
 mod fixtures;
 mod fuzz;
 mod merge_reports;
@@ -76,8 +77,13 @@ const COMMANDS: &[(&str, &str, Cmd)] = &[
     ),
     (
         "reproduce",
-        "every protocol on the fixtures (+ --faust/--scape/--tosca DIR), claims into docs/REPRODUCTION.md",
+        "every protocol on the fixtures (--fast: tiny ones; + --faust/--scape/--tosca DIR), judge the paper's claims",
         reproduce::run,
+    ),
+    (
+        "docs-check",
+        "the docs' generated blocks match their reports in docs/reports (--fresh DIR: and a fresh fast run)",
+        docs_check::run,
     ),
     (
         "variants",

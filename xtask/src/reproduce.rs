@@ -1,18 +1,21 @@
 //! `cargo xtask reproduce`: every protocol on the fixtures (and on real
 //! dataset folders when given), then the paper's claims checked against the
-//! reports and written into `docs/REPRODUCTION.md`.
+//! reports; exits 1 when a claim does not hold, a protocol fails or a report
+//! does not match the run.
 //!
-//! The generated part of the document sits between the markers
-//! `<!-- reproduce:begin -->` and `<!-- reproduce:end -->` (appended when
-//! absent); everything outside them (hand-written analysis of real-data
-//! runs) is kept. The document is replaced atomically.
+//! `--fast` runs the protocols on the tiny fixtures with smaller settings
+//! (under 5 minutes on 2 cores in the test profile; CI runs it). `--save`
+//! copies the reports into `docs/reports/{fast,full}/` and re-renders the
+//! generated blocks of the docs from them (`cargo xtask docs-check --write`);
+//! the docs are never edited from a run that was not saved.
 //!
 //! Claims are checked by fixed rules on the reports (table in
 //! [`CLAIMS`]); a claim whose methods are missing from a report is reported
-//! as "not run", never as holding.
+//! as "not decided", never as holding; a claim against a baseline whose
+//! solver missed its tolerance on some pairs says so.
 
 use crate::protocol::report::Report;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Parser;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -34,15 +37,21 @@ struct Args {
     /// Pairs per real-data run (default: the dataset's test pairs).
     #[arg(long)]
     pairs: Option<usize>,
-    /// Pairs of the FAUST-style fixture run.
-    #[arg(long, default_value_t = 10)]
-    fixture_pairs: usize,
-    /// Folder for the protocol reports.
-    #[arg(long, default_value = "target/reports/reproduce")]
-    out: PathBuf,
-    /// Document to update.
-    #[arg(long, default_value = "docs/REPRODUCTION.md")]
-    doc: PathBuf,
+    /// Pairs of the FAUST-style fixture run (default 10; 4 with `--fast`).
+    #[arg(long)]
+    fixture_pairs: Option<usize>,
+    /// Every protocol on the tiny fixtures with small settings (CI).
+    #[arg(long)]
+    fast: bool,
+    /// Folder for the protocol reports (default
+    /// `target/reports/reproduce`, `target/reports/reproduce-fast` with
+    /// `--fast`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Copy the reports into `docs/reports/{fast,full}/` and re-render the
+    /// generated blocks of the docs.
+    #[arg(long)]
+    save: bool,
     /// Worker threads.
     #[arg(long)]
     threads: Option<usize>,
@@ -355,34 +364,36 @@ struct Run {
     args: Vec<String>,
 }
 
+/// The protocol runs of `reproduce` (`--fast`: the tiny fixtures, 4 pairs
+/// per matching protocol).
 fn plan(a: &Args) -> Vec<Run> {
-    let mut runs = vec![
-        Run {
-            protocol: "bench-faust",
-            label: FIXTURES.into(),
-            args: vec!["--pairs".into(), a.fixture_pairs.to_string()],
-        },
-        Run {
-            protocol: "bench-scape",
-            label: FIXTURES.into(),
-            args: vec![],
-        },
-        Run {
-            protocol: "bench-tosca",
-            label: FIXTURES.into(),
-            args: vec![],
-        },
-        Run {
-            protocol: "bench-recovery",
-            label: FIXTURES.into(),
-            args: vec![],
-        },
-        Run {
-            protocol: "bench-consistency",
-            label: FIXTURES.into(),
-            args: vec![],
-        },
-    ];
+    let fixture = |protocol: &'static str, args: Vec<String>| Run {
+        protocol,
+        label: FIXTURES.into(),
+        args,
+    };
+    let pairs = |n: usize| vec!["--pairs".to_string(), n.to_string()];
+    let mut runs = if a.fast {
+        let n = a.fixture_pairs.unwrap_or(4);
+        let mut faust = vec!["--data".to_string(), "fixtures/tiny/faust".into()];
+        faust.extend(pairs(n));
+        faust.extend(["--samples".into(), "200".into()]);
+        vec![
+            fixture("bench-faust", faust),
+            fixture("bench-scape", pairs(n)),
+            fixture("bench-tosca", pairs(n)),
+            fixture("bench-recovery", vec!["--samples".into(), "50".into()]),
+            fixture("bench-consistency", vec![]),
+        ]
+    } else {
+        vec![
+            fixture("bench-faust", pairs(a.fixture_pairs.unwrap_or(10))),
+            fixture("bench-scape", vec![]),
+            fixture("bench-tosca", vec![]),
+            fixture("bench-recovery", vec![]),
+            fixture("bench-consistency", vec![]),
+        ]
+    };
     for (protocol, dir) in [
         ("bench-faust", &a.faust),
         ("bench-scape", &a.scape),
@@ -406,14 +417,46 @@ fn plan(a: &Args) -> Vec<Run> {
     runs
 }
 
+/// The arguments `reproduce` (`--fast` or not) runs `protocol` with under
+/// `label`, if it plans such a run on the fixtures (real-data runs depend
+/// on the user's paths and are not planned by name).
+pub(crate) fn planned_args(fast: bool, protocol: &str, label: &str) -> Option<Vec<String>> {
+    let mut argv = vec!["reproduce".to_string()];
+    if fast {
+        argv.push("--fast".into());
+    }
+    plan(&Args::parse_from(argv))
+        .into_iter()
+        .find(|r| r.protocol == protocol && r.label == label)
+        .map(|r| r.args)
+}
+
 fn run_dir(out: &Path, r: &Run) -> PathBuf {
-    out.join(format!("{}-{}", r.protocol, r.label))
+    out.join(run_name(r.protocol, &r.label))
+}
+
+/// `<protocol>-<label>`: the folder of a run under `--out` and the file
+/// stem of its saved report under `docs/reports/`.
+pub(crate) fn run_name(protocol: &str, label: &str) -> String {
+    format!("{protocol}-{label}")
+}
+
+impl Args {
+    fn out(&self) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| {
+            PathBuf::from(if self.fast {
+                "target/reports/reproduce-fast"
+            } else {
+                "target/reports/reproduce"
+            })
+        })
+    }
 }
 
 fn execute(a: &Args, r: &Run) -> Result<()> {
     let mut args = vec![format!("xtask {}", r.protocol)];
     args.extend(r.args.iter().cloned());
-    args.extend(["--out".into(), run_dir(&a.out, r).display().to_string()]);
+    args.extend(["--out".into(), run_dir(&a.out(), r).display().to_string()]);
     if let Some(t) = a.threads {
         args.extend(["--threads".into(), t.to_string()]);
     }
@@ -434,25 +477,44 @@ fn execute(a: &Args, r: &Run) -> Result<()> {
     Ok(())
 }
 
-const BEGIN: &str = "<!-- reproduce:begin -->";
-const END: &str = "<!-- reproduce:end -->";
-
-/// The generated section (between the markers, markers included).
 /// A protocol's report as `reproduce` found it: usable, or why not.
-type Found = std::result::Result<Report, String>;
+pub(crate) type Found = std::result::Result<Report, String>;
 
-/// The section and whether every claim judged holds on a valid report.
-fn section(reports: &[(String, String, Found)], timing: &str) -> (String, bool) {
+/// The methods a rule compares, the baseline (second) last.
+fn rule_methods(rule: Rule) -> Vec<&'static str> {
+    match rule {
+        Rule::LowerError(a, b)
+        | Rule::HigherAuc(a, b)
+        | Rule::CoverageRatio(a, b, _)
+        | Rule::FasterBy(a, b, _) => vec![a, b],
+        Rule::CoverageWithin(a, ..) | Rule::CoverageAtLeast(a, _) => vec![a],
+        Rule::ExtraAtLeast(..) | Rule::ExtraFraction(..) => vec![],
+    }
+}
+
+/// "`m` did not converge on u of n pairs" for every method of `rule` whose
+/// solver missed its tolerance on some pair of `r`.
+fn convergence_note(rule: Rule, r: &Report) -> Option<String> {
+    let notes: Vec<String> = rule_methods(rule)
+        .into_iter()
+        .filter_map(|key| {
+            let m = method(r, key)?;
+            let u = m.unconverged.filter(|&u| u > 0)?;
+            Some(format!(
+                "{key}: solver not converged on {u} of {} pairs",
+                m.pairs.len()
+            ))
+        })
+        .collect();
+    (!notes.is_empty()).then(|| notes.join("; "))
+}
+
+/// The claims table over `reports` (`(protocol, label, report)`) and
+/// whether every claim judged holds on a valid report. Deterministic in
+/// the reports (no timing or date): the docs' generated claim blocks are
+/// this text.
+pub(crate) fn claims_table(reports: &[(String, String, Found)]) -> (String, bool) {
     let mut s = String::new();
-    let _ = writeln!(s, "{BEGIN}");
-    let _ = writeln!(
-        s,
-        "## Claims checked by `cargo xtask reproduce` (generated)\n\n\
-         Written by `cargo xtask reproduce` ({timing}); do not edit between the \
-         markers. Each claim is decided by a fixed rule on the protocol's \
-         `report.json` (rules in `xtask/src/reproduce.rs`); reports are in \
-         `target/reports/reproduce/`.\n"
-    );
     let _ = writeln!(s, "| claim | paper | statement | data | ours | verdict |");
     let _ = writeln!(s, "|---|---|---|---|---|---|");
     let (mut holds, mut total, mut all_hold) = (0, 0, true);
@@ -468,11 +530,19 @@ fn section(reports: &[(String, String, Found)], timing: &str) -> (String, bool) 
                 Ok(r) => judge(c.rule, r),
                 Err(why) => Verdict::Invalid(why.clone()),
             };
+            let note = match rep {
+                Ok(r) if !matches!(v, Verdict::NotRun(_)) => convergence_note(c.rule, r),
+                _ => None,
+            };
             let (ours, word) = match &v {
                 Verdict::Holds(x) => (x.clone(), "**holds**"),
                 Verdict::DoesNotHold(x) => (x.clone(), "**does not hold**"),
                 Verdict::NotRun(x) => (x.clone(), "not decided"),
                 Verdict::Invalid(x) => (x.clone(), "**no valid report**"),
+            };
+            let (ours, word) = match note {
+                Some(n) => (format!("{ours} ({n})"), format!("{word} (unconverged)")),
+                None => (ours, word.to_string()),
             };
             all_hold &= matches!(v, Verdict::Holds(_) | Verdict::NotRun(_));
             if !matches!(v, Verdict::NotRun(_)) {
@@ -486,30 +556,8 @@ fn section(reports: &[(String, String, Found)], timing: &str) -> (String, bool) 
             );
         }
     }
-    let _ = writeln!(s, "\n{holds} of {total} checked claims hold.\n");
-    let _ = writeln!(s, "{END}");
+    let _ = writeln!(s, "\n{holds} of {total} checked claims hold.");
     (s, all_hold)
-}
-
-/// `doc` with the generated section replaced (or appended).
-fn splice(doc: &str, generated: &str) -> String {
-    match (doc.find(BEGIN), doc.find(END)) {
-        (Some(b), Some(e)) if e > b => {
-            let tail = &doc[e + END.len()..];
-            let tail = tail.strip_prefix('\n').unwrap_or(tail);
-            format!("{}{}{}", &doc[..b], generated, tail)
-        }
-        _ => {
-            let sep = if doc.is_empty() || doc.ends_with("\n\n") {
-                ""
-            } else if doc.ends_with('\n') {
-                "\n"
-            } else {
-                "\n\n"
-            };
-            format!("{doc}{sep}{generated}")
-        }
-    }
 }
 
 /// `cargo xtask reproduce`.
@@ -517,11 +565,12 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
     let a = Args::parse_from(args);
     let t0 = Instant::now();
     let runs = plan(&a);
+    let out = a.out();
     let mut reports = Vec::new();
     let mut failed_runs = Vec::new();
     let code = crate::protocol::provenance::code_state();
     for r in &runs {
-        let path = run_dir(&a.out, r).join("report.json");
+        let path = run_dir(&out, r).join("report.json");
         if !a.no_run {
             if !a.quiet {
                 eprintln!("== reproduce: {} on {}", r.protocol, r.label);
@@ -539,26 +588,37 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
             find_report(&path, r, &code),
         ));
     }
-    let timing = if a.no_run {
-        format!("{} protocol reports re-checked with `--no-run`", runs.len())
-    } else {
-        format!(
-            "{} protocol runs, {:.0} s wall",
-            runs.len(),
-            t0.elapsed().as_secs_f64()
-        )
-    };
-    let (generated, all_hold) = section(&reports, &timing);
-    let doc = std::fs::read_to_string(&a.doc).unwrap_or_default();
-    let bytes = splice(&doc, &generated);
-    viz::image::write_atomic(&a.doc, bytes.as_bytes())
-        .with_context(|| format!("writing {}", a.doc.display()))?;
-    if !a.quiet {
-        eprint!("{generated}");
-        eprintln!("updated {}", a.doc.display());
-    }
+    let (table, all_hold) = claims_table(&reports);
+    eprint!("{table}");
+    eprintln!(
+        "reproduce: {} protocol {} in {:.0} s; reports in {}",
+        runs.len(),
+        if a.no_run {
+            "reports re-checked"
+        } else {
+            "runs"
+        },
+        t0.elapsed().as_secs_f64(),
+        out.display()
+    );
     for f in &failed_runs {
         eprintln!("reproduce: protocol {f} failed");
+    }
+    if a.save {
+        let dest = Path::new("docs/reports").join(if a.fast { "fast" } else { "full" });
+        for (r, (_, _, found)) in runs.iter().zip(&reports) {
+            if found.is_ok() {
+                crate::docs_check::save_report(
+                    &run_dir(&out, r).join("report.json"),
+                    &dest.join(format!("{}.json", run_name(r.protocol, &r.label))),
+                )?;
+            }
+        }
+        crate::docs_check::render_all(true)?;
+        eprintln!(
+            "reproduce: reports saved to {} and docs re-rendered",
+            dest.display()
+        );
     }
     if !all_hold || !failed_runs.is_empty() {
         eprintln!(
@@ -677,20 +737,6 @@ mod tests {
     }
 
     #[test]
-    fn splice_keeps_the_hand_written_parts() {
-        let g1 = format!("{BEGIN}\nA\n{END}\n");
-        let g2 = format!("{BEGIN}\nB\n{END}\n");
-        let doc = splice("# Title\n\nhand text\n", &g1);
-        assert_eq!(doc, format!("# Title\n\nhand text\n\n{g1}"));
-        let doc = format!("{doc}\n## after\n");
-        let doc2 = splice(&doc, &g2);
-        assert!(doc2.contains("hand text") && doc2.contains("## after"));
-        assert!(doc2.contains("\nB\n") && !doc2.contains("\nA\n"));
-        assert_eq!(doc2.matches(BEGIN).count(), 1);
-        assert_eq!(splice(&doc2, &g2), doc2);
-    }
-
-    #[test]
     fn only_a_report_of_this_run_on_this_code_is_judged() {
         let d = tempfile::tempdir().unwrap();
         let path = d.path().join("report.json");
@@ -727,14 +773,39 @@ mod tests {
     }
 
     #[test]
+    fn a_claim_against_an_unconverged_baseline_says_so() {
+        let mut ergb = m("ergb16", "none", 0.2, 0.6, 0.3);
+        ergb.unconverged = Some(0);
+        let mut r = report(
+            vec![m("adjoint", "none", 0.1, 0.8, 0.5), ergb],
+            serde_json::json!({}),
+        );
+        let c6 = |r: &Report| {
+            let (text, _) = claims_table(&[("bench-faust".into(), FIXTURES.into(), Ok(r.clone()))]);
+            text.lines()
+                .find(|l| l.starts_with("| C6 |"))
+                .unwrap()
+                .to_string()
+        };
+        assert!(c6(&r).ends_with("| **holds** |"), "{}", c6(&r));
+        r.methods[1].unconverged = Some(2);
+        let row = c6(&r);
+        assert!(row.contains("**holds** (unconverged)"), "{row}");
+        assert!(
+            row.contains("ergb16/none: solver not converged on 2 of 0 pairs"),
+            "{row}"
+        );
+    }
+
+    #[test]
     fn a_claim_that_does_not_hold_fails_the_section() {
         let good = report(vec![], serde_json::json!({"synthetic_mass_fraction": 0.9}));
         let weak = report(vec![], serde_json::json!({"synthetic_mass_fraction": 0.6}));
         let one = |r: Found| vec![("bench-consistency".to_string(), "fixtures".to_string(), r)];
-        assert!(section(&one(Ok(good)), "t").1);
-        let (text, ok) = section(&one(Ok(weak)), "t");
+        assert!(claims_table(&one(Ok(good))).1);
+        let (text, ok) = claims_table(&one(Ok(weak)));
         assert!(!ok && text.contains("does not hold"), "{text}");
-        let (text, ok) = section(&one(Err("stale".into())), "t");
+        let (text, ok) = claims_table(&one(Err("stale".into())));
         assert!(!ok && text.contains("no valid report"), "{text}");
     }
 
@@ -771,10 +842,7 @@ mod tests {
             serde_json::json!({}),
         );
         let faust = |r: &Report, label: &str| {
-            section(
-                &[("bench-faust".to_string(), label.to_string(), Ok(r.clone()))],
-                "t",
-            )
+            claims_table(&[("bench-faust".to_string(), label.to_string(), Ok(r.clone()))])
         };
         let row = |text: &str, id: &str| {
             text.lines()

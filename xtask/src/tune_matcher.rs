@@ -208,8 +208,16 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
                     "check_distortion": c.check_distortion,
                 });
                 if let Some(f) = &c.refined {
-                    let e =
-                        evaluate_map(&src, &tgt, &table, &f.point_map, &gtp, symp.as_ref(), 0.0)?;
+                    let e = evaluate_map(
+                        &src,
+                        &tgt,
+                        &table,
+                        &f.point_map,
+                        &gtp,
+                        symp.as_ref(),
+                        0.0,
+                        None,
+                    )?;
                     let m = line.as_object_mut().expect("object");
                     m.insert("error".into(), json!(e.mean_geodesic_error));
                     m.insert("sym_error".into(), json!(e.symmetric_error));

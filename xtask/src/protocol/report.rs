@@ -33,6 +33,22 @@ pub struct PairResult {
     /// Whether the map looks like a left–right flip.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flipped: Option<bool>,
+    /// The estimator's own convergence on this pair (methods that solve an
+    /// optimisation problem: `standard`, `ergb16`, `adjoint`, …).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<SolverInfo>,
+}
+
+/// How an estimator's solve ended on one pair.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize, PartialEq)]
+pub struct SolverInfo {
+    /// Iterations (CG steps, ERGB16 iterations; 0 for a direct solve).
+    pub iterations: usize,
+    /// The solver's relative optimality measure at exit (ERGB16: relative
+    /// Riemannian gradient on O(k) × O(k); others: relative residual).
+    pub residual: f64,
+    /// Whether the solver met its stated tolerance.
+    pub converged: bool,
 }
 
 /// One method (with one refinement) over all pairs.
@@ -62,6 +78,11 @@ pub struct MethodReport {
     /// the dataset has one).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flips: Option<usize>,
+    /// Pairs on which the estimator did not meet its tolerance (`None`
+    /// for methods without solver diagnostics). A claim against a baseline
+    /// with unconverged pairs says so.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unconverged: Option<usize>,
     /// Per-pair results.
     pub pairs: Vec<PairResult>,
 }
@@ -135,6 +156,12 @@ pub fn aggregate(name: &str, refine: &str, pairs: Vec<PairResult>) -> MethodRepo
             .filter(|p| p.mean_geodesic_error.is_nan() || p.mean_geodesic_error > FAILURE_THRESHOLD)
             .count(),
         flips: (!flags.is_empty()).then(|| flags.iter().filter(|&&f| f).count()),
+        unconverged: pairs.iter().any(|p| p.solver.is_some()).then(|| {
+            pairs
+                .iter()
+                .filter(|p| p.solver.is_some_and(|s| !s.converged))
+                .count()
+        }),
         pairs,
     }
 }

@@ -1,0 +1,544 @@
+//! `cargo xtask docs-check`: the numbers in the docs come from reports.
+//!
+//! A generated block in any `docs/*.md` file is
+//!
+//! ```text
+//! <!-- generated:methods docs/reports/fast/bench-faust-fixtures.json -->
+//! … (rendered from that report: provenance line + methods table)
+//! <!-- generated:end -->
+//!
+//! <!-- generated:claims docs/reports/fast -->
+//! … (the claims of `cargo xtask reproduce` judged on every report there)
+//! <!-- generated:end -->
+//! ```
+//!
+//! The reports under `docs/reports/` are committed (per-pair curves
+//! stripped; see [`save_report`]). The check fails
+//! 1. when a block's text differs from what its report renders to (a hand
+//!    edit, or a report replaced without re-rendering), and
+//! 2. with `--fresh DIR` (the folder of a `cargo xtask reproduce --fast`
+//!    run), when a committed fast-fixture report differs from the fresh run of
+//!    the same protocol beyond [`TOLERANCE`] in any error, AUC, coverage,
+//!    failure count or protocol number (timings and memory are not
+//!    compared): the code changed the fixture numbers and the docs were not
+//!    updated.
+//!
+//! `--write` re-renders the blocks (and with `--fresh` first imports the
+//! fresh reports). Every file is replaced atomically.
+
+use crate::protocol::report::Report;
+use crate::reproduce::{self, Found};
+use anyhow::{bail, Context, Result};
+use clap::Parser;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(about = "Check (or re-render) the generated blocks of the docs against their reports")]
+struct Args {
+    /// Folder of a `cargo xtask reproduce --fast` run to compare the
+    /// committed fast-fixture reports with.
+    #[arg(long)]
+    fresh: Option<PathBuf>,
+    /// Re-render the blocks (and with `--fresh`, import the fresh reports
+    /// first) instead of failing.
+    #[arg(long)]
+    write: bool,
+}
+
+/// Where the committed reports of `reproduce --fast` live.
+pub const FAST_DIR: &str = "docs/reports/fast";
+
+/// Largest difference allowed between a committed fast-fixture report and
+/// a fresh run in any compared number (errors and coverages are in [0, 1];
+/// the runs are deterministic, so on one machine they agree exactly; the
+/// margin absorbs floating-point differences between CPUs).
+pub const TOLERANCE: f64 = 2e-3;
+
+const OPEN: &str = "<!-- generated:";
+const CLOSE: &str = "<!-- generated:end -->";
+
+/// Copies the report at `src` to `dest` without the per-pair accuracy
+/// curves (the method curves and every per-pair number stay), creating the
+/// folder; atomic.
+pub fn save_report(src: &Path, dest: &Path) -> Result<()> {
+    let text =
+        std::fs::read_to_string(src).with_context(|| format!("reading {}", src.display()))?;
+    let mut r: Report =
+        serde_json::from_str(&text).with_context(|| format!("parsing {}", src.display()))?;
+    for m in &mut r.methods {
+        for p in &mut m.pairs {
+            p.curve.clear();
+        }
+    }
+    if let Some(d) = dest.parent() {
+        std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
+    }
+    let mut bytes = serde_json::to_string_pretty(&r)?;
+    bytes.push('\n');
+    viz::image::write_atomic(dest, bytes.as_bytes())
+        .with_context(|| format!("writing {}", dest.display()))
+}
+
+fn load(path: &Path) -> Result<Report> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
+}
+
+/// `YYYY-MM-DD HH:MM UTC` of a Unix time (proleptic Gregorian).
+fn utc(t: u64) -> String {
+    let (days, secs) = ((t / 86_400) as i64, t % 86_400);
+    // Howard Hinnant's civil_from_days
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let d = doy - (153 * mp + 2) / 5 + 1;
+    let m = if mp < 10 { mp + 3 } else { mp - 9 };
+    let y = yoe + era * 400 + i64::from(m <= 2);
+    format!(
+        "{y:04}-{m:02}-{d:02} {:02}:{:02} UTC",
+        secs / 3600,
+        (secs / 60) % 60
+    )
+}
+
+/// The provenance line of a report saved at `path`.
+fn provenance_line(path: &str, r: &Report) -> String {
+    match &r.provenance {
+        None => format!("Report `{path}` (no provenance: written by an older xtask)."),
+        Some(p) => format!(
+            "Report `{path}`: `cargo xtask {} {}`, commit {}{}, {}, {} pairs, {:.0} s wall, \
+             input sha256 {}… ({} files).",
+            p.protocol,
+            crate::protocol::provenance::significant_args(&p.args).join(" "),
+            p.git_commit
+                .as_deref()
+                .map_or("?", |c| &c[..c.len().min(10)]),
+            if p.git_dirty {
+                " with uncommitted changes"
+            } else {
+                ""
+            },
+            utc(p.unix_time),
+            r.n_pairs,
+            p.wall_seconds,
+            &p.content_hash[..p.content_hash.len().min(12)],
+            p.files_hashed
+        ),
+    }
+}
+
+/// The methods block of the report at `path`: provenance line and table.
+fn render_methods(path: &str) -> Result<String> {
+    let r = load(Path::new(path))?;
+    let mut s = provenance_line(path, &r);
+    s.push_str("\n\n");
+    let sym = r.methods.iter().any(|m| m.flips.is_some());
+    let solved = r.methods.iter().any(|m| m.unconverged.is_some());
+    s.push_str("| method | refine | mean error | AUC | coverage | pairs > 0.1 |");
+    let mut rule = String::from("|---|---|---|---|---|---|");
+    if sym {
+        s.push_str(" flips |");
+        rule.push_str("---|");
+    }
+    if solved {
+        s.push_str(" solver not converged |");
+        rule.push_str("---|");
+    }
+    s.push_str(" s/pair |\n");
+    rule.push_str("---|\n");
+    s.push_str(&rule);
+    for m in &r.methods {
+        let n = m.pairs.len();
+        let _ = write!(
+            s,
+            "| {} | {} | {:.4} | {:.3} | {:.1} % | {} / {n} |",
+            m.name,
+            m.refine,
+            m.mean_geodesic_error,
+            m.auc,
+            100.0 * m.coverage,
+            m.failures
+        );
+        if sym {
+            let _ = write!(
+                s,
+                " {} |",
+                m.flips.map_or("–".into(), |f| format!("{f} / {n}"))
+            );
+        }
+        if solved {
+            let _ = write!(
+                s,
+                " {} |",
+                m.unconverged.map_or("–".into(), |u| format!("{u} / {n}"))
+            );
+        }
+        let _ = writeln!(s, " {:.3} |", m.seconds_per_pair);
+    }
+    let extra: Vec<_> = r
+        .extra
+        .iter()
+        .filter(|(_, v)| v.is_number() || v.is_boolean())
+        .collect();
+    if !extra.is_empty() {
+        s.push_str("\n| protocol number | value |\n|---|---|\n");
+        for (k, v) in extra {
+            let v = v
+                .as_f64()
+                .filter(|x| x.fract() != 0.0)
+                .map_or_else(|| v.to_string(), |x| format!("{x:.4}"));
+            let _ = writeln!(s, "| {k} | {v} |");
+        }
+    }
+    Ok(s)
+}
+
+/// Every saved report of the folder `dir` as `(protocol, label, report)`,
+/// in file-name order; a report whose provenance does not match the run
+/// that `reproduce` plans under that name is an `Err` naming the field.
+fn saved_reports(dir: &str) -> Result<Vec<(String, String, Found)>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("reading {dir}"))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    files.sort();
+    let fast = Path::new(dir) == Path::new(FAST_DIR);
+    let mut out = Vec::new();
+    for f in files {
+        let r = load(&f)?;
+        let stem = f.file_stem().map(|s| s.to_string_lossy().into_owned());
+        let label = stem
+            .as_deref()
+            .and_then(|s| s.strip_prefix(&format!("{}-", r.protocol)))
+            .with_context(|| {
+                format!(
+                    "{}: file name is not <protocol>-<label>.json for protocol {}",
+                    f.display(),
+                    r.protocol
+                )
+            })?
+            .to_string();
+        let found = match (
+            reproduce::planned_args(fast, &r.protocol, &label),
+            &r.provenance,
+        ) {
+            (_, None) => Err(format!("{}: no provenance", f.display())),
+            (Some(want), Some(p)) => {
+                // committed reports are from an earlier commit by nature:
+                // compare protocol and arguments, not the code state
+                let code = (p.git_commit.clone(), p.git_dirty, p.git_diff_hash.clone());
+                match p.mismatch(&r.protocol, &want, &code) {
+                    Some(why) => Err(format!("{}: {why}", f.display())),
+                    None => Ok(r.clone()),
+                }
+            }
+            (None, Some(_)) => Ok(r.clone()),
+        };
+        out.push((r.protocol.clone(), label, found));
+    }
+    Ok(out)
+}
+
+/// The claims block of the saved reports in `dir`.
+fn render_claims(dir: &str) -> Result<String> {
+    let reports = saved_reports(dir)?;
+    if reports.is_empty() {
+        bail!("{dir}: no saved reports");
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Judged by `cargo xtask reproduce` rules (`xtask/src/reproduce.rs`) on the reports in `{dir}/`:"
+    );
+    for (protocol, label, f) in &reports {
+        let name = format!("{dir}/{}.json", reproduce::run_name(protocol, label));
+        match f {
+            Ok(r) => {
+                let _ = writeln!(s, "- {}", provenance_line(&name, r));
+            }
+            Err(why) => {
+                let _ = writeln!(s, "- `{name}`: not judged ({why})");
+            }
+        }
+    }
+    s.push('\n');
+    s.push_str(&reproduce::claims_table(&reports).0);
+    Ok(s)
+}
+
+/// One generated block found in a document.
+struct Block {
+    /// Byte range of the body (between the opening and closing markers).
+    body: std::ops::Range<usize>,
+    kind: String,
+    arg: String,
+}
+
+fn blocks(doc: &str, name: &str) -> Result<Vec<Block>> {
+    let mut out = Vec::new();
+    let mut at = 0;
+    while let Some(i) = doc[at..].find(OPEN) {
+        let start = at + i;
+        if doc[start..].starts_with(CLOSE) {
+            bail!("{name}: `{CLOSE}` without an opening marker");
+        }
+        let line_end = doc[start..]
+            .find('\n')
+            .map(|j| start + j)
+            .with_context(|| format!("{name}: unterminated marker"))?;
+        let head = doc[start + OPEN.len()..line_end]
+            .trim()
+            .strip_suffix("-->")
+            .with_context(|| format!("{name}: malformed marker"))?
+            .trim();
+        let (kind, arg) = head
+            .split_once(' ')
+            .with_context(|| format!("{name}: marker `{head}` needs KIND ARG"))?;
+        let close = doc[line_end..]
+            .find(CLOSE)
+            .map(|j| line_end + j)
+            .with_context(|| format!("{name}: block `{head}` is not closed"))?;
+        out.push(Block {
+            body: line_end + 1..close,
+            kind: kind.to_string(),
+            arg: arg.trim().to_string(),
+        });
+        at = close + CLOSE.len();
+    }
+    Ok(out)
+}
+
+fn render(b: &Block) -> Result<String> {
+    let body = match b.kind.as_str() {
+        "methods" => render_methods(&b.arg)?,
+        "claims" => render_claims(&b.arg)?,
+        other => bail!("unknown generated block kind `{other}` (methods, claims)"),
+    };
+    Ok(format!("{}\n", body.trim_end()))
+}
+
+/// Re-renders every generated block of `docs/*.md`; returns the stale
+/// ones as `file: block` (and rewrites them when `write`).
+pub fn render_all(write: bool) -> Result<Vec<String>> {
+    let mut docs: Vec<PathBuf> = std::fs::read_dir("docs")
+        .context("reading docs/ (run from the workspace root)")?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "md"))
+        .collect();
+    docs.sort();
+    let mut stale = Vec::new();
+    for d in docs {
+        let text = std::fs::read_to_string(&d)?;
+        let name = d.display().to_string();
+        let bl = blocks(&text, &name)?;
+        if bl.is_empty() {
+            continue;
+        }
+        let mut out = String::with_capacity(text.len());
+        let mut last = 0;
+        for b in &bl {
+            let want = render(b).with_context(|| format!("{name}: block {} {}", b.kind, b.arg))?;
+            if text[b.body.clone()] != want {
+                stale.push(format!("{name}: {} {}", b.kind, b.arg));
+            }
+            out.push_str(&text[last..b.body.start]);
+            out.push_str(&want);
+            last = b.body.end;
+        }
+        out.push_str(&text[last..]);
+        if write && out != text {
+            viz::image::write_atomic(&d, out.as_bytes())
+                .with_context(|| format!("writing {name}"))?;
+        }
+    }
+    Ok(stale)
+}
+
+/// The numbers of `a` and `b` that differ by more than [`TOLERANCE`]
+/// (errors, AUCs, coverages, failure counts, protocol numbers; not times).
+fn differences(a: &Report, b: &Report) -> Vec<String> {
+    let mut d = Vec::new();
+    let num = |d: &mut Vec<String>, what: String, x: f64, y: f64| {
+        if !((x - y).abs() <= TOLERANCE || (x.is_nan() && y.is_nan())) {
+            d.push(format!("{what}: saved {x} vs fresh {y}"));
+        }
+    };
+    num(&mut d, "pairs".into(), a.n_pairs as f64, b.n_pairs as f64);
+    for m in &a.methods {
+        let key = format!("{}/{}", m.name, m.refine);
+        let Some(f) = b
+            .methods
+            .iter()
+            .find(|f| f.name == m.name && f.refine == m.refine)
+        else {
+            d.push(format!("{key}: missing from the fresh run"));
+            continue;
+        };
+        num(
+            &mut d,
+            format!("{key} mean error"),
+            m.mean_geodesic_error,
+            f.mean_geodesic_error,
+        );
+        num(&mut d, format!("{key} AUC"), m.auc, f.auc);
+        num(&mut d, format!("{key} coverage"), m.coverage, f.coverage);
+        num(
+            &mut d,
+            format!("{key} pairs > 0.1"),
+            m.failures as f64,
+            f.failures as f64,
+        );
+        num(
+            &mut d,
+            format!("{key} unconverged"),
+            m.unconverged.unwrap_or(0) as f64,
+            f.unconverged.unwrap_or(0) as f64,
+        );
+    }
+    for f in &b.methods {
+        if !a
+            .methods
+            .iter()
+            .any(|m| m.name == f.name && m.refine == f.refine)
+        {
+            d.push(format!("{}/{}: new in the fresh run", f.name, f.refine));
+        }
+    }
+    for (k, v) in &a.extra {
+        let timing = k.contains("second") || k.contains("memory") || k.contains("bytes");
+        if let (Some(x), false) = (v.as_f64(), timing) {
+            match b.extra.get(k).and_then(|v| v.as_f64()) {
+                Some(y) => num(&mut d, k.clone(), x, y),
+                None => d.push(format!("{k}: missing from the fresh run")),
+            }
+        }
+    }
+    d
+}
+
+/// `cargo xtask docs-check`.
+pub fn run(args: Vec<String>) -> Result<ExitCode> {
+    let a = Args::parse_from(args);
+    let mut problems = Vec::new();
+    if let Some(fresh) = &a.fresh {
+        let saved: Vec<PathBuf> = std::fs::read_dir(FAST_DIR)
+            .with_context(|| format!("reading {FAST_DIR}"))?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|e| e == "json"))
+            .collect();
+        if saved.is_empty() {
+            bail!("{FAST_DIR}: no saved reports (run `cargo xtask reproduce --fast --save`)");
+        }
+        for s in saved {
+            let stem = s
+                .file_stem()
+                .unwrap_or_default()
+                .to_string_lossy()
+                .into_owned();
+            let f = fresh.join(&stem).join("report.json");
+            let diffs = match load(&f) {
+                Ok(fr) => differences(&load(&s)?, &fr),
+                Err(e) => vec![format!(
+                    "no fresh report: {}",
+                    mesh_io::error_report(e.as_ref())
+                )],
+            };
+            if diffs.is_empty() {
+                continue;
+            }
+            if a.write {
+                save_report(&f, &s)?;
+                eprintln!("docs-check: {} updated from {}", s.display(), f.display());
+            } else {
+                for d in diffs {
+                    problems.push(format!("{}: {d}", s.display()));
+                }
+            }
+        }
+    }
+    for s in render_all(a.write)? {
+        if a.write {
+            eprintln!("docs-check: re-rendered {s}");
+        } else {
+            problems.push(format!("{s}: out of date with its report"));
+        }
+    }
+    if problems.is_empty() {
+        eprintln!("docs-check: every generated block matches its report");
+        return Ok(ExitCode::SUCCESS);
+    }
+    for p in &problems {
+        eprintln!("docs-check: {p}");
+    }
+    eprintln!(
+        "docs-check: FAILED ({} problems). If the code changed the fixture numbers on purpose: \
+         `cargo xtask reproduce --fast --save` (or `cargo xtask docs-check --fresh DIR --write`) \
+         and commit docs/.",
+        problems.len()
+    );
+    Ok(ExitCode::FAILURE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dates_are_utc_calendar_dates() {
+        assert_eq!(utc(0), "1970-01-01 00:00 UTC");
+        assert_eq!(utc(951_782_400), "2000-02-29 00:00 UTC");
+        assert_eq!(utc(1_798_076_700), "2026-12-24 01:45 UTC");
+    }
+
+    #[test]
+    fn blocks_are_found_and_malformed_ones_refused() {
+        let doc = "a\n<!-- generated:methods x.json -->\nold\n<!-- generated:end -->\nb\n\
+                   <!-- generated:claims d -->\n<!-- generated:end -->\n";
+        let b = blocks(doc, "t").unwrap();
+        assert_eq!(b.len(), 2);
+        assert_eq!(
+            (b[0].kind.as_str(), b[0].arg.as_str()),
+            ("methods", "x.json")
+        );
+        assert_eq!(&doc[b[0].body.clone()], "old\n");
+        assert_eq!(&doc[b[1].body.clone()], "");
+        assert!(blocks("<!-- generated:methods x -->\nno end\n", "t").is_err());
+        assert!(blocks("<!-- generated:end -->\n", "t").is_err());
+        assert!(blocks("<!-- generated:methods-->\n<!-- generated:end -->", "t").is_err());
+    }
+
+    #[test]
+    fn differences_see_errors_but_not_times() {
+        let r: Report = serde_json::from_value(serde_json::json!({
+            "protocol": "bench-faust", "dataset": "d", "dataset_description": "",
+            "n_pairs": 1, "settings": {}, "stage_seconds": {}, "peak_memory_bytes": null,
+            "methods": [{"name": "adjoint", "refine": "none", "mean_geodesic_error": 0.1,
+                "auc": 0.8, "coverage": 0.5, "seconds_per_pair": 1.0, "curve": [], "pairs": []}],
+            "exact_pairs": 3.0, "wall_seconds": 9.0
+        }))
+        .unwrap();
+        assert!(differences(&r, &r).is_empty());
+        let mut slower = r.clone();
+        slower.methods[0].seconds_per_pair = 5.0;
+        slower.extra.insert("wall_seconds".into(), 20.0.into());
+        assert!(differences(&r, &slower).is_empty());
+        let mut worse = r.clone();
+        worse.methods[0].mean_geodesic_error = 0.1 + 2.0 * TOLERANCE;
+        let d = differences(&r, &worse);
+        assert_eq!(d.len(), 1);
+        assert!(d[0].contains("adjoint/none mean error"), "{d:?}");
+        let mut fewer = r.clone();
+        fewer.extra.insert("exact_pairs".into(), 2.0.into());
+        assert!(differences(&r, &fewer)[0].starts_with("exact_pairs"));
+        let mut gone = r.clone();
+        gone.methods.clear();
+        assert!(differences(&r, &gone)[0].contains("missing"));
+    }
+}
