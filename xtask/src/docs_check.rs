@@ -45,6 +45,10 @@ struct Args {
     /// first) instead of failing.
     #[arg(long)]
     write: bool,
+    /// Save the report SRC (a `report.json` or its folder) as DEST under
+    /// `docs/reports/` (curves stripped), then re-render the blocks.
+    #[arg(long, num_args = 2, value_names = ["SRC", "DEST"])]
+    save: Vec<PathBuf>,
 }
 
 /// Where the committed reports of `reproduce --fast` live.
@@ -77,7 +81,7 @@ pub fn save_report(src: &Path, dest: &Path) -> Result<()> {
     }
     let mut bytes = serde_json::to_string_pretty(&r)?;
     bytes.push('\n');
-    viz::image::write_atomic(dest, bytes.as_bytes())
+    mesh_io::write_bytes_atomic(dest, bytes.as_bytes())
         .with_context(|| format!("writing {}", dest.display()))
 }
 
@@ -273,6 +277,77 @@ fn render_claims(dir: &str) -> Result<String> {
     Ok(s)
 }
 
+/// The weight-sweep block of the saved reports in `dir`: one row per
+/// report with its `(α, β, γ)` overrides and every method's mean error,
+/// AUC and coverage (the tuning runs of `bench-faust --alpha/--beta/--gamma`).
+fn render_sweep(dir: &str) -> Result<String> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("reading {dir}"))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    files.sort();
+    let reports: Vec<(PathBuf, Report)> = files
+        .into_iter()
+        .map(|f| load(&f).map(|r| (f, r)))
+        .collect::<Result<_>>()?;
+    let first = reports
+        .first()
+        .with_context(|| format!("{dir}: no saved reports"))?;
+    let keys: Vec<(String, String)> = first
+        .1
+        .methods
+        .iter()
+        .map(|m| (m.name.clone(), m.refine.clone()))
+        .collect();
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{} reports in `{dir}/`; the first: {}\n",
+        reports.len(),
+        provenance_line(&first.0.display().to_string(), &first.1)
+    );
+    s.push_str("| α | β | γ |");
+    for (n, r) in &keys {
+        let _ = write!(s, " {n}/{r} mean error | AUC | coverage | pairs > 0.1 |");
+    }
+    s.push_str("\n|---|---|---|");
+    s.push_str(&"---|---|---|---|".repeat(keys.len()));
+    s.push('\n');
+    for (_, r) in &reports {
+        let w = &r.settings["weight_overrides"];
+        let cell = |k: &str| {
+            w[k].as_f64()
+                .map_or("default".to_string(), |x| format!("{x}"))
+        };
+        let _ = write!(
+            s,
+            "| {} | {} | {} |",
+            cell("alpha"),
+            cell("beta"),
+            cell("gamma")
+        );
+        for (n, rf) in &keys {
+            match r.methods.iter().find(|m| &m.name == n && &m.refine == rf) {
+                Some(m) => {
+                    let _ = write!(
+                        s,
+                        " {:.4} | {:.3} | {:.1} % | {} / {} |",
+                        m.mean_geodesic_error,
+                        m.auc,
+                        100.0 * m.coverage,
+                        m.failures,
+                        m.pairs.len()
+                    );
+                }
+                None => s.push_str(" – | – | – | – |"),
+            }
+        }
+        s.push('\n');
+    }
+    Ok(s)
+}
+
 /// One generated block found in a document.
 struct Block {
     /// Byte range of the body (between the opening and closing markers).
@@ -319,7 +394,8 @@ fn render(b: &Block) -> Result<String> {
     let body = match b.kind.as_str() {
         "methods" => render_methods(&b.arg)?,
         "claims" => render_claims(&b.arg)?,
-        other => bail!("unknown generated block kind `{other}` (methods, claims)"),
+        "sweep" => render_sweep(&b.arg)?,
+        other => bail!("unknown generated block kind `{other}` (methods, claims, sweep)"),
     };
     Ok(format!("{}\n", body.trim_end()))
 }
@@ -354,7 +430,7 @@ pub fn render_all(write: bool) -> Result<Vec<String>> {
         }
         out.push_str(&text[last..]);
         if write && out != text {
-            viz::image::write_atomic(&d, out.as_bytes())
+            mesh_io::write_bytes_atomic(&d, out.as_bytes())
                 .with_context(|| format!("writing {name}"))?;
         }
     }
@@ -426,6 +502,24 @@ fn differences(a: &Report, b: &Report) -> Vec<String> {
 /// `cargo xtask docs-check`.
 pub fn run(args: Vec<String>) -> Result<ExitCode> {
     let a = Args::parse_from(args);
+    if let [src, dest] = &a.save[..] {
+        let src = if src.is_dir() {
+            src.join("report.json")
+        } else {
+            src.clone()
+        };
+        anyhow::ensure!(
+            dest.starts_with("docs/reports"),
+            "{}: saved reports live under docs/reports/",
+            dest.display()
+        );
+        save_report(&src, dest)?;
+        eprintln!("docs-check: saved {} as {}", src.display(), dest.display());
+        for s in render_all(true)? {
+            eprintln!("docs-check: re-rendered {s}");
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     let mut problems = Vec::new();
     if let Some(fresh) = &a.fresh {
         let saved: Vec<PathBuf> = std::fs::read_dir(FAST_DIR)

@@ -156,7 +156,12 @@ pub fn write_highlight_figures(
 
     let plot = spectrum_plot(h, col.m);
     let spectrum_svg = out_dir.join("spectrum.svg");
-    viz::image::write_atomic(&spectrum_svg, plot.to_svg(640, 420).as_bytes()).map_err(viz_err)?;
+    mesh_io::write_bytes_atomic(&spectrum_svg, plot.to_svg(640, 420).as_bytes()).map_err(|e| {
+        viz_err(viz::VizError::Io {
+            path: spectrum_svg.clone(),
+            source: e,
+        })
+    })?;
     let spectrum_png = out_dir.join("spectrum.png");
     plot.to_image(640, 420)
         .save_png(&spectrum_png)

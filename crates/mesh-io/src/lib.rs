@@ -86,7 +86,7 @@ mod union_find;
 mod validate;
 mod write;
 
-pub use atomic::write_atomic;
+pub use atomic::{write_atomic, write_bytes_atomic};
 pub use clean::{apply_reindex, apply_reindex_pairs, Reindex};
 pub use correspondence::{
     gt_dense_from_vts, gt_pairs_from_vts, parse_landmarks, parse_map_file, parse_pair_list,

@@ -17,7 +17,6 @@ use faer::Mat;
 use mesh_io::TriMesh;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 
 /// File-format version; bump when [`CachedBasis`] changes.
 const FORMAT: u32 = 2;
@@ -131,8 +130,6 @@ pub struct BasisCache {
     dir: PathBuf,
 }
 
-static TMP_COUNTER: AtomicU64 = AtomicU64::new(0);
-
 impl BasisCache {
     /// A cache rooted at `dir` (created on first write).
     pub fn new(dir: impl Into<PathBuf>) -> Self {
@@ -197,15 +194,7 @@ impl BasisCache {
         };
         let bytes = postcard::to_stdvec(&c).map_err(std::io::Error::other)?;
         std::fs::create_dir_all(&self.dir)?;
-        let tmp = self.dir.join(format!(
-            ".tmp-{key:016x}-{}-{}",
-            std::process::id(),
-            TMP_COUNTER.fetch_add(1, Ordering::Relaxed)
-        ));
-        std::fs::write(&tmp, &bytes)?;
-        std::fs::rename(&tmp, self.path_for(key)).inspect_err(|_| {
-            let _ = std::fs::remove_file(&tmp);
-        })
+        mesh_io::write_bytes_atomic(self.path_for(key), &bytes)
     }
 
     /// Loads the basis of `(mesh, k, opts)` if a valid cache file exists,

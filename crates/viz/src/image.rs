@@ -1,7 +1,6 @@
 //! A plain RGB8 image buffer with atomic PNG output.
 
 use crate::VizError;
-use std::io::Write;
 use std::path::Path;
 
 /// An RGB image, row-major, 3 bytes per pixel, origin at the top-left.
@@ -100,33 +99,9 @@ impl Image {
     /// Writes the image as PNG, atomically (temporary file in the same
     /// directory, then rename), so a reader never sees a half-written file.
     pub fn save_png(&self, path: &Path) -> Result<(), VizError> {
-        write_atomic(path, &self.to_png()?)
+        mesh_io::write_bytes_atomic(path, &self.to_png()?).map_err(|e| VizError::Io {
+            path: path.to_path_buf(),
+            source: e,
+        })
     }
-}
-
-/// Writes `bytes` to `path` through a temporary sibling file and a rename.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), VizError> {
-    let io = |e: std::io::Error| VizError::Io {
-        path: path.to_path_buf(),
-        source: e,
-    };
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let res = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if res.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    res.map_err(io)
 }

@@ -179,9 +179,7 @@ fn write_rows(
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
     }
-    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
-    std::fs::write(&tmp, &buf)?;
-    std::fs::rename(&tmp, path)
+    mesh_io::write_bytes_atomic(path, &buf)
 }
 
 impl RowTable {

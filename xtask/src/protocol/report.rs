@@ -198,7 +198,7 @@ pub fn proc_status_bytes(key: &str) -> Option<u64> {
 }
 
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    viz::image::write_atomic(path, bytes).with_context(|| format!("writing {}", path.display()))
+    mesh_io::write_bytes_atomic(path, bytes).with_context(|| format!("writing {}", path.display()))
 }
 
 /// Writes `report.json`, `report.md`, `curves.svg` and `curves.png` into `out`.
