@@ -51,13 +51,20 @@ pub struct Weights {
 pub struct Params {
     /// Estimator. Default [`Method::Adjoint`].
     pub method: Method,
-    /// Weights. Default: scale-free `α = 1e-3, β = 1, γ = 1e-1, μ = 1`.
-    /// Tuned on real FAUST (`faust_fig1` example, 10 pairs, 20 WKS, 60 × 60,
-    /// no ICP, 300 samples) over `β ∈ {0.3, 1, 3} × γ ∈ {0.03, 0.1, 0.3}`:
-    /// `(3, 0.1)` and `(1, 0.1)` are best (mean error 0.1625 / 0.1626, AUC
-    /// 0.544 both); the whole grid spans 0.1625–0.1675, so the result is
-    /// insensitive to the choice and `β = 1` is kept — see
-    /// docs/REPRODUCTION.md.
+    /// Weights. Default: scale-free `α = 1e-3, β = 0.1, γ = 10, μ = 1`.
+    ///
+    /// `(β, γ)` chosen on the **FAUST_r training split only** (the 22 listed
+    /// pairs with both shapes in tr_reg_000–019; docs/ARCHITECTURE.md,
+    /// "Tuning rule"): `cargo xtask bench-faust --data …/FAUST_r --pair-list
+    /// train.txt --methods adjoint --beta B --gamma G --samples 200` over
+    /// `β ∈ {0.1, 0.3, 1, 3, 10} × γ ∈ {0.03, …, 100}` (20 WKS, 60 × 60, no
+    /// ICP), rule: the smallest γ (the CG cost grows with γ) among the
+    /// settings within 0.002 of the best mean error. Train: 0.0732 against
+    /// 0.0956 for the previous `(1, 0.1)`; the 47 held-out FAUST_r pairs,
+    /// not looked at for the choice: 0.1322 against 0.1469. Both tables are
+    /// generated in docs/REPRODUCTION.md ("Default weights"). `α` and `μ`
+    /// were not re-tuned (α = 1e-3 is the earlier choice on real FAUST pairs
+    /// that include test pairs).
     pub weights: Weights,
     /// Weight normalisation. Default [`Weighting::ScaleFree`].
     pub weighting: Weighting,
@@ -83,8 +90,8 @@ impl Default for Params {
             method: Method::Adjoint,
             weights: Weights {
                 alpha: 1e-3,
-                beta: 1.0,
-                gamma: 1e-1,
+                beta: 0.1,
+                gamma: 10.0,
                 mu: 1.0,
             },
             weighting: Weighting::ScaleFree,

@@ -9,6 +9,18 @@ mod common;
 use common::*;
 use coupled_solve::*;
 
+/// The weights these regression counts were measured at: the scale-free
+/// `(β, γ) = (1, 0.1)` (the default before the training-split re-choice;
+/// the preconditioner's behaviour at the current default `(0.1, 10)`, where
+/// the γ term dominates, is checked by
+/// `current_default_weights_converge_within_their_measured_count`).
+fn reference_params() -> Params {
+    let mut p = Params::default();
+    p.weights.beta = 1.0;
+    p.weights.gamma = 0.1;
+    p
+}
+
 fn solve(s: &Synthetic, params: &Params) -> (faer::Mat<f64>, faer::Mat<f64>, SolveInfo) {
     let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
     let eff = params.effective(&data).unwrap();
@@ -54,7 +66,7 @@ fn condition_number(s: &Synthetic, params: &Params) -> f64 {
 fn ill_conditioned_default_weights_converge_in_few_iterations() {
     // k = 40 with only 5 descriptors: 35-dimensional null spaces of FFᵀ, GGᵀ.
     let s = synthetic(40, 40, 5, 0.2, 11);
-    let params = Params::default();
+    let params = reference_params();
     let (_, _, info) = solve(&s, &params);
     assert!(info.relative_residual <= params.tol);
     // measured: 73
@@ -66,7 +78,7 @@ fn iterations_are_far_below_the_conditioning_bound() {
     // a half-size analogue whose condition number we can afford to compute:
     // unpreconditioned CG would need O(√κ · ln(1/tol)) iterations
     let s = synthetic(20, 20, 3, 0.2, 11);
-    let params = Params::default();
+    let params = reference_params();
     let kappa = condition_number(&s, &params);
     assert!(kappa > 1e5, "ill-conditioned: κ = {kappa:.2e}");
     let (_, _, info) = solve(&s, &params);
@@ -82,12 +94,26 @@ fn iterations_are_far_below_the_conditioning_bound() {
 #[test]
 fn tiny_alpha_converges_in_few_iterations() {
     let s = synthetic(40, 36, 4, 0.1, 5);
-    let mut params = Params::default();
+    let mut params = reference_params();
     params.weights.alpha = 1e-6;
     let (_, _, info) = solve(&s, &params);
     assert!(info.relative_residual <= params.tol);
     // measured: 68
     assert!(info.iterations <= 100, "{} iterations", info.iterations);
+}
+
+#[test]
+fn current_default_weights_converge_within_their_measured_count() {
+    // γ = 10 makes the conformal-adjoint term dominate: the same problem as
+    // `ill_conditioned_default_weights_converge_in_few_iterations` needs ~10×
+    // the iterations (real FAUST_r at k = 60: 1 300–2 500), still far below
+    // the cap and to the full tolerance.
+    let s = synthetic(40, 40, 5, 0.2, 11);
+    let params = Params::default();
+    let (_, _, info) = solve(&s, &params);
+    assert!(info.relative_residual <= params.tol);
+    // measured: 701
+    assert!(info.iterations <= 850, "{} iterations", info.iterations);
 }
 
 #[test]

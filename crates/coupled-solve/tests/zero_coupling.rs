@@ -46,17 +46,18 @@ proptest! {
 #[test]
 fn coupling_moves_the_maps_towards_mutual_adjoints() {
     // few descriptors: the standard maps are unrelated, the adjoint-coupled
-    // ones are much closer to C12 = C21ᵀ and to the ground truth
+    // ones are much closer to C12 = C21ᵀ and to the ground truth. The
+    // synthetic truth is orthogonal (area-preserving) but mixes eigenspaces
+    // of different eigenvalues (not conformal), so the area coupling β is
+    // the one that holds for it: β = 1, γ = 0.1 here (the default's γ = 10,
+    // chosen for near-isometric real shapes, pulls towards the conformal
+    // adjoint, which this truth is not).
     let s = synthetic(20, 20, 6, 0.05, 11);
     let run = |m| {
-        estimate_pair(
-            s.f.as_ref(),
-            s.g.as_ref(),
-            &s.lambda_1,
-            &s.lambda_2,
-            &Params::with_method(m),
-        )
-        .unwrap()
+        let mut p = Params::with_method(m);
+        p.weights.beta = 1.0;
+        p.weights.gamma = 0.1;
+        estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2, &p).unwrap()
     };
     let (s12, s21, _) = run(Method::Standard);
     let (a12, a21, _) = run(Method::Adjoint);
