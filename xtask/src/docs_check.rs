@@ -63,9 +63,9 @@ pub const TOLERANCE: f64 = 2e-3;
 const OPEN: &str = "<!-- generated:";
 const CLOSE: &str = "<!-- generated:end -->";
 
-/// Copies the report at `src` to `dest` without the per-pair accuracy
-/// curves (the method curves and every per-pair number stay), creating the
-/// folder; atomic.
+/// Copies the report at `src` to `dest` as compact JSON without the
+/// per-pair accuracy curves (the method curves and every per-pair number
+/// stay), creating the folder; atomic.
 pub fn save_report(src: &Path, dest: &Path) -> Result<()> {
     let text =
         std::fs::read_to_string(src).with_context(|| format!("reading {}", src.display()))?;
@@ -79,7 +79,8 @@ pub fn save_report(src: &Path, dest: &Path) -> Result<()> {
     if let Some(d) = dest.parent() {
         std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
     }
-    let mut bytes = serde_json::to_string_pretty(&r)?;
+    // compact: the files are for machines (and the renderer); one line
+    let mut bytes = serde_json::to_string(&r)?;
     bytes.push('\n');
     mesh_io::write_bytes_atomic(dest, bytes.as_bytes())
         .with_context(|| format!("writing {}", dest.display()))
@@ -359,7 +360,12 @@ struct Block {
 fn blocks(doc: &str, name: &str) -> Result<Vec<Block>> {
     let mut out = Vec::new();
     let mut at = 0;
-    while let Some(i) = doc[at..].find(OPEN) {
+    // markers count only at the start of a line (prose may quote them)
+    while let Some(i) = doc[at..]
+        .match_indices(OPEN)
+        .map(|(i, _)| i)
+        .find(|&i| at + i == 0 || doc.as_bytes()[at + i - 1] == b'\n')
+    {
         let start = at + i;
         if doc[start..].starts_with(CLOSE) {
             bail!("{name}: `{CLOSE}` without an opening marker");
@@ -606,6 +612,10 @@ mod tests {
         assert!(blocks("<!-- generated:methods x -->\nno end\n", "t").is_err());
         assert!(blocks("<!-- generated:end -->\n", "t").is_err());
         assert!(blocks("<!-- generated:methods-->\n<!-- generated:end -->", "t").is_err());
+        // quoted in prose (not at a line start): not a marker
+        assert!(blocks("see `<!-- generated:… -->` blocks\n", "t")
+            .unwrap()
+            .is_empty());
     }
 
     #[test]
