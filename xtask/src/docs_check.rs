@@ -139,8 +139,8 @@ fn provenance_line(path: &str, r: &Report) -> String {
 }
 
 /// The methods block of the report at `path`: provenance line and table.
-fn render_methods(path: &str) -> Result<String> {
-    let r = load(Path::new(path))?;
+fn render_methods(root: &Path, path: &str) -> Result<String> {
+    let r = load(&root.join(path))?;
     let mut s = provenance_line(path, &r);
     s.push_str("\n\n");
     let sym = r.methods.iter().any(|m| m.flips.is_some());
@@ -207,8 +207,8 @@ fn render_methods(path: &str) -> Result<String> {
 /// Every saved report of the folder `dir` as `(protocol, label, report)`,
 /// in file-name order; a report whose provenance does not match the run
 /// that `reproduce` plans under that name is an `Err` naming the field.
-fn saved_reports(dir: &str) -> Result<Vec<(String, String, Found)>> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+fn saved_reports(root: &Path, dir: &str) -> Result<Vec<(String, String, Found)>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join(dir))
         .with_context(|| format!("reading {dir}"))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "json"))
@@ -252,8 +252,8 @@ fn saved_reports(dir: &str) -> Result<Vec<(String, String, Found)>> {
 }
 
 /// The claims block of the saved reports in `dir`.
-fn render_claims(dir: &str) -> Result<String> {
-    let reports = saved_reports(dir)?;
+fn render_claims(root: &Path, dir: &str) -> Result<String> {
+    let reports = saved_reports(root, dir)?;
     if reports.is_empty() {
         bail!("{dir}: no saved reports");
     }
@@ -281,8 +281,8 @@ fn render_claims(dir: &str) -> Result<String> {
 /// The weight-sweep block of the saved reports in `dir`: one row per
 /// report with its `(α, β, γ)` overrides and every method's mean error,
 /// AUC and coverage (the tuning runs of `bench-faust --alpha/--beta/--gamma`).
-fn render_sweep(dir: &str) -> Result<String> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+fn render_sweep(root: &Path, dir: &str) -> Result<String> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join(dir))
         .with_context(|| format!("reading {dir}"))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "json"))
@@ -306,7 +306,13 @@ fn render_sweep(dir: &str) -> Result<String> {
         s,
         "{} reports in `{dir}/`; the first: {}\n",
         reports.len(),
-        provenance_line(&first.0.display().to_string(), &first.1)
+        provenance_line(
+            &format!(
+                "{dir}/{}",
+                first.0.file_name().unwrap_or_default().to_string_lossy()
+            ),
+            &first.1
+        )
     );
     s.push_str("| α | β | γ |");
     for (n, r) in &keys {
@@ -396,11 +402,11 @@ fn blocks(doc: &str, name: &str) -> Result<Vec<Block>> {
     Ok(out)
 }
 
-fn render(b: &Block) -> Result<String> {
+fn render(root: &Path, b: &Block) -> Result<String> {
     let body = match b.kind.as_str() {
-        "methods" => render_methods(&b.arg)?,
-        "claims" => render_claims(&b.arg)?,
-        "sweep" => render_sweep(&b.arg)?,
+        "methods" => render_methods(root, &b.arg)?,
+        "claims" => render_claims(root, &b.arg)?,
+        "sweep" => render_sweep(root, &b.arg)?,
         other => bail!("unknown generated block kind `{other}` (methods, claims, sweep)"),
     };
     Ok(format!("{}\n", body.trim_end()))
@@ -409,7 +415,13 @@ fn render(b: &Block) -> Result<String> {
 /// Re-renders every generated block of `docs/*.md`; returns the stale
 /// ones as `file: block` (and rewrites them when `write`).
 pub fn render_all(write: bool) -> Result<Vec<String>> {
-    let mut docs: Vec<PathBuf> = std::fs::read_dir("docs")
+    render_all_in(Path::new("."), write)
+}
+
+/// [`render_all`] for the workspace at `root` (block paths are relative to
+/// it).
+fn render_all_in(root: &Path, write: bool) -> Result<Vec<String>> {
+    let mut docs: Vec<PathBuf> = std::fs::read_dir(root.join("docs"))
         .context("reading docs/ (run from the workspace root)")?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|e| e == "md"))
@@ -426,7 +438,8 @@ pub fn render_all(write: bool) -> Result<Vec<String>> {
         let mut out = String::with_capacity(text.len());
         let mut last = 0;
         for b in &bl {
-            let want = render(b).with_context(|| format!("{name}: block {} {}", b.kind, b.arg))?;
+            let want =
+                render(root, b).with_context(|| format!("{name}: block {} {}", b.kind, b.arg))?;
             if text[b.body.clone()] != want {
                 stale.push(format!("{name}: {} {}", b.kind, b.arg));
             }
@@ -616,6 +629,44 @@ mod tests {
         assert!(blocks("see `<!-- generated:… -->` blocks\n", "t")
             .unwrap()
             .is_empty());
+    }
+
+    #[test]
+    fn a_hand_edited_number_fails_the_check_and_write_repairs_it() {
+        let d = tempfile::tempdir().unwrap();
+        let root = d.path();
+        std::fs::create_dir_all(root.join("docs/reports/x")).unwrap();
+        let r: Report = serde_json::from_value(serde_json::json!({
+            "protocol": "bench-faust", "dataset": "d", "dataset_description": "",
+            "n_pairs": 1, "settings": {}, "stage_seconds": {}, "peak_memory_bytes": null,
+            "methods": [{"name": "adjoint", "refine": "none", "mean_geodesic_error": 0.1234,
+                "auc": 0.8, "coverage": 0.5, "seconds_per_pair": 1.0, "curve": [], "pairs": []}]
+        }))
+        .unwrap();
+        let rp = root.join("docs/reports/x/r.json");
+        std::fs::write(&rp, serde_json::to_string(&r).unwrap()).unwrap();
+        let doc = root.join("docs/d.md");
+        let open = "intro\n<!-- generated:methods docs/reports/x/r.json -->\n";
+        std::fs::write(&doc, format!("{open}<!-- generated:end -->\ntail\n")).unwrap();
+        // an empty block is stale; --write renders it, then the check passes
+        assert_eq!(render_all_in(root, false).unwrap().len(), 1);
+        assert_eq!(render_all_in(root, true).unwrap().len(), 1);
+        assert!(render_all_in(root, false).unwrap().is_empty());
+        let text = std::fs::read_to_string(&doc).unwrap();
+        assert!(text.contains("| adjoint | none | 0.1234 |") && text.ends_with("tail\n"));
+        // a hand edit of a number is caught
+        std::fs::write(&doc, text.replace("0.1234", "0.1000")).unwrap();
+        let stale = render_all_in(root, false).unwrap();
+        assert_eq!(
+            stale,
+            vec![format!("{}: methods docs/reports/x/r.json", doc.display())]
+        );
+        // so is a changed report
+        render_all_in(root, true).unwrap();
+        let mut r2 = r.clone();
+        r2.methods[0].mean_geodesic_error = 0.2;
+        std::fs::write(&rp, serde_json::to_string(&r2).unwrap()).unwrap();
+        assert_eq!(render_all_in(root, false).unwrap().len(), 1);
     }
 
     #[test]
