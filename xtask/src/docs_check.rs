@@ -325,7 +325,7 @@ fn render_sweep(root: &Path, dir: &str) -> Result<String> {
         let w = &r.settings["weight_overrides"];
         let cell = |k: &str| {
             w[k].as_f64()
-                .map_or("default".to_string(), |x| format!("{x}"))
+                .map_or("preset".to_string(), |x| format!("{x}"))
         };
         let _ = write!(
             s,
