@@ -86,30 +86,21 @@ pub fn save_report(src: &Path, dest: &Path) -> Result<()> {
         .with_context(|| format!("writing {}", dest.display()))
 }
 
+/// The `*.json` files of `dir`, sorted.
+fn json_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("reading {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    files.sort();
+    Ok(files)
+}
+
 fn load(path: &Path) -> Result<Report> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
     serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
-}
-
-/// `YYYY-MM-DD HH:MM UTC` of a Unix time (proleptic Gregorian).
-fn utc(t: u64) -> String {
-    let (days, secs) = ((t / 86_400) as i64, t % 86_400);
-    // Howard Hinnant's civil_from_days
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}-{m:02}-{d:02} {:02}:{:02} UTC",
-        secs / 3600,
-        (secs / 60) % 60
-    )
 }
 
 /// The provenance line of a report saved at `path`.
@@ -129,7 +120,7 @@ fn provenance_line(path: &str, r: &Report) -> String {
             } else {
                 ""
             },
-            utc(p.unix_time),
+            crate::protocol::provenance::utc(p.unix_time),
             r.n_pairs,
             p.wall_seconds,
             &p.content_hash[..p.content_hash.len().min(12)],
@@ -208,12 +199,7 @@ fn render_methods(root: &Path, path: &str) -> Result<String> {
 /// in file-name order; a report whose provenance does not match the run
 /// that `reproduce` plans under that name is an `Err` naming the field.
 fn saved_reports(root: &Path, dir: &str) -> Result<Vec<(String, String, Found)>> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join(dir))
-        .with_context(|| format!("reading {dir}"))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
-        .collect();
-    files.sort();
+    let files = json_files(&root.join(dir))?;
     let fast = Path::new(dir) == Path::new(FAST_DIR);
     let mut out = Vec::new();
     for f in files {
@@ -282,12 +268,7 @@ fn render_claims(root: &Path, dir: &str) -> Result<String> {
 /// report with its `(α, β, γ)` overrides and every method's mean error,
 /// AUC and coverage (the tuning runs of `bench-faust --alpha/--beta/--gamma`).
 fn render_sweep(root: &Path, dir: &str) -> Result<String> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join(dir))
-        .with_context(|| format!("reading {dir}"))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|e| e == "json"))
-        .collect();
-    files.sort();
+    let files = json_files(&root.join(dir))?;
     let reports: Vec<(PathBuf, Report)> = files
         .into_iter()
         .map(|f| load(&f).map(|r| (f, r)))
@@ -541,11 +522,7 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
     }
     let mut problems = Vec::new();
     if let Some(fresh) = &a.fresh {
-        let saved: Vec<PathBuf> = std::fs::read_dir(FAST_DIR)
-            .with_context(|| format!("reading {FAST_DIR}"))?
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.extension().is_some_and(|e| e == "json"))
-            .collect();
+        let saved = json_files(Path::new(FAST_DIR))?;
         if saved.is_empty() {
             bail!("{FAST_DIR}: no saved reports (run `cargo xtask reproduce --fast --save`)");
         }
@@ -602,13 +579,6 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn dates_are_utc_calendar_dates() {
-        assert_eq!(utc(0), "1970-01-01 00:00 UTC");
-        assert_eq!(utc(951_782_400), "2000-02-29 00:00 UTC");
-        assert_eq!(utc(1_798_076_700), "2026-12-24 01:45 UTC");
-    }
 
     #[test]
     fn blocks_are_found_and_malformed_ones_refused() {

@@ -246,26 +246,6 @@ fn keep_crashers(dir: &Path, t: &Target, stats: &Stats) -> anyhow::Result<Vec<St
     Ok(out)
 }
 
-/// `YYYY-MM-DD HH:MM:SS UTC` of a Unix time (civil-from-days, proleptic Gregorian).
-fn utc(secs: u64) -> String {
-    let (days, rem) = ((secs / 86_400) as i64, secs % 86_400);
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097);
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}-{m:02}-{d:02} {:02}:{:02}:{:02} UTC",
-        rem / 3600,
-        rem / 60 % 60,
-        rem % 60
-    )
-}
-
 fn load_average() -> Option<String> {
     std::fs::read_to_string("/proc/loadavg")
         .ok()
@@ -372,7 +352,7 @@ pub fn run(args: Vec<String>) -> anyhow::Result<ExitCode> {
     let summary = json!({
         "command": command,
         "seed": a.seed,
-        "date": utc(started),
+        "date": crate::protocol::provenance::utc(started),
         "unix_seconds": started,
         "load_average_before": load_before,
         "load_average_after": load_average(),
@@ -392,14 +372,4 @@ pub fn run(args: Vec<String>) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::FAILURE
     })
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn utc_dates() {
-        assert_eq!(super::utc(0), "1970-01-01 00:00:00 UTC");
-        assert_eq!(super::utc(951_782_400), "2000-02-29 00:00:00 UTC");
-        assert_eq!(super::utc(1_700_000_000), "2023-11-14 22:13:20 UTC");
-    }
 }
