@@ -103,6 +103,12 @@ fn load(path: &Path) -> Result<Report> {
     serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))
 }
 
+/// The first `n` characters of `s` (char-safe: a hand-edited report may
+/// hold anything in these fields).
+fn prefix(s: &str, n: usize) -> String {
+    s.chars().take(n).collect()
+}
+
 /// The provenance line of a report saved at `path`.
 fn provenance_line(path: &str, r: &Report) -> String {
     match &r.provenance {
@@ -114,7 +120,7 @@ fn provenance_line(path: &str, r: &Report) -> String {
             crate::protocol::provenance::significant_args(&p.args).join(" "),
             p.git_commit
                 .as_deref()
-                .map_or("?", |c| &c[..c.len().min(10)]),
+                .map_or("?".to_string(), |c| prefix(c, 10)),
             if p.git_dirty {
                 " with uncommitted changes"
             } else {
@@ -123,7 +129,7 @@ fn provenance_line(path: &str, r: &Report) -> String {
             crate::protocol::provenance::utc(p.unix_time),
             r.n_pairs,
             p.wall_seconds,
-            &p.content_hash[..p.content_hash.len().min(12)],
+            prefix(&p.content_hash, 12),
             p.files_hashed
         ),
     }
@@ -579,6 +585,12 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn provenance_fields_are_cut_on_char_boundaries() {
+        assert_eq!(prefix("€€€€€€€€€€€€€", 12).chars().count(), 12);
+        assert_eq!(prefix("abc", 12), "abc");
+    }
 
     #[test]
     fn blocks_are_found_and_malformed_ones_refused() {
