@@ -181,6 +181,27 @@ fn params_for(name: &str, args: &Args) -> Result<Params> {
     Ok(p)
 }
 
+/// Refuses an empty, repeated or unknown `--methods` entry (and an unknown
+/// `--weights` preset) before any mesh or basis is loaded.
+fn validate_methods(args: &Args) -> Result<()> {
+    anyhow::ensure!(!args.methods.is_empty(), "--methods: no method given");
+    for (i, name) in args.methods.iter().enumerate() {
+        anyhow::ensure!(
+            !args.methods[..i].contains(name),
+            "--methods: `{name}` is listed twice"
+        );
+        if !matches!(name.as_str(), "zoomout" | "adjoint-zoomout") {
+            params_for(name, args).with_context(|| {
+                format!(
+                    "--methods: `{name}` (known: standard, ergb16, adjoint, paper-adjoint, \
+                     zoomout, adjoint-zoomout)"
+                )
+            })?;
+        }
+    }
+    Ok(())
+}
+
 /// Farthest-point samples of the ground-truth pair list, chosen among the
 /// **target** images `x*` (Euclidean, seeded at the first pair). The chosen
 /// `x*` therefore depend on the target shape only (for a fixed ground-truth
@@ -344,7 +365,7 @@ fn run_pair(
                 let solver = Some(SolverInfo {
                     iterations: rep.iterations,
                     residual: rep.relative_residual,
-                    converged: rep.method != Method::Ergb16 || rep.iterations < p.ergb16_max_iter,
+                    converged: rep.converged,
                 });
                 let t = Instant::now();
                 let pm =
@@ -373,6 +394,7 @@ pub fn run_protocol(name: &str, default_fixture: &str, args: Vec<String>) -> Res
     let started = std::time::Instant::now();
     let raw_args = args.clone();
     let args = Args::parse_from(args);
+    validate_methods(&args)?;
     args.common.init_threads();
     let root: PathBuf = args
         .common
@@ -612,4 +634,27 @@ pub fn scape(args: Vec<String>) -> Result<ExitCode> {
 /// `cargo xtask bench-tosca`.
 pub fn tosca(args: Vec<String>) -> Result<ExitCode> {
     run_protocol("bench-tosca", "fixtures/tiny/tosca", args)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(extra: &[&str]) -> Args {
+        let mut v = vec!["bench-faust"];
+        v.extend_from_slice(extra);
+        Args::parse_from(v)
+    }
+
+    #[test]
+    fn methods_are_validated_before_any_work() {
+        assert!(validate_methods(&parse(&[])).is_ok());
+        assert!(validate_methods(&parse(&["--methods", "adjoint,zoomout"])).is_ok());
+        let unknown = validate_methods(&parse(&["--methods", "adjoint,adjiont"])).unwrap_err();
+        assert!(format!("{unknown:#}").contains("`adjiont`"), "{unknown:#}");
+        let twice = validate_methods(&parse(&["--methods", "adjoint,adjoint"])).unwrap_err();
+        assert!(format!("{twice:#}").contains("twice"), "{twice:#}");
+        let preset = validate_methods(&parse(&["--weights", "nope"])).unwrap_err();
+        assert!(format!("{preset:#}").contains("nope"), "{preset:#}");
+    }
 }

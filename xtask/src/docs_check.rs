@@ -236,7 +236,14 @@ fn saved_reports(root: &Path, dir: &str) -> Result<Vec<(String, String, Found)>>
                     None => Ok(r.clone()),
                 }
             }
-            (None, Some(_)) => Ok(r.clone()),
+            // real data: any data and sampling, the claims' method settings
+            (None, Some(p)) => match crate::protocol::provenance::method_option(&p.args) {
+                Some(o) => Err(format!(
+                    "{}: made with `{o}`, the claims are about the default method settings",
+                    f.display()
+                )),
+                None => Ok(r.clone()),
+            },
         };
         out.push((r.protocol.clone(), label, found));
     }
@@ -494,15 +501,80 @@ fn differences(a: &Report, b: &Report) -> Vec<String> {
         }
     }
     for (k, v) in &a.extra {
-        let timing = k.contains("second") || k.contains("memory") || k.contains("bytes");
-        if let (Some(x), false) = (v.as_f64(), timing) {
-            match b.extra.get(k).and_then(|v| v.as_f64()) {
-                Some(y) => num(&mut d, k.clone(), x, y),
-                None => d.push(format!("{k}: missing from the fresh run")),
-            }
-        }
+        leaf_differences(&mut d, k, v, b.extra.get(k));
     }
     d
+}
+
+/// Whether the protocol field `key` is a time or a memory size, which the
+/// fresh-run comparison skips: by the naming rule of docs/REPORT_SCHEMA.md
+/// ("Timings and memory"), its name ends in `seconds` or `_bytes`, or
+/// starts with `seconds`.
+fn is_timing(key: &str) -> bool {
+    key.ends_with("seconds") || key.ends_with("_bytes") || key.starts_with("seconds")
+}
+
+/// Compares the protocol field `path` of the saved report (`a`) with the
+/// fresh run's (`b`), recursively through objects and arrays: every number
+/// must agree within [`TOLERANCE`], every flag, key and array length
+/// exactly, except timings ([`is_timing`]); strings (names, and output
+/// paths that follow `--out`) are not compared.
+fn leaf_differences(
+    d: &mut Vec<String>,
+    path: &str,
+    a: &serde_json::Value,
+    b: Option<&serde_json::Value>,
+) {
+    use serde_json::Value;
+    let leaf = path.rsplit('/').next().unwrap_or(path);
+    if is_timing(leaf) {
+        return;
+    }
+    let Some(b) = b else {
+        d.push(format!("{path}: missing from the fresh run"));
+        return;
+    };
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (
+                x.as_f64().unwrap_or(f64::NAN),
+                y.as_f64().unwrap_or(f64::NAN),
+            );
+            if !((x - y).abs() <= TOLERANCE || (x.is_nan() && y.is_nan())) {
+                d.push(format!("{path}: saved {x} vs fresh {y}"));
+            }
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            for (k, v) in x {
+                leaf_differences(d, &format!("{path}/{k}"), v, y.get(k));
+            }
+            for k in y.keys().filter(|k| !x.contains_key(*k) && !is_timing(k)) {
+                d.push(format!("{path}/{k}: new in the fresh run"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
+            for (i, (u, v)) in x.iter().zip(y).enumerate() {
+                leaf_differences(d, &format!("{path}/{i}"), u, Some(v));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            d.push(format!(
+                "{path}: {} entries saved vs {} fresh",
+                x.len(),
+                y.len()
+            ));
+        }
+        (x, y) if x == y => {}
+        // names and output paths (which follow `--out`): not results
+        (Value::String(_), Value::String(_)) => {}
+        (Value::Null, _) | (_, Value::Null) => {
+            d.push(format!("{path}: saved {a} vs fresh {b}"));
+        }
+        (Value::Bool(_), Value::Bool(_)) => {
+            d.push(format!("{path}: saved {a} vs fresh {b}"));
+        }
+        _ => d.push(format!("{path}: saved {a} vs fresh {b} (different kinds)")),
+    }
 }
 
 /// `cargo xtask docs-check`.
@@ -614,6 +686,42 @@ mod tests {
     }
 
     #[test]
+    fn real_data_reports_with_other_method_settings_are_not_judged() {
+        let d = tempfile::tempdir().unwrap();
+        let root = d.path();
+        std::fs::create_dir_all(root.join("docs/reports/real")).unwrap();
+        let report = |args: &[&str]| {
+            serde_json::json!({
+                "protocol": "bench-faust", "dataset": "d", "dataset_description": "",
+                "n_pairs": 1, "settings": {}, "stage_seconds": {}, "peak_memory_bytes": null,
+                "methods": [],
+                "provenance": {"protocol": "bench-faust", "args": args, "data_dir": "d",
+                    "content_hash": "00", "files_hashed": 0, "pairs": [], "git_commit": null,
+                    "git_dirty": false, "git_diff_hash": null, "unix_time": 0,
+                    "wall_seconds": 1.0}
+            })
+            .to_string()
+        };
+        let dir = root.join("docs/reports/real");
+        std::fs::write(
+            dir.join("bench-faust-A.json"),
+            report(&["--data", "x/A", "--geodesics", "heat", "--threads", "2"]),
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("bench-faust-B.json"),
+            report(&["--data", "x/B", "--no-diagonality"]),
+        )
+        .unwrap();
+        let found = saved_reports(root, "docs/reports/real").unwrap();
+        assert_eq!(found.len(), 2);
+        assert_eq!(found[0].1, "A");
+        assert!(found[0].2.is_ok());
+        let why = found[1].2.as_ref().unwrap_err();
+        assert!(why.contains("--no-diagonality"), "{why}");
+    }
+
+    #[test]
     fn a_hand_edited_number_fails_the_check_and_write_repairs_it() {
         let d = tempfile::tempdir().unwrap();
         let root = d.path();
@@ -677,5 +785,26 @@ mod tests {
         let mut gone = r.clone();
         gone.methods.clear();
         assert!(differences(&r, &gone)[0].contains("missing"));
+        // nested protocol numbers are compared, nested timings are not
+        let mut nested = r.clone();
+        nested.extra.insert(
+            "figure4".into(),
+            serde_json::json!({"mass_fraction": 0.9, "seconds_algorithm1": 0.1, "file": "out/figure.png",
+                               "per_shape": [{"cap": 0.5}], "by_method": {"nn": 3}}),
+        );
+        let mut changed = nested.clone();
+        changed.extra["figure4"]["seconds_algorithm1"] = 7.0.into();
+        assert!(differences(&nested, &changed).is_empty());
+        changed.extra["figure4"]["file"] = "elsewhere/figure.png".into();
+        assert!(
+            differences(&nested, &changed).is_empty(),
+            "paths are not results"
+        );
+        changed.extra["figure4"]["per_shape"][0]["cap"] = 0.4.into();
+        changed.extra["figure4"]["by_method"]["nn"] = 4.into();
+        let d = differences(&nested, &changed);
+        assert_eq!(d.len(), 2, "{d:?}");
+        assert!(d[0].starts_with("figure4/by_method/nn"), "{d:?}");
+        assert!(d[1].starts_with("figure4/per_shape/0/cap"), "{d:?}");
     }
 }

@@ -94,10 +94,11 @@ struct Claim {
     text: &'static str,
     protocol: &'static str,
     rule: Rule,
-    /// A magnitude of the paper's own data sets: decided on real-data runs
-    /// only ("not decided" on the generated fixtures, whose numbers are not
-    /// comparable).
-    real_data_only: bool,
+    /// A magnitude of the paper's own runs on this data set (the report's
+    /// `dataset`, e.g. `FAUST` for Figure 3): decided only on a real-data
+    /// report of it ("not decided" on the fixtures and on other data sets,
+    /// whose numbers are not comparable with the paper's).
+    paper_dataset: Option<&'static str>,
 }
 
 const CLAIMS: &[Claim] = &[
@@ -107,7 +108,7 @@ const CLAIMS: &[Claim] = &[
         text: "adjoint regularisation has a lower mean error than the standard pipeline (no ICP)",
         protocol: "bench-faust",
         rule: Rule::LowerError("adjoint/none", "standard/none"),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C2",
@@ -115,7 +116,7 @@ const CLAIMS: &[Claim] = &[
         text: "… and after ICP",
         protocol: "bench-faust",
         rule: Rule::LowerError("adjoint/icp", "standard/icp"),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C3",
@@ -123,7 +124,7 @@ const CLAIMS: &[Claim] = &[
         text: "adjoint's accuracy curve lies above the standard pipeline's (AUC, no ICP)",
         protocol: "bench-faust",
         rule: Rule::HigherAuc("adjoint/none", "standard/none"),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C4",
@@ -131,7 +132,7 @@ const CLAIMS: &[Claim] = &[
         text: "coverage before ICP far above the standard pipeline's (5 % vs 49.8 %; rule: ≥ 2×)",
         protocol: "bench-faust",
         rule: Rule::CoverageRatio("adjoint/none", "standard/none", 2.0),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C5",
@@ -139,7 +140,7 @@ const CLAIMS: &[Claim] = &[
         text: "coverage before ICP above Coupled Functional Maps' (38.3 % vs 49.8 %)",
         protocol: "bench-faust",
         rule: Rule::CoverageRatio("adjoint/none", "ergb16/none", 1.0),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C4a",
@@ -147,7 +148,7 @@ const CLAIMS: &[Claim] = &[
         text: "magnitude: the standard pipeline's coverage before ICP is the paper's 5 % (rule: within ±10 points)",
         protocol: "bench-faust",
         rule: Rule::CoverageWithin("standard/none", 0.05, 0.10),
-        real_data_only: true,
+        paper_dataset: Some("FAUST"),
     },
     Claim {
         id: "C4b",
@@ -155,7 +156,7 @@ const CLAIMS: &[Claim] = &[
         text: "magnitude: the adjoint estimate's coverage before ICP reaches the paper's 49.8 % (rule: ≥ 39.8 %)",
         protocol: "bench-faust",
         rule: Rule::CoverageAtLeast("adjoint/none", 0.398),
-        real_data_only: true,
+        paper_dataset: Some("FAUST"),
     },
     Claim {
         id: "C5a",
@@ -163,7 +164,7 @@ const CLAIMS: &[Claim] = &[
         text: "magnitude: Coupled Functional Maps' coverage before ICP is the paper's 38.3 % (rule: within ±10 points)",
         protocol: "bench-faust",
         rule: Rule::CoverageWithin("ergb16/none", 0.383, 0.10),
-        real_data_only: true,
+        paper_dataset: Some("FAUST"),
     },
     Claim {
         id: "C6",
@@ -171,7 +172,7 @@ const CLAIMS: &[Claim] = &[
         text: "adjoint regularisation has a lower mean error than Coupled Functional Maps (no ICP)",
         protocol: "bench-faust",
         rule: Rule::LowerError("adjoint/none", "ergb16/none"),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C7",
@@ -179,7 +180,7 @@ const CLAIMS: &[Claim] = &[
         text: "SCAPE: adjoint beats the standard pipeline (no ICP)",
         protocol: "bench-scape",
         rule: Rule::LowerError("adjoint/none", "standard/none"),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C8",
@@ -187,7 +188,7 @@ const CLAIMS: &[Claim] = &[
         text: "SCAPE: … and after ICP",
         protocol: "bench-scape",
         rule: Rule::LowerError("adjoint/icp", "standard/icp"),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C9",
@@ -195,7 +196,7 @@ const CLAIMS: &[Claim] = &[
         text: "TOSCA: adjoint beats the standard pipeline (no ICP)",
         protocol: "bench-tosca",
         rule: Rule::LowerError("adjoint/none", "standard/none"),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C10",
@@ -203,7 +204,7 @@ const CLAIMS: &[Claim] = &[
         text: "TOSCA: … and after ICP",
         protocol: "bench-tosca",
         rule: Rule::LowerError("adjoint/icp", "standard/icp"),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C11",
@@ -211,7 +212,7 @@ const CLAIMS: &[Claim] = &[
         text: "the adjoint change of basis recovers the deformed-sphere maps exactly on 24 of 25 pairs (rule: ≥ 96 %)",
         protocol: "bench-recovery",
         rule: Rule::ExtraFraction("spheres_exact_pairs", "spheres_total_pairs", 0.96),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C12",
@@ -219,7 +220,7 @@ const CLAIMS: &[Claim] = &[
         text: "change of basis recovers the deformed-sphere maps more accurately than nearest neighbours",
         protocol: "bench-recovery",
         rule: Rule::LowerError("basis-change@spheres/none", "nn@spheres/none"),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C13",
@@ -227,7 +228,7 @@ const CLAIMS: &[Claim] = &[
         text: "change of basis is more accurate than RMC15 on the deformed spheres",
         protocol: "bench-recovery",
         rule: Rule::LowerError("basis-change@spheres/none", "rmc15@spheres/none"),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C13a",
@@ -235,7 +236,7 @@ const CLAIMS: &[Claim] = &[
         text: "magnitude: the change of basis is much faster than RMC15 with 10 iterations (3 s vs 63 s; rule: ≥ 5×)",
         protocol: "bench-recovery",
         rule: Rule::FasterBy("basis-change@spheres/none", "rmc15@spheres/none", 5.0),
-        real_data_only: false,
+        paper_dataset: None,
     },
     Claim {
         id: "C14",
@@ -243,7 +244,7 @@ const CLAIMS: &[Claim] = &[
         text: "the top highlight function concentrates on the two deformed regions (≥ 80 % of its L² mass; a structureless field scores about 25 %)",
         protocol: "bench-consistency",
         rule: Rule::ExtraAtLeast("synthetic_mass_fraction", 0.8),
-        real_data_only: false,
+        paper_dataset: None,
     },
 ];
 
@@ -524,9 +525,20 @@ pub(crate) fn claims_table(reports: &[(String, String, Found)]) -> (String, bool
                 continue;
             }
             let v = match rep {
-                Ok(_) if c.real_data_only && label == FIXTURES => Verdict::NotRun(
-                    "a magnitude of the paper's data sets: the fixtures cannot decide it".into(),
-                ),
+                Ok(r)
+                    if c.paper_dataset
+                        .is_some_and(|d| label == FIXTURES || r.dataset != d) =>
+                {
+                    Verdict::NotRun(format!(
+                        "a magnitude of the paper's {} runs: {} cannot decide it",
+                        c.paper_dataset.unwrap_or_default(),
+                        if label == FIXTURES {
+                            "the fixtures"
+                        } else {
+                            r.dataset.as_str()
+                        }
+                    ))
+                }
                 Ok(r) => judge(c.rule, r),
                 Err(why) => Verdict::Invalid(why.clone()),
             };
@@ -850,14 +862,26 @@ mod tests {
                 .unwrap_or_default()
                 .to_string()
         };
+        let (mut far, mut near) = (far, near);
+        far.dataset = "FAUST".into();
+        near.dataset = "FAUST".into();
         // Orderings hold on both; the magnitudes only on `near`.
-        let (text, ok) = faust(&far, "FAUST_r");
+        let (text, ok) = faust(&far, "FAUST");
         assert!(!ok, "{text}");
         assert!(row(&text, "C4a").contains("does not hold"), "{text}");
         assert!(row(&text, "C4b").contains("does not hold"), "{text}");
         assert!(row(&text, "C5a").contains("**holds**"), "{text}");
-        let (text, ok) = faust(&near, "FAUST_r");
+        let (text, ok) = faust(&near, "FAUST");
         assert!(ok, "{text}");
+        // Another data set (FAUST_r) does not decide the paper's FAUST magnitudes.
+        let mut other = far.clone();
+        other.dataset = "FAUST_r".into();
+        let (text, _) = faust(&other, "FAUST_r");
+        assert!(row(&text, "C4b").contains("not decided"), "{text}");
+        assert!(
+            row(&text, "C4b").contains("FAUST_r cannot decide"),
+            "{text}"
+        );
         // On the fixtures the magnitudes are not decided, never "holds".
         let (text, ok) = faust(&far, FIXTURES);
         assert!(row(&text, "C4a").contains("not decided"), "{text}");

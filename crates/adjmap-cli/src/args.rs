@@ -48,6 +48,13 @@ Writes out/map.map (adjmap-map header format, SRC → TGT), out/map.vts (1-based
 out/map.txt (0-based), out/C_tgt_to_src.txt, out/C_src_to_tgt.txt, out/summary.json."
     )]
     Match(MatchArgs),
+    /// `adjmap match` on every pair of a list: one folder per pair and one
+    /// `results.jsonl`; resumable; sharded for job arrays (`--shard I/N`,
+    /// Slurm or Kubernetes variables); `adjmap batch merge` joins shards.
+    #[command(
+        after_help = "Example:\n  adjmap batch pairs.txt -o runs/ --gt-identity\n  sbatch --array=0-9 --wrap 'adjmap batch pairs.txt -o runs/'   # 10 shards\n  adjmap batch merge runs/ -o runs/\npairs.txt: one `SRC TGT [SRC_VTS TGT_VTS]` per line, paths relative to the file\n(with --to-template T: one `SRC [SRC_VTS]` per line). See docs/CLUSTER.md."
+    )]
+    Batch(Box<BatchArgs>),
     /// Evaluate any pointwise map SRC → TGT against a ground truth.
     #[command(
         after_help = "Example:\n  adjmap eval out/map.map --src a.off --tgt b.off --gt-vts a.vts b.vts --plot curve.svg"
@@ -150,6 +157,14 @@ pub struct MatchArgs {
     /// Output directory (created).
     #[arg(short, long)]
     pub out: PathBuf,
+    /// Everything but the two meshes and the output folder.
+    #[command(flatten)]
+    pub opts: MatchOpts,
+}
+
+/// The options of `adjmap match` (shared with `adjmap batch`).
+#[derive(Args, Debug, Clone)]
+pub struct MatchOpts {
     /// Estimator of the initial map (see docs/CLI.md for measurements).
     #[arg(long, value_enum, default_value = "adjoint")]
     pub method: MethodArg,
@@ -180,6 +195,53 @@ pub struct MatchArgs {
     /// Ground truth (optional, for evaluation).
     #[command(flatten)]
     pub gt: GtArgs,
+}
+
+/// `adjmap batch`.
+#[derive(Args, Debug)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+pub struct BatchArgs {
+    /// `adjmap batch merge DIR… -o OUT`.
+    #[command(subcommand)]
+    pub merge: Option<BatchCommand>,
+    /// Pairs file: `SRC TGT [SRC_VTS TGT_VTS]` per line (`#` comments;
+    /// paths relative to the file; no spaces in paths).
+    #[arg(required = true)]
+    pub pairs: Option<PathBuf>,
+    /// Output directory: one folder per pair and the results table.
+    #[arg(short, long, required = true)]
+    pub out: Option<PathBuf>,
+    /// Match every listed shape (one `SRC [SRC_VTS]` per line) to this target.
+    #[arg(long)]
+    pub to_template: Option<PathBuf>,
+    /// Ground truth `.vts` of the template (with `--to-template` and per-line SRC_VTS).
+    #[arg(long, requires = "to_template")]
+    pub template_vts: Option<PathBuf>,
+    /// Run only slice `I/N` (0-based) of the pairs; default: the Slurm array
+    /// or Kubernetes Indexed Job variables, else all pairs.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// The `adjmap match` options, applied to every pair.
+    #[command(flatten)]
+    pub opts: MatchOpts,
+}
+
+/// Subcommands of `adjmap batch`.
+#[derive(Subcommand, Debug)]
+pub enum BatchCommand {
+    /// Join the results of shard runs into `OUT/results.jsonl` (same bytes as one unsharded run).
+    Merge(MergeArgs),
+}
+
+/// `adjmap batch merge`.
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// Batch output folders (each with `results*.jsonl`).
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Folder of the merged `results.jsonl`.
+    #[arg(short, long)]
+    pub out: PathBuf,
 }
 
 /// `adjmap eval`.

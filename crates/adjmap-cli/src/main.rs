@@ -43,6 +43,7 @@ fn main() -> ExitCode {
     }
     let result = match &cli.command {
         args::Command::Match(a) => cmd::matching::run(&cli, a),
+        args::Command::Batch(a) => cmd::batch::run(&cli, a),
         args::Command::Eval(a) => cmd::eval::run(&cli, a),
         args::Command::Transfer(a) => cmd::transfer::run(&cli, a),
         args::Command::Render(a) => cmd::render::run(&cli, a),

@@ -3,6 +3,7 @@
 //! connectivity, so the ground truth is the identity). Small `k` keeps every
 //! test to a few seconds.
 
+mod common;
 use assert_cmd::Command;
 use std::path::{Path, PathBuf};
 use tempfile::TempDir;
@@ -36,16 +37,7 @@ fn stdout_json(out: &std::process::Output) -> serde_json::Value {
 }
 
 fn small_match_args(c: &mut Command) {
-    c.args([
-        "--k-init",
-        "10",
-        "--k-final",
-        "30",
-        "--zoomout-samples",
-        "300",
-        "--samples",
-        "200",
-    ]);
+    c.args(common::SMALL_MATCH_ARGS);
 }
 
 const N_TINY: usize = 1380;

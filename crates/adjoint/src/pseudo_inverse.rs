@@ -7,7 +7,7 @@
 //! `|μ| ≤ rel_tol · max_i |μ_i|` (default [`PINV_REL_TOL`]).
 
 use crate::{check, AdjointError};
-use faer::{Mat, MatRef, Side};
+use faer::{Mat, MatRef};
 
 /// Default relative threshold for [`psd_pseudo_inverse`] and
 /// [`diag_pseudo_inverse`]: eigenvalues `|μ| ≤ 1e-8 · max|μ|` count as zero.
@@ -36,11 +36,8 @@ pub fn psd_pseudo_inverse(h: MatRef<'_, f64>, rel_tol: f64) -> Result<Mat<f64>, 
     if k == 0 {
         return Ok(Mat::zeros(0, 0));
     }
-    let evd = h
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| AdjointError::Eigen { what: "H" })?;
-    let mu = evd.S().column_vector();
-    let u = evd.U();
+    let (mu, u) =
+        spectral_basis::sym_eig(h, faer::Par::Seq).ok_or(AdjointError::Eigen { what: "H" })?;
     let max = (0..k).map(|i| mu[i].abs()).fold(0.0, f64::max);
     let inv: Vec<f64> = (0..k)
         .map(|i| {

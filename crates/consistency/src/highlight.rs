@@ -4,7 +4,7 @@
 use crate::collection::ShapeCollection;
 use crate::quadratic::{adjoint_table, consistency_form, InnerProduct};
 use crate::ConsistencyError;
-use faer::{Mat, Side};
+use faer::Mat;
 
 /// How the ε threshold of Algorithm 1 step (2) is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -130,18 +130,10 @@ impl Highlights {
     }
 }
 
-/// Sorted eigen-decomposition of a symmetric matrix (ascending values).
+/// Eigen-decomposition of a symmetric matrix (ascending values,
+/// orthonormal vectors as columns): [`spectral_basis::sym_eig`], sequential.
 pub(crate) fn sym_eig(q: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>), ConsistencyError> {
-    let evd = q
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| ConsistencyError::EigenFailed)?;
-    let s = evd.S().column_vector();
-    let u = evd.U();
-    let mut order: Vec<usize> = (0..q.nrows()).collect();
-    order.sort_by(|&a, &b| s[a].total_cmp(&s[b]));
-    let vals = order.iter().map(|&i| s[i]).collect();
-    let vecs = Mat::from_fn(q.nrows(), q.nrows(), |r, c| u[(r, order[c])]);
-    Ok((vals, vecs))
+    spectral_basis::sym_eig(q.as_ref(), faer::Par::Seq).ok_or(ConsistencyError::EigenFailed)
 }
 
 /// Chooses the subspace dimension `k` from the ascending spectrum `mu` of

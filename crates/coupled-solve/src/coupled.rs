@@ -78,7 +78,6 @@
 use crate::params::Effective;
 use crate::problem::{commutator_weights, PairData};
 use crate::CoupledError;
-use faer::linalg::evd;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 use serde::Serialize;
@@ -93,6 +92,10 @@ pub struct SolveInfo {
     pub relative_residual: f64,
     /// Energy `E₁ + E₂ + E₃` at the solution.
     pub energy: f64,
+    /// `relative_residual ≤ tol`. `false` (only possible up to the
+    /// `accept_tol` given to the solve) means a usable but less accurate
+    /// solution that callers should report.
+    pub converged: bool,
 }
 
 /// The operator 𝒜 of the normal equations, its right-hand side and the
@@ -163,21 +166,7 @@ fn rotation_basis(m: &Mat<f64>, lambda: &[f64], alpha: f64) -> Result<Mat<f64>, 
         t[(i, i)] += tau * lambda[i] * lambda[i];
     }
     // sequential EVD (the global rayon pool oversubscribes a shared machine)
-    let mut s = faer::diag::Diag::<f64>::zeros(k);
-    let mut u = Mat::<f64>::zeros(k, k);
-    let params = Default::default();
-    let req =
-        evd::self_adjoint_evd_scratch::<f64>(k, evd::ComputeEigenvectors::Yes, Par::Seq, params);
-    let mut mem = faer::dyn_stack::MemBuffer::new(req);
-    evd::self_adjoint_evd(
-        t.as_ref(),
-        s.as_mut(),
-        Some(u.as_mut()),
-        Par::Seq,
-        faer::dyn_stack::MemStack::new(&mut mem),
-        params,
-    )
-    .map_err(|_| CoupledError::Singular {
+    let (_, u) = spectral_basis::sym_eig(t.as_ref(), Par::Seq).ok_or(CoupledError::Singular {
         what: "adjoint preconditioner eigenbasis (EVD did not converge)",
     })?;
     Ok(u)
@@ -405,7 +394,9 @@ impl AdjointSystem {
 
     /// Preconditioned CG from a zero start to relative residual `tol`;
     /// returns `P = C₁₂`, `Q = C₂₁ᵀ` (both `k₂ × k₁`), the total number of
-    /// CG iterations and the recomputed relative residual.
+    /// CG iterations and the recomputed relative residual (above `tol` when
+    /// the solve stalled or hit `max_iter` between `tol` and `accept_tol`:
+    /// the caller reports it as not converged).
     ///
     /// The iterate is kept in the original basis; each pass runs PCG in the
     /// rotated basis on the current true residual (computed with
@@ -417,7 +408,8 @@ impl AdjointSystem {
     ///
     /// # Errors
     /// [`CoupledError::NotConverged`] if the relative residual recomputed
-    /// with [`Self::apply`] at exit exceeds `tol`.
+    /// with [`Self::apply`] at exit exceeds `max(tol, accept_tol)` (or is
+    /// NaN).
     ///
     /// # Performance
     /// O(k₁k₂(k₁ + k₂)) per iteration (8 GEMMs of `k₂ × k₁` operands), plus
@@ -425,6 +417,7 @@ impl AdjointSystem {
     pub fn solve(
         &self,
         tol: f64,
+        accept_tol: f64,
         max_iter: usize,
     ) -> Result<(Mat<f64>, Mat<f64>, usize, f64), CoupledError> {
         let (k2, k1) = (self.r.nrows(), self.r.ncols());
@@ -456,11 +449,11 @@ impl AdjointSystem {
                 break;
             }
         }
-        if res.is_nan() || res > tol {
+        if res.is_nan() || res > tol.max(accept_tol) {
             return Err(CoupledError::NotConverged {
                 solver: "adjoint-coupled PCG",
                 residual: res,
-                tol,
+                tol: tol.max(accept_tol),
                 iterations: it,
             });
         }
@@ -562,7 +555,9 @@ pub fn adjoint_energy(
 
 /// Exact minimiser of `E₁ + E₂ + E₃` (see module docs): returns `C₁₂`
 /// (`k₂ × k₁`), `C₂₁` (`k₁ × k₂`) and [`SolveInfo`]. Guarantees
-/// `‖∇E‖/‖∇E(0)‖ ≤ tol` (recomputed at the returned maps) or returns
+/// `‖∇E‖/‖∇E(0)‖ ≤ tol` (recomputed at the returned maps, then
+/// `SolveInfo::converged`); between `tol` and `accept_tol` the maps are
+/// returned with `converged = false`; above both,
 /// [`CoupledError::NotConverged`].
 ///
 /// # Errors
@@ -580,10 +575,11 @@ pub fn solve_adjoint_coupled(
     data: &PairData<'_>,
     eff: &Effective,
     tol: f64,
+    accept_tol: f64,
     max_iter: usize,
 ) -> Result<(Mat<f64>, Mat<f64>, SolveInfo), CoupledError> {
     let sys = AdjointSystem::new(data, eff)?;
-    let (p, q, iterations, relative_residual) = sys.solve(tol, max_iter)?;
+    let (p, q, iterations, relative_residual) = sys.solve(tol, accept_tol, max_iter)?;
     let c21 = q.transpose().to_owned();
     let energy = adjoint_energy(data, eff, p.as_ref(), c21.as_ref());
     Ok((
@@ -593,6 +589,7 @@ pub fn solve_adjoint_coupled(
             iterations,
             relative_residual,
             energy,
+            converged: relative_residual <= tol,
         },
     ))
 }

@@ -16,7 +16,7 @@
 //! |---|---|---|
 //! | [`Method::Standard`] | none | exact, rowwise Cholesky |
 //! | [`Method::Adjoint`] | `β‖C₁₂ − C₂₁ᵀ‖² + γ‖Δ₂C₁₂ − C₂₁ᵀΔ₁‖²` | exact (PCG to `tol`) |
-//! | [`Method::Ergb16`] | `μ‖C₁₂C₂₁ − I‖²`, `CᵀC = I` | alternating Procrustes–MM |
+//! | [`Method::Ergb16`] | `μ‖C₁₂C₂₁ − I‖²`, `CᵀC = I` | Riemannian trust region on O(k) × O(k) to `ergb16_grad_tol` (or Wen–Yin, Procrustes–MM) |
 //!
 //! with `E₁ = ‖C₁₂F − G‖² + α‖Δ₂C₁₂ − C₁₂Δ₁‖²`,
 //! `E₂ = ‖C₂₁G − F‖² + α‖Δ₁C₂₁ − C₂₁Δ₂‖²`.
@@ -77,7 +77,7 @@ pub use joint::{
     joint_energy, match_shapes_adjoint, solve_adjoint_fit, solve_adjoint_fits, AdjointFit,
     AdjointFitOptions,
 };
-pub use params::{Effective, Method, Params, Weighting, Weights};
+pub use params::{Effective, Ergb16Solver, Method, Params, Weighting, Weights};
 pub use pipeline::{estimate_pair, PairReport};
 pub use problem::PairData;
 pub use standard::solve_one_direction;

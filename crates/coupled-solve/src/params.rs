@@ -18,6 +18,23 @@ pub enum Method {
     Adjoint,
 }
 
+/// Solver of the ERGB16 manifold problem on O(k) × O(k)
+/// ([`crate::ergb16`] module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Ergb16Solver {
+    /// Alternating Procrustes with majorisation–minimisation of the
+    /// diagonality term: monotone, but its steps shrink with `α D_max`
+    /// (the solver before the trust region).
+    Majorization,
+    /// Wen–Yin feasible gradient method: Cayley retraction, alternating
+    /// Barzilai–Borwein steps, Zhang–Hager non-monotone line search
+    /// (first order; slow on FAUST, kept for comparison).
+    CayleyBb,
+    /// Riemannian trust-region Newton method with the Cayley retraction and
+    /// a block-preconditioned truncated CG inner solver (default).
+    TrustRegion,
+}
+
 /// How the weights in [`Weights`] are applied.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum Weighting {
@@ -71,16 +88,43 @@ pub struct Params {
     /// Guaranteed relative optimality residual `‖∇E‖/‖∇E(0)‖` of the convex
     /// solves (Standard, Adjoint). Default `1e-10`.
     pub tol: f64,
+    /// Largest relative residual of the convex solves that still returns
+    /// the maps (with [`crate::PairReport::converged`] `= false`, which
+    /// callers report as a warning) when `tol` is missed; above it the solve
+    /// is [`crate::CoupledError::NotConverged`]. Default `1e-6`: a residual
+    /// of 1e-6 moves the map by far less than the descriptor noise (the
+    /// paper's weights without the diagonality term end around 4e-7 after
+    /// the CG cap on real FAUST pairs, an ill-conditioned system, not a
+    /// broken one).
+    pub accept_tol: f64,
     /// Iteration cap of the preconditioned CG (Adjoint). Default 20000.
     pub max_iter: usize,
     /// ERGB16: include the diagonality (commutativity, `α`) term.
     /// Default `true`.
     pub ergb16_diagonality: bool,
-    /// ERGB16: iteration cap of the alternating Procrustes–MM scheme.
-    /// Default 2000.
+    /// ERGB16: solver on O(k) × O(k). Default
+    /// [`Ergb16Solver::TrustRegion`].
+    pub ergb16_solver: Ergb16Solver,
+    /// ERGB16: iteration cap, always a bound (at the cap the best iterate is
+    /// returned with `converged = false`): sweeps of
+    /// [`Ergb16Solver::Majorization`]; for the Riemannian solvers their
+    /// iterations plus their MM warm-up/check sweeps (each trust-region
+    /// iteration runs at most `k(k−1)` Hessian products). Default 20 000
+    /// (was 2000 MM sweeps; the trust region needs 30–48 on the FAUST_r
+    /// pairs of `docs/ERGB16.md`).
     pub ergb16_max_iter: usize,
-    /// ERGB16: stop when the relative energy decrease of one sweep is below
-    /// this. Default `1e-9`.
+    /// ERGB16 stationarity tolerance: stop, with `converged = true`, once the
+    /// relative Riemannian gradient
+    /// `‖(skew(C₁₂ᵀ∇₁₂E), skew(C₂₁ᵀ∇₂₁E))‖ / ‖(∇₁₂E, ∇₂₁E)‖` is at most
+    /// this. Default `1e-8`: on the FAUST_r pairs of `docs/ERGB16.md` (with
+    /// diagonality) the map at 1e-8 is within 5e-5 (relative Frobenius) of
+    /// the one at 1e-10 with the same nearest-neighbour pointwise map, while
+    /// at 1e-6 it still differs by up to 2e-2 and on up to 2.6% of the
+    /// vertices; the trust region reaches 1e-8 in ~1 s per pair, and stalls
+    /// at the rounding level around 1e-10.
+    pub ergb16_grad_tol: f64,
+    /// ERGB16 [`Ergb16Solver::Majorization`] only: also stop when the
+    /// relative energy decrease of one sweep is below this. Default `1e-9`.
     pub ergb16_tol: f64,
 }
 
@@ -96,9 +140,12 @@ impl Default for Params {
             },
             weighting: Weighting::ScaleFree,
             tol: 1e-10,
+            accept_tol: 1e-6,
             max_iter: 20_000,
             ergb16_diagonality: true,
-            ergb16_max_iter: 2000,
+            ergb16_solver: Ergb16Solver::TrustRegion,
+            ergb16_max_iter: 20_000,
+            ergb16_grad_tol: 1e-8,
             ergb16_tol: 1e-9,
         }
     }

@@ -16,12 +16,22 @@ use std::time::Instant;
 pub struct PairReport {
     /// The method run.
     pub method: Method,
-    /// Iterations (CG for Adjoint, sweeps for ERGB16, 0 for Standard).
+    /// Iterations (CG for Adjoint; for ERGB16 those of
+    /// `Params::ergb16_solver`, see [`crate::Ergb16Output::iterations`]; 0
+    /// for Standard).
     pub iterations: usize,
     /// Relative optimality residual `‖∇E‖/‖∇E(0)‖` (Standard: max of the two
     /// directions; Adjoint: of the coupled system; ERGB16: relative norm of
-    /// the Riemannian gradient on O(k) × O(k)).
+    /// the Riemannian gradient on O(k) × O(k), see
+    /// [`crate::Ergb16Output::relative_gradient`]).
     pub relative_residual: f64,
+    /// Whether the solver met its tolerance: Standard / Adjoint
+    /// `relative_residual ≤ Params::tol` (between `tol` and
+    /// `Params::accept_tol` the maps are returned with `false`; above, the
+    /// call is [`CoupledError::NotConverged`]); ERGB16
+    /// `relative_residual ≤ Params::ergb16_grad_tol`. `false` is not an
+    /// error (the maps are usable) and callers should report it.
+    pub converged: bool,
     /// Final energy of the method's own objective.
     pub energy: f64,
     /// Wall time of the solve in seconds.
@@ -39,11 +49,14 @@ pub struct PairReport {
 ///
 /// # Errors
 /// Invalid input ([`CoupledError::DimensionMismatch`], `NonFinite`,
-/// `InvalidWeight`), singular systems, or a solver missing its tolerance.
+/// `InvalidWeight`), singular systems, or the Standard / Adjoint solver
+/// ending above `Params::accept_tol` (missing only `Params::tol`, or ERGB16
+/// missing `ergb16_grad_tol`, is reported by [`PairReport::converged`]
+/// instead).
 ///
 /// # Performance
 /// Standard / Adjoint: O(k⁴) setup + O(k³) per CG iteration;
-/// ERGB16: O(k³) per sweep.
+/// ERGB16: O(k³) per iteration.
 pub fn estimate_pair(
     f: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
@@ -54,17 +67,17 @@ pub fn estimate_pair(
     let data = PairData::new(f, g, lambda_1, lambda_2)?;
     let eff = params.effective(&data)?;
     let t0 = Instant::now();
-    let (c12, c21, iterations, relative_residual, energy) = match params.method {
+    let (c12, c21, iterations, relative_residual, energy, converged) = match params.method {
         Method::Standard => {
             let a = eff.weights.alpha;
             let (c12, r1) = solve_one_direction(f, g, &eff.lambda_1, &eff.lambda_2, a)?;
             let (c21, r2) = solve_one_direction(g, f, &eff.lambda_2, &eff.lambda_1, a)?;
             let res = r1.max(r2);
-            if res > params.tol {
+            if res.is_nan() || res > params.tol.max(params.accept_tol) {
                 return Err(CoupledError::NotConverged {
                     solver: "standard row Cholesky",
                     residual: res,
-                    tol: params.tol,
+                    tol: params.tol.max(params.accept_tol),
                     iterations: 1,
                 });
             }
@@ -72,16 +85,18 @@ pub fn estimate_pair(
             e.weights.beta = 0.0;
             e.weights.gamma = 0.0;
             let energy = crate::coupled::adjoint_energy(&data, &e, c12.as_ref(), c21.as_ref());
-            (c12, c21, 0, res, energy)
+            (c12, c21, 0, res, energy, res <= params.tol)
         }
         Method::Adjoint => {
-            let (c12, c21, info) = solve_adjoint_coupled(&data, &eff, params.tol, params.max_iter)?;
+            let (c12, c21, info) =
+                solve_adjoint_coupled(&data, &eff, params.tol, params.accept_tol, params.max_iter)?;
             (
                 c12,
                 c21,
                 info.iterations,
                 info.relative_residual,
                 info.energy,
+                info.converged,
             )
         }
         Method::Ergb16 => {
@@ -92,6 +107,7 @@ pub fn estimate_pair(
                 out.iterations,
                 out.relative_gradient,
                 out.energy,
+                out.converged,
             )
         }
     };
@@ -104,6 +120,7 @@ pub fn estimate_pair(
             iterations,
             relative_residual,
             energy,
+            converged,
             seconds,
             effective: eff,
         },

@@ -24,7 +24,7 @@ fn reference_params() -> Params {
 fn solve(s: &Synthetic, params: &Params) -> (faer::Mat<f64>, faer::Mat<f64>, SolveInfo) {
     let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
     let eff = params.effective(&data).unwrap();
-    solve_adjoint_coupled(&data, &eff, params.tol, params.max_iter).unwrap()
+    solve_adjoint_coupled(&data, &eff, params.tol, params.tol, params.max_iter).unwrap()
 }
 
 /// Smallest / largest eigenvalue of the (symmetric) normal-equation
@@ -129,4 +129,39 @@ fn ill_conditioned_case_matches_the_dense_direct_solve() {
         assert!(rel(&c12, &d12) < 1e-6, "C12 {}", rel(&c12, &d12));
         assert!(rel(&c21, &d21) < 1e-6, "C21 {}", rel(&c21, &d21));
     }
+}
+
+#[test]
+fn a_missed_tolerance_within_accept_tol_returns_the_maps_flagged() {
+    // The same ill-conditioned problem stopped after 10 CG iterations: the
+    // residual is far above `tol`. Within `accept_tol` the maps come back
+    // with `converged = false` (and are the iterate, not zeros); beyond it
+    // the solve is an error. Through `estimate_pair` the flag reaches
+    // `PairReport::converged`.
+    let s = synthetic(40, 40, 5, 0.2, 11);
+    let mut params = reference_params();
+    params.max_iter = 10;
+    let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+    let eff = params.effective(&data).unwrap();
+    let (c12, _, info) = solve_adjoint_coupled(&data, &eff, params.tol, 1.0, 10).unwrap();
+    assert!(!info.converged);
+    assert!(info.relative_residual > params.tol && info.relative_residual <= 1.0);
+    assert!(c12.norm_l2() > 0.0);
+    let tight = solve_adjoint_coupled(&data, &eff, params.tol, 1e-12, 10);
+    assert!(
+        matches!(tight, Err(CoupledError::NotConverged { .. })),
+        "{tight:?}"
+    );
+    params.accept_tol = 1.0;
+    let run = |p: &Params| {
+        estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2, p)
+            .map(|(_, _, rep)| rep)
+    };
+    let rep = run(&params).unwrap();
+    assert!(!rep.converged && rep.relative_residual > params.tol);
+    params.accept_tol = params.tol;
+    assert!(run(&params).is_err());
+    // and a full solve is flagged converged
+    params.max_iter = 20_000;
+    assert!(run(&params).unwrap().converged);
 }

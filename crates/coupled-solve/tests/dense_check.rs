@@ -33,7 +33,7 @@ proptest! {
         // weights down to 1e-4 and one descriptor κ reaches ~1e3, so the
         // residual tolerance is 1e-11 (PCG stagnates near 2e-12) for a 1e-7
         // solution check.
-        let (c12, c21, info) = solve_adjoint_coupled(&data, &eff, 1e-11, 20_000).unwrap();
+        let (c12, c21, info) = solve_adjoint_coupled(&data, &eff, 1e-11, 1e-11, 20_000).unwrap();
         let (d12, d21) = solve_adjoint_dense(&data, &eff).unwrap();
         prop_assert!(info.relative_residual <= 1e-11);
         prop_assert!(rel(&c12, &d12) < 1e-7, "C12 {}", rel(&c12, &d12));

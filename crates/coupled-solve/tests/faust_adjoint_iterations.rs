@@ -64,7 +64,7 @@ fn faust_wks_pairs_converge_with_default_weights() {
             let t0 = std::time::Instant::now();
             let sys = coupled_solve::AdjointSystem::new(&data, &eff).unwrap();
             let t1 = t0.elapsed().as_secs_f64();
-            let (_, _, its, _) = sys.solve(params.tol, params.max_iter).unwrap();
+            let (_, _, its, _) = sys.solve(params.tol, params.tol, params.max_iter).unwrap();
             let t2 = t0.elapsed().as_secs_f64() - t1;
             eprintln!(
                 "    setup {:.1} ms, {its} iterations {:.1} ms",

@@ -63,6 +63,22 @@ pub enum DecError {
         /// Number of vertices of the mesh.
         n_vertices: usize,
     },
+    /// An option value is out of its documented range (e.g. a negative or
+    /// non-finite
+    /// [`RobustLaplacianOptions::mollify_factor`](crate::RobustLaplacianOptions::mollify_factor)).
+    #[error("option {name} = {value} is out of range")]
+    InvalidOption {
+        /// Name of the option field.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+    },
+    /// The k-d tree of a point cloud could not be built.
+    #[error("nearest-neighbour search structure: {reason}")]
+    NeighbourSearch {
+        /// The k-d tree's reason.
+        reason: String,
+    },
     /// The intrinsic edge-flip algorithm exceeded its flip budget (should not
     /// happen: Delaunay flipping terminates; indicates corrupted lengths).
     #[error("intrinsic Delaunay flipping did not terminate within {max_flips} flips")]

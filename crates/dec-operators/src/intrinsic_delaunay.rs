@@ -52,6 +52,29 @@ pub struct IdtReport {
 /// the number of non-Delaunay edges.
 pub fn intrinsic_delaunay(mesh: &TriMesh) -> Result<(IntrinsicTriangulation, IdtReport), DecError> {
     let mut tri = IntrinsicTriangulation::from_mesh(mesh)?;
+    let report = make_delaunay(&mut tri)?;
+    Ok((tri, report))
+}
+
+/// Flips the edges of any intrinsic triangulation (e.g. one built with
+/// [`IntrinsicTriangulation::from_mesh`], or the tufted cover inside
+/// [`robust_laplacian`](fn@crate::robust_laplacian)) until it is intrinsically
+/// Delaunay; the flip loop of [`intrinsic_delaunay`](fn@intrinsic_delaunay).
+///
+/// ```
+/// use dec_operators::{make_delaunay, IntrinsicTriangulation};
+/// let mut tri = IntrinsicTriangulation::from_mesh(&mesh_gen::icosphere(1)).unwrap();
+/// let report = make_delaunay(&mut tri).unwrap();
+/// assert_eq!(report.n_flips, 0); // an icosphere is already Delaunay
+/// ```
+///
+/// # Errors
+/// [`DecError::FlipBudgetExceeded`] after `100·n_edges + 1000` flips (not
+/// expected).
+///
+/// # Performance
+/// O(n_edges + n_flips) expected.
+pub fn make_delaunay(tri: &mut IntrinsicTriangulation) -> Result<IdtReport, DecError> {
     let n_edges = tri.n_edges();
     let interior: Vec<usize> = (0..n_edges).filter(|&e| tri.is_interior_edge(e)).collect();
     let min_sum = |t: &IntrinsicTriangulation| {
@@ -66,13 +89,28 @@ pub fn intrinsic_delaunay(mesh: &TriMesh) -> Result<(IntrinsicTriangulation, Idt
             .iter()
             .filter(|&&e| tri.is_non_delaunay(e, DELAUNAY_TOL))
             .count(),
-        min_interior_cot_sum_before: min_sum(&tri),
+        min_interior_cot_sum_before: min_sum(tri),
         ..IdtReport::default()
     };
+    report.n_flips = flip_until_delaunay(tri, &interior)?;
+    report.min_interior_cot_sum_after = min_sum(tri);
+    report.n_negative_boundary_edges = (0..n_edges)
+        .filter(|&e| !tri.is_interior_edge(e) && tri.cotan_weight_sum(e) < -DELAUNAY_TOL)
+        .count();
+    Ok(report)
+}
+
+/// The queue-based flip loop; returns the number of flips.
+fn flip_until_delaunay(
+    tri: &mut IntrinsicTriangulation,
+    interior: &[usize],
+) -> Result<usize, DecError> {
+    let n_edges = tri.n_edges();
     let max_flips = 100 * n_edges + 1000;
+    let mut n_flips = 0;
     let mut queued = vec![false; n_edges];
     let mut queue: VecDeque<usize> = VecDeque::with_capacity(interior.len());
-    for &e in &interior {
+    for &e in interior {
         queued[e] = true;
         queue.push_back(e);
     }
@@ -81,11 +119,11 @@ pub fn intrinsic_delaunay(mesh: &TriMesh) -> Result<(IntrinsicTriangulation, Idt
         if !tri.is_non_delaunay(e, DELAUNAY_TOL) {
             continue;
         }
-        if report.n_flips == max_flips {
+        if n_flips == max_flips {
             return Err(DecError::FlipBudgetExceeded { max_flips });
         }
         tri.flip(e);
-        report.n_flips += 1;
+        n_flips += 1;
         for n in tri.quad_edges(e) {
             if !queued[n] && tri.is_interior_edge(n) {
                 queued[n] = true;
@@ -93,11 +131,7 @@ pub fn intrinsic_delaunay(mesh: &TriMesh) -> Result<(IntrinsicTriangulation, Idt
             }
         }
     }
-    report.min_interior_cot_sum_after = min_sum(&tri);
-    report.n_negative_boundary_edges = (0..n_edges)
-        .filter(|&e| !tri.is_interior_edge(e) && tri.cotan_weight_sum(e) < -DELAUNAY_TOL)
-        .count();
-    Ok((tri, report))
+    Ok(n_flips)
 }
 
 /// Intrinsic Delaunay cotangent Laplacian `W_IDT` (`n_vertices ×

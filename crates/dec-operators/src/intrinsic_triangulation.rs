@@ -131,6 +131,53 @@ impl IntrinsicTriangulation {
         })
     }
 
+    /// A Δ-complex from explicit halfedge arrays (crate-internal builders such
+    /// as the tufted cover): `tail[h]` for the halfedges `3f, 3f+1, 3f+2` of
+    /// each face `f`, `twin[h]` (`usize::MAX` on the boundary) and the length
+    /// of each halfedge's edge. Edge ids are numbered in order of their first
+    /// halfedge; the length is taken from that halfedge.
+    ///
+    /// The caller guarantees: `tail.len() == twin.len() == len.len()` is a
+    /// multiple of 3, `twin` is a fixed-point-free involution on its
+    /// non-boundary entries, twins run in opposite directions and every tail
+    /// is `< n_vertices` (checked in debug builds).
+    pub(crate) fn from_halfedges(
+        n_vertices: usize,
+        tail: Vec<u32>,
+        twin: Vec<usize>,
+        len: &[f64],
+    ) -> Self {
+        let nh = tail.len();
+        debug_assert!(nh % 3 == 0 && twin.len() == nh && len.len() == nh);
+        let mut edge = vec![NONE; nh];
+        let mut edge_halfedge = Vec::with_capacity(nh / 2);
+        let mut length = Vec::with_capacity(nh / 2);
+        for h in 0..nh {
+            if edge[h] != NONE {
+                continue;
+            }
+            let t = twin[h];
+            debug_assert!(t == NONE || (t != h && twin[t] == h));
+            debug_assert!(t == NONE || tail[t] == tail[next(h)]);
+            let e = edge_halfedge.len();
+            edge[h] = e;
+            if t != NONE {
+                edge[t] = e;
+            }
+            edge_halfedge.push(h);
+            length.push(len[h]);
+        }
+        debug_assert!(tail.iter().all(|&v| (v as usize) < n_vertices));
+        Self {
+            n_vertices,
+            tail,
+            twin,
+            edge,
+            edge_halfedge,
+            length,
+        }
+    }
+
     /// Number of vertices (unchanged by flips).
     pub fn n_vertices(&self) -> usize {
         self.n_vertices
@@ -286,10 +333,16 @@ impl IntrinsicTriangulation {
     /// # Performance
     /// O(n_faces).
     pub fn cotan_laplacian(&self) -> SparseColMat<usize, f64> {
+        self.scaled_cotan_laplacian(1.0)
+    }
+
+    /// `scale ×` [`cotan_laplacian`](Self::cotan_laplacian), scaled per
+    /// triplet (exact for powers of two).
+    pub(crate) fn scaled_cotan_laplacian(&self, scale: f64) -> SparseColMat<usize, f64> {
         let n = self.n_vertices;
         let mut trip = Vec::with_capacity(4 * self.tail.len());
         for h in 0..self.tail.len() {
-            let w = 0.5 * self.cot_opposite(h);
+            let w = scale * 0.5 * self.cot_opposite(h);
             let (i, j) = (self.tail[h] as usize, self.tail[next(h)] as usize);
             trip.push(Triplet::new(i, j, -w));
             trip.push(Triplet::new(j, i, -w));

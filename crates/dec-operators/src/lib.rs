@@ -23,6 +23,16 @@
 //!   out-of-range indices are reported by [`validate_mesh`]; the
 //!   infallible constructors assume a validated mesh (indices out of range
 //!   panic).
+//! - **Non-manifold input**: every operator here except
+//!   [`robust_laplacian`](fn@robust_laplacian) treats the mesh as a triangle
+//!   soup or requires a manifold ([`DecError::NonManifoldEdge`]);
+//!   [`robust_laplacian`](fn@robust_laplacian) accepts edges with any number
+//!   of faces, non-manifold vertices and non-orientable meshes, and returns a
+//!   `W` with non-negative edge weights and a positive lumped mass (tufted
+//!   cover + intrinsic Delaunay flips).
+//! - **Point clouds**: [`point_cloud_laplacian`](fn@point_cloud_laplacian)
+//!   builds the same `(W, A)` from points alone (k-nearest-neighbour local
+//!   Delaunay stars in the tangent plane, then the robust Laplacian).
 //! - Matrices are `faer::sparse::SparseColMat<usize, f64>`; sizes are
 //!   `n_vertices × n_vertices` unless stated (gradient `3·n_faces ×
 //!   n_vertices`, rows grouped per face `xyz`).
@@ -61,6 +71,7 @@
 pub mod areas;
 pub mod assembly;
 pub mod cotan_laplacian;
+pub mod dense_evd;
 pub mod dirichlet;
 pub mod divergence;
 pub mod error;
@@ -72,12 +83,15 @@ pub mod intrinsic_triangulation;
 pub mod lumped_mass;
 pub mod mesh_geometry;
 pub mod normals;
+pub mod point_cloud_laplacian;
+pub mod robust_laplacian;
 mod topology;
 pub mod validate;
 pub mod voronoi_mass;
 
 pub use areas::{face_areas, triangle_area, vertex_areas};
 pub use cotan_laplacian::{cotan_laplacian, triangle_cotangents};
+pub use dense_evd::sym_eig;
 pub use dirichlet::{dirichlet_laplacian, restrict_symmetric, DirichletLaplacian};
 pub use divergence::divergence;
 pub use error::DecError;
@@ -85,7 +99,7 @@ pub use fem_mass::fem_mass;
 pub use gradient::{gradient, triangle_hat_gradients};
 pub use inner_products::{diagonal_matrix, h1_inner_product, l2_inner_product, MassKind};
 pub use intrinsic_delaunay::{
-    intrinsic_delaunay, intrinsic_delaunay_laplacian, IdtReport, DELAUNAY_TOL,
+    intrinsic_delaunay, intrinsic_delaunay_laplacian, make_delaunay, IdtReport, DELAUNAY_TOL,
 };
 pub use intrinsic_triangulation::{
     cot_from_lengths, triangle_area_from_lengths, IntrinsicTriangulation,
@@ -93,6 +107,12 @@ pub use intrinsic_triangulation::{
 pub use lumped_mass::lumped_mass;
 pub use mesh_geometry::MeshGeometry;
 pub use normals::{face_normals, vertex_normals};
+pub use point_cloud_laplacian::{
+    point_cloud_laplacian, PointCloudLaplacianOptions, PointCloudOperators, PointCloudReport,
+};
+pub use robust_laplacian::{
+    robust_laplacian, RobustLaplacianOptions, RobustOperators, RobustReport,
+};
 pub use topology::boundary_vertices;
 pub use validate::validate_mesh;
 pub use voronoi_mass::{triangle_mixed_areas, voronoi_mass};

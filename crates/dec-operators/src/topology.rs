@@ -21,6 +21,26 @@ pub(crate) struct EdgeUse {
 /// As [`validate_mesh`](crate::validate_mesh), plus
 /// [`DecError::RepeatedVertexInFace`] and [`DecError::NonManifoldEdge`].
 pub(crate) fn edge_uses(mesh: &TriMesh) -> Result<HashMap<(u32, u32), Vec<EdgeUse>>, DecError> {
+    let map = edge_uses_any(mesh)?;
+    for (&(a, b), uses) in &map {
+        if uses.len() > 2 {
+            return Err(DecError::NonManifoldEdge {
+                a,
+                b,
+                count: uses.len(),
+            });
+        }
+    }
+    Ok(map)
+}
+
+/// Undirected edge `(min, max)` → its uses in face order, any number of
+/// uses per edge (non-manifold edges allowed).
+///
+/// # Errors
+/// As [`validate_mesh`](crate::validate_mesh), plus
+/// [`DecError::RepeatedVertexInFace`].
+pub(crate) fn edge_uses_any(mesh: &TriMesh) -> Result<HashMap<(u32, u32), Vec<EdgeUse>>, DecError> {
     validate_combinatorial(mesh)?;
     let mut map: HashMap<(u32, u32), Vec<EdgeUse>> = HashMap::with_capacity(3 * mesh.n_faces() / 2);
     for (face, f) in mesh.faces.iter().enumerate() {
@@ -31,15 +51,6 @@ pub(crate) fn edge_uses(mesh: &TriMesh) -> Result<HashMap<(u32, u32), Vec<EdgeUs
                 face,
                 corner,
                 forward: a < b,
-            });
-        }
-    }
-    for (&(a, b), uses) in &map {
-        if uses.len() > 2 {
-            return Err(DecError::NonManifoldEdge {
-                a,
-                b,
-                count: uses.len(),
             });
         }
     }

@@ -21,7 +21,6 @@
 use crate::convert::nn_rows;
 use crate::error::FmapError;
 use crate::estimate::{EstimateOptions, FmapProblem, FmapSolver};
-use crate::geodesic::{canonical_seed, fps, Metric};
 use crate::operators::orientation_operator;
 use crate::refine::{zoomout_refine, ZoomOutOptions};
 use crate::types::{FunctionalMap, PointMap};
@@ -617,20 +616,10 @@ pub fn match_shapes_with(
         .collect();
     timings.descriptors = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
-    let samples = |m: &TriMesh| -> Result<Option<Vec<u32>>, FmapError> {
-        match opts.zoomout_samples {
-            Some(s) if s < m.n_vertices() => Ok(Some(fps(
-                m,
-                s.max(opts.k_final),
-                canonical_seed(m),
-                Metric::Euclidean,
-            )?)),
-            _ => Ok(None),
-        }
-    };
     let mut zo = ZoomOutOptions::to_size(opts.k_final, opts.zoomout_step);
-    zo.samples_x = samples(mesh_x)?;
-    zo.samples_y = samples(mesh_y)?;
+    if let Some(n) = opts.zoomout_samples {
+        zo = zo.with_samples(mesh_x, mesh_y, n)?;
+    }
     zo.par = opts.par;
     timings.sampling = clock.elapsed().as_secs_f64();
     let k_check = (2 * k).min(opts.k_final);

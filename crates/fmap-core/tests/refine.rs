@@ -136,3 +136,32 @@ fn shape_differences_detect_area_distortion() {
     assert!((tr - expect).abs() < 1e-8 * expect);
     assert!(da.deviation_from_identity() > 0.1);
 }
+
+#[test]
+fn zoomout_samples_do_not_depend_on_vertex_order() {
+    // Y is X with its vertices renumbered (T: Y → X is `perm`): the spatial
+    // samples of Y must be the same points as those of X (as a set: the
+    // order can differ where two candidates are exactly equidistant, which
+    // the deformed icosphere's symmetry produces once).
+    let x = deformed(&mesh_gen::icosphere(3), 0.15);
+    let (y, perm) = permuted(&x, 7);
+    let zo = ZoomOutOptions::to_size(20, 1)
+        .with_samples(&x, &y, 60)
+        .unwrap();
+    let (sx, sy) = (zo.samples_x.unwrap(), zo.samples_y.unwrap());
+    assert_eq!((sx.len(), sy.len()), (60, 60));
+    let mut carried: Vec<u32> = sy.iter().map(|&v| perm[v as usize]).collect();
+    let mut sx_sorted = sx.clone();
+    carried.sort_unstable();
+    sx_sorted.sort_unstable();
+    assert_eq!(carried, sx_sorted);
+    // at least the final size; none when that covers the whole mesh
+    let zo = ZoomOutOptions::to_size(30, 1)
+        .with_samples(&x, &y, 10)
+        .unwrap();
+    assert_eq!(zo.samples_x.map(|s| s.len()), Some(30));
+    let all = ZoomOutOptions::to_size(20, 1)
+        .with_samples(&x, &y, x.n_vertices())
+        .unwrap();
+    assert!(all.samples_x.is_none() && all.samples_y.is_none());
+}

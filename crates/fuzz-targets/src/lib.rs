@@ -75,6 +75,12 @@ pub const TARGETS: &[Target] = &[
         seeds: seeds_gltf,
     },
     Target {
+        name: "xyz",
+        about: "mesh_io::parse_xyz (XYZ points, optional normals)",
+        run: run_xyz,
+        seeds: seeds_xyz,
+    },
+    Target {
         name: "map",
         about: "mesh_io::parse_map_file and parse_vertex_map",
         run: run_map,
@@ -175,6 +181,9 @@ fn mesh_outcome(
 fn parse_off(d: &[u8]) -> mesh_io::Result<TriMesh> {
     mesh_io::parse_off(d, "fuzz.off")
 }
+fn parse_xyz(d: &[u8]) -> mesh_io::Result<TriMesh> {
+    mesh_io::parse_xyz(d, "fuzz.xyz")
+}
 fn parse_ply(d: &[u8]) -> mesh_io::Result<TriMesh> {
     mesh_io::parse_ply(d, "fuzz.ply")
 }
@@ -215,6 +224,19 @@ pub fn run_obj(data: &[u8]) -> Outcome {
         |m, b| mesh_io::write_obj_to(b, m, "rt.obj"),
         parse_obj,
     )
+}
+
+/// `xyz` target (points only: an accepted input has no faces).
+pub fn run_xyz(data: &[u8]) -> Outcome {
+    let r = parse_xyz(data);
+    if let Ok(m) = &r {
+        assert!(
+            m.faces.is_empty(),
+            "an XYZ file produced {} faces",
+            m.n_faces()
+        );
+    }
+    mesh_outcome(r, |m, b| mesh_io::write_xyz_to(b, m, "rt.xyz"), parse_xyz)
 }
 
 /// `gltf` target (glTF JSON or GLB, told apart by the content).
@@ -425,6 +447,20 @@ fn seeds_obj() -> Vec<Vec<u8>> {
             .to_vec(),
     );
     s
+}
+
+fn seeds_xyz() -> Vec<Vec<u8>> {
+    let mut pts = seed_mesh();
+    pts.faces.clear();
+    pts.colors = None;
+    pts.uvs = None;
+    let mut b = Vec::new();
+    mesh_io::write_xyz_to(&mut b, &pts, "s.xyz").expect("seed points write");
+    vec![
+        b,
+        b"# scan\r\n0 0 0\r\n1.5,2,3\n\n-1e-3\t4 5 # tail\n".to_vec(),
+        b"0 0 0 0 0 1\n1 0 0 0 1 0\n".to_vec(),
+    ]
 }
 
 fn seeds_gltf() -> Vec<Vec<u8>> {

@@ -10,7 +10,6 @@ use crate::size::Size;
 use crate::skeleton::Pose;
 use crate::topology::bbox;
 use mesh_io::TriMesh;
-use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -215,28 +214,6 @@ pub fn mirror_map(mesh: &TriMesh) -> Vec<u32> {
         .collect()
 }
 
-/// Reorder the vertices of `mesh` by a seeded random permutation; returns
-/// the new mesh and `new_of_old` (old vertex `v` is new vertex `new_of_old[v]`).
-pub fn permute_vertices(mesh: &TriMesh, seed: u64) -> (TriMesh, Vec<u32>) {
-    let n = mesh.n_vertices();
-    let mut old_of_new: Vec<u32> = (0..n as u32).collect();
-    old_of_new.shuffle(&mut ChaCha8Rng::seed_from_u64(seed));
-    let mut new_of_old = vec![0u32; n];
-    for (new, &old) in old_of_new.iter().enumerate() {
-        new_of_old[old as usize] = new as u32;
-    }
-    let positions = old_of_new
-        .iter()
-        .map(|&o| mesh.positions[o as usize])
-        .collect();
-    let faces = mesh
-        .faces
-        .iter()
-        .map(|f| f.map(|v| new_of_old[v as usize]))
-        .collect();
-    (TriMesh::new(positions, faces), new_of_old)
-}
-
 /// `m` vertices of `mesh` by Euclidean farthest-point sampling from vertex 0
 /// (deterministic; ties: lowest index). `O(m · nV)`.
 pub fn farthest_point_samples(mesh: &TriMesh, m: usize) -> Vec<u32> {
@@ -292,7 +269,7 @@ pub fn tosca_style(n_poses: usize, size: Size) -> Result<ToscaSet, MeshGenError>
             let j = if i == 0 { 0 } else { 2 * i - 1 };
             let pose = library_pose(lib, j, 41);
             seed += 1;
-            let (mesh, new_of_old) = permute_vertices(&rig.pose(&pose), seed);
+            let (mesh, new_of_old) = crate::remesh::permute_vertices(&rig.pose(&pose), seed);
             let sym_corres = mirror.iter().map(|&k| new_of_old[k as usize]).collect();
             isometric.push(Corresponded {
                 name: format!("{class}{i}"),
@@ -313,7 +290,7 @@ pub fn tosca_style(n_poses: usize, size: Size) -> Result<ToscaSet, MeshGenError>
         for i in 0..n_poses.min(3) {
             let pose = library_pose(&human_lib, [0usize, 3, 8][i], 43);
             seed += 1;
-            let (mesh, new_of_old) = permute_vertices(&rig.pose(&pose), seed);
+            let (mesh, new_of_old) = crate::remesh::permute_vertices(&rig.pose(&pose), seed);
             non_isometric.push(Corresponded {
                 name: format!("{class}_{:02}", i + 1),
                 mesh,

@@ -1,4 +1,7 @@
-//! Small 3-vector and rotation helpers (crate-private).
+//! Small 3-vector and rotation helpers (crate-private); `sub`, `dot`,
+//! `cross`, `norm` are mesh-io's.
+
+pub(crate) use mesh_io::mesh::{cross, dot, norm, sub};
 
 pub(crate) type V3 = [f64; 3];
 /// Row-major 3 × 3 matrix.
@@ -9,28 +12,8 @@ pub(crate) fn add(a: V3, b: V3) -> V3 {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
 }
 #[inline]
-pub(crate) fn sub(a: V3, b: V3) -> V3 {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-#[inline]
 pub(crate) fn scale(a: V3, s: f64) -> V3 {
     [a[0] * s, a[1] * s, a[2] * s]
-}
-#[inline]
-pub(crate) fn dot(a: V3, b: V3) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-#[inline]
-pub(crate) fn cross(a: V3, b: V3) -> V3 {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-#[inline]
-pub(crate) fn norm(a: V3) -> f64 {
-    dot(a, a).sqrt()
 }
 #[inline]
 pub(crate) fn normalized(a: V3) -> V3 {

@@ -133,16 +133,21 @@ fn read_file(path: &Path) -> Result<Vec<u8>> {
     crate::read_input(path)
 }
 
-/// Parses a pair list (FAUST_r's `test_pairs_in_this_split.txt`): one pair
-/// of whitespace-separated shape names per line, as `(first, second)` in
-/// file order; blank lines and `#` comment lines are skipped. The names are
-/// returned as written (no existence check; the pair is "match `first` to
-/// `second`", the direction the benchmark's evaluation uses).
+/// Parses a whitespace-separated table: one record per line with as many
+/// fields as one of `widths`, in file order; blank lines and `#` comment
+/// lines are skipped. Fields are returned as written (no path or name
+/// check). `what` describes a record for the error message ("two shape
+/// names"). Cost `O(len(data))`.
 ///
 /// # Errors
-/// [`MeshIoError::Parse`] (with the line number) for a line with one name
-/// or more than two, or text that is not UTF-8.
-pub fn parse_pair_list(data: &[u8], name: impl AsRef<Path>) -> Result<Vec<(String, String)>> {
+/// [`MeshIoError::Parse`] (with the line number) for a line whose field
+/// count is not in `widths`, or text that is not UTF-8.
+pub fn parse_columns(
+    data: &[u8],
+    name: impl AsRef<Path>,
+    widths: &[usize],
+    what: &str,
+) -> Result<Vec<Vec<String>>> {
     let file = name.as_ref();
     let text = std::str::from_utf8(data).map_err(|e| {
         MeshIoError::parse(file, Location::Byte(e.valid_up_to() as u64), "not UTF-8")
@@ -153,22 +158,36 @@ pub fn parse_pair_list(data: &[u8], name: impl AsRef<Path>) -> Result<Vec<(Strin
         if line.is_empty() || line.starts_with('#') {
             continue;
         }
-        let mut it = line.split_whitespace();
-        match (it.next(), it.next(), it.next()) {
-            (Some(a), Some(b), None) => out.push((a.to_string(), b.to_string())),
-            _ => {
-                return Err(MeshIoError::parse(
-                    file,
-                    Location::Line(k + 1),
-                    format!(
-                        "expected two shape names, found `{}`",
-                        show(line.as_bytes())
-                    ),
-                ))
-            }
+        let fields: Vec<String> = line.split_whitespace().map(str::to_string).collect();
+        if !widths.contains(&fields.len()) {
+            return Err(MeshIoError::parse(
+                file,
+                Location::Line(k + 1),
+                format!("expected {what}, found `{}`", show(line.as_bytes())),
+            ));
         }
+        out.push(fields);
     }
     Ok(out)
+}
+
+/// Parses a pair list (FAUST_r's `test_pairs_in_this_split.txt`): one pair
+/// of whitespace-separated shape names per line, as `(first, second)` in
+/// file order; blank lines and `#` comment lines are skipped. The names are
+/// returned as written (no existence check; the pair is "match `first` to
+/// `second`", the direction the benchmark's evaluation uses).
+///
+/// # Errors
+/// [`MeshIoError::Parse`] (with the line number) for a line with one name
+/// or more than two, or text that is not UTF-8.
+pub fn parse_pair_list(data: &[u8], name: impl AsRef<Path>) -> Result<Vec<(String, String)>> {
+    Ok(parse_columns(data, name, &[2], "two shape names")?
+        .into_iter()
+        .map(|mut f| {
+            let b = f.pop().unwrap_or_default();
+            (f.pop().unwrap_or_default(), b)
+        })
+        .collect())
 }
 
 /// Reads a pair list; see [`parse_pair_list`].

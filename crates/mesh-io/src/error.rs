@@ -117,7 +117,7 @@ pub enum MeshIoError {
         msg: String,
     },
     /// The format could not be determined from the file extension.
-    #[error("{}: unknown mesh format (expected extension off/obj/ply/gltf/glb, any case)", file.display())]
+    #[error("{}: unknown mesh format (expected extension off/obj/ply/gltf/glb/xyz, any case)", file.display())]
     UnknownFormat {
         /// File concerned.
         file: PathBuf,

@@ -17,16 +17,19 @@ pub enum MeshFormat {
     Gltf,
     /// glTF 2.0, binary container (`.glb`).
     Glb,
+    /// XYZ points (`.xyz`), ASCII, no faces ([`crate::xyz`]).
+    Xyz,
 }
 
 impl MeshFormat {
     /// All formats, in a stable order.
-    pub const ALL: [MeshFormat; 5] = [
+    pub const ALL: [MeshFormat; 6] = [
         MeshFormat::Off,
         MeshFormat::Obj,
         MeshFormat::Ply,
         MeshFormat::Gltf,
         MeshFormat::Glb,
+        MeshFormat::Xyz,
     ];
 
     /// Format from a file extension (case-insensitive, without the dot).
@@ -37,6 +40,7 @@ impl MeshFormat {
             "ply" => MeshFormat::Ply,
             "gltf" => MeshFormat::Gltf,
             "glb" => MeshFormat::Glb,
+            "xyz" => MeshFormat::Xyz,
             _ => return None,
         })
     }
@@ -63,6 +67,7 @@ impl MeshFormat {
             MeshFormat::Ply => "ply",
             MeshFormat::Gltf => "gltf",
             MeshFormat::Glb => "glb",
+            MeshFormat::Xyz => "xyz",
         }
     }
 }

@@ -78,13 +78,25 @@ pub fn read_input(path: impl AsRef<Path>) -> Result<Vec<u8>> {
     let path = path.as_ref();
     let len = check_input_file(path)?;
     let f = std::fs::File::open(path).map_err(|e| MeshIoError::io(path, e))?;
-    let mut data = Vec::with_capacity(len as usize);
-    f.take(MAX_INPUT_BYTES + 1)
+    read_capped(f, path, len as usize)
+}
+
+/// Reads `reader` to its end, at most [`MAX_INPUT_BYTES`]
+/// ([`MeshIoError::TooLarge`] beyond); `name` for errors, `capacity` the
+/// expected length (0 if unknown). The bound of every reader that takes a
+/// stream.
+///
+/// # Errors
+/// [`MeshIoError::TooLarge`], [`MeshIoError::Io`].
+pub(crate) fn read_capped(reader: impl Read, name: &Path, capacity: usize) -> Result<Vec<u8>> {
+    let mut data = Vec::with_capacity(capacity);
+    reader
+        .take(MAX_INPUT_BYTES + 1)
         .read_to_end(&mut data)
-        .map_err(|e| MeshIoError::io(path, e))?;
+        .map_err(|e| MeshIoError::io(name, e))?;
     if data.len() as u64 > MAX_INPUT_BYTES {
         return Err(MeshIoError::TooLarge {
-            file: path.to_path_buf(),
+            file: name.to_path_buf(),
             bytes: data.len() as u64,
             limit: MAX_INPUT_BYTES,
         });

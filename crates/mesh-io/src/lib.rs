@@ -28,6 +28,10 @@
 //!   ([`MeshIoError`]); no input makes a reader panic, and headers that claim
 //!   more elements than the file can hold fail before allocating.
 //! - Every writer is atomic (temp file in the same directory, fsync, rename).
+//! - Point clouds: a file without faces (vertex-only PLY, OBJ without `f`,
+//!   OFF with 0 faces, every `.xyz`) reads as a faceless [`TriMesh`];
+//!   [`read_shape`] gives the typed view ([`Shape::Cloud`] /
+//!   [`PointCloud`]), points in file order.
 //!
 //! # Formats
 //! | format | read | write | notes |
@@ -36,6 +40,7 @@
 //! | OBJ (`.obj`) | `v`, `f` (`a`, `a/b`, `a//c`, `a/b/c`, negative), polygons, `v` colors | `v`/`vn`/`f`, bit-exact | [`obj`] (own parser; `tobj` renumbers vertices) |
 //! | PLY (`.ply`) | ASCII, binary LE/BE, any property order and types, lists, colors, normals | binary LE (default), BE or ASCII; `double` positions (bit-exact) | [`ply`] (own parser) |
 //! | glTF (`.gltf`, `.glb`) | all triangle primitives, node transforms, indexed or not, data URIs and relative files | one primitive, `COLOR_0` u8, buffer embedded | [`gltf_io`]; `f32` positions |
+//! | XYZ (`.xyz`) | `x y z [nx ny nz]` per line, blanks or commas, `#` comments | the same, bit-exact; refuses faces | [`xyz`] (points only) |
 //! | `.vts` | 1-based index per line | 1-based | [`correspondence`] |
 //! | plain map | 0-based index per line | 0-based | [`correspondence`] |
 //! | `adjmap-map` | header `# adjmap-map v1 from=… to=… base=…` | `base=0` | [`correspondence`] |
@@ -78,6 +83,7 @@ pub mod mesh;
 pub mod obj;
 pub mod off;
 pub mod ply;
+mod point_cloud;
 mod pow5;
 mod read;
 mod stream;
@@ -85,13 +91,14 @@ mod text;
 mod union_find;
 mod validate;
 mod write;
+pub mod xyz;
 
 pub use atomic::{write_atomic, write_bytes_atomic};
 pub use clean::{apply_reindex, apply_reindex_pairs, Reindex};
 pub use correspondence::{
-    gt_dense_from_vts, gt_pairs_from_vts, parse_landmarks, parse_map_file, parse_pair_list,
-    parse_vertex_map, parse_vts, read_landmarks, read_map_file, read_pair_list, read_vertex_map,
-    read_vts, write_map_file, write_vertex_map, write_vts, MapFile,
+    gt_dense_from_vts, gt_pairs_from_vts, parse_columns, parse_landmarks, parse_map_file,
+    parse_pair_list, parse_vertex_map, parse_vts, read_landmarks, read_map_file, read_pair_list,
+    read_vertex_map, read_vts, write_map_file, write_vertex_map, write_vts, MapFile,
 };
 pub use error::{error_report, Location, MeshIoError, Result};
 pub use format::MeshFormat;
@@ -101,6 +108,7 @@ pub use mesh::TriMesh;
 pub use obj::{parse_obj, read_obj_from, write_obj_to, write_obj_with_material};
 pub use off::{parse_off, read_off_from, write_off_to};
 pub use ply::{parse_ply, read_ply_from, write_ply_to, PlyEncoding};
+pub use point_cloud::{read_shape, PointCloud, Shape};
 pub use read::{
     check_finite, read_mesh, read_mesh_as, read_mesh_strict, read_mesh_with, ReadOptions,
 };
@@ -108,3 +116,4 @@ pub use validate::{
     validate, ComponentSize, DegenerateFaces, ValidationReport, NEAR_COLLINEAR_TOL,
 };
 pub use write::{write_mesh, write_mesh_as, write_ply};
+pub use xyz::{parse_xyz, read_xyz_from, write_xyz_to};

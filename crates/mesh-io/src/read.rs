@@ -81,6 +81,7 @@ pub fn read_mesh_with(
             let base = path.parent().unwrap_or(Path::new("."));
             crate::gltf_io::parse_gltf(&read()?, path, Some(base))?
         }
+        MeshFormat::Xyz => crate::xyz::parse_xyz(&read()?, path)?,
     };
     if options.reject_non_finite {
         check_finite(&mesh, path)?;

@@ -66,6 +66,7 @@ pub fn write_mesh_as(path: impl AsRef<Path>, mesh: &TriMesh, format: MeshFormat)
         MeshFormat::Ply => write_ply_to(w, mesh, PlyEncoding::BinaryLittleEndian, path),
         MeshFormat::Gltf => write_gltf_to(w, mesh, GltfContainer::Json, path),
         MeshFormat::Glb => write_gltf_to(w, mesh, GltfContainer::Binary, path),
+        MeshFormat::Xyz => crate::xyz::write_xyz_to(w, mesh, path),
     })
 }
 

@@ -7,9 +7,6 @@
 //! `k × k` kernels always sequentially).
 
 use crate::error::PointwiseError;
-use faer::diag::Diag;
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatRef, Par};
 
@@ -26,30 +23,13 @@ pub(crate) fn mul_seq(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
 }
 
 /// Sequential symmetric EVD of the lower triangle of `a` (`k × k`):
-/// eigenvalues ascending and the orthonormal eigenvectors as columns.
+/// eigenvalues ascending and the orthonormal eigenvectors as columns
+/// ([`spectral_basis::sym_eig`] with `Par::Seq`).
 pub(crate) fn sym_evd_seq(
     a: MatRef<'_, f64>,
     what: &'static str,
 ) -> Result<(Vec<f64>, Mat<f64>), PointwiseError> {
-    let k = a.nrows();
-    let mut s = Diag::<f64>::zeros(k);
-    let mut u = Mat::<f64>::zeros(k, k);
-    let mut buf = MemBuffer::new(self_adjoint_evd_scratch::<f64>(
-        k,
-        ComputeEigenvectors::Yes,
-        Par::Seq,
-        Default::default(),
-    ));
-    self_adjoint_evd(
-        a,
-        s.as_mut(),
-        Some(u.as_mut()),
-        Par::Seq,
-        MemStack::new(&mut buf),
-        Default::default(),
-    )
-    .map_err(|_| PointwiseError::Decomposition { what })?;
-    Ok(((0..k).map(|i| s[i]).collect(), u))
+    spectral_basis::sym_eig(a, Par::Seq).ok_or(PointwiseError::Decomposition { what })
 }
 
 /// Sequential Cholesky factor `L` (lower, `a = L Lᵀ`) of a symmetric

@@ -86,6 +86,11 @@ pub fn cache_key(mesh: &TriMesh, k: usize, opts: &BasisOptions) -> u64 {
         MassKind::Voronoi => 2,
         MassKind::Fem => 3,
     });
+    // (written only for the robust Laplacian, so the keys of cotangent
+    // bases cached before the option existed stay valid)
+    if opts.laplacian == crate::Laplacian::Robust {
+        h.write_u64(0x0052_6f62_7573_7400);
+    }
     h.write_u64(opts.tol.to_bits());
     h.write_u64(opts.usable_tol.to_bits());
     match opts.shift {

@@ -5,7 +5,7 @@ use crate::components::count_components;
 use crate::eigsh::eigsh;
 use crate::error::SpectralError;
 use crate::mass::MassRef;
-use crate::options::{BasisOptions, MassKind};
+use crate::options::{BasisOptions, Laplacian, MassKind};
 use crate::report::ConvergenceReport;
 use faer::sparse::SparseColMat;
 use mesh_io::TriMesh;
@@ -89,10 +89,32 @@ pub fn compute_basis(
     k: usize,
     opts: &BasisOptions,
 ) -> Result<(LbBasis, ConvergenceReport), SpectralError> {
+    if mesh.n_faces() == 0 && mesh.n_vertices() > 0 {
+        return compute_point_cloud_basis(&mesh.positions, k, opts);
+    }
     validate_mesh(mesh)?;
-    let w = dec_operators::cotan_laplacian(mesh);
-    let mass = mass_matrix(mesh, opts.mass)?;
     let mut warnings = Vec::new();
+    let (w, mass) = match opts.laplacian {
+        Laplacian::Cotan => (
+            dec_operators::cotan_laplacian(mesh),
+            mass_matrix(mesh, opts.mass)?,
+        ),
+        Laplacian::Robust => {
+            let (w, m, r) = dec_operators::robust_laplacian(mesh, &Default::default())
+                .map_err(|e| SpectralError::Laplacian(e.to_string()))?;
+            warnings.push(format!(
+                "robust Laplacian: {} non-manifold edge(s), {} intrinsic flip(s), mollification {:.2e}",
+                r.n_non_manifold_edges, r.n_flips, r.mollify_delta
+            ));
+            if opts.mass != MassKind::Lumped {
+                warnings.push(
+                    "the robust Laplacian's mass is lumped; the requested mass kind is ignored"
+                        .into(),
+                );
+            }
+            (w, OwnedMass::Diagonal(m))
+        }
+    };
     let areas = dec_operators::face_areas(mesh);
     let total: f64 = areas.iter().sum();
     let degenerate = areas
@@ -122,6 +144,62 @@ pub fn compute_basis(
             eigenvalues: res.eigenvalues,
             vectors: res.vectors,
             mass: weights,
+        },
+        report,
+    ))
+}
+
+/// [`compute_basis`] of a point cloud (`n` points, the order of the
+/// basis's rows): `W φ = λ A φ` with the point-cloud Laplacian of Sharp &
+/// Crane 2020 (`dec_operators::point_cloud_laplacian`, 30 neighbours,
+/// lumped mass; `opts.laplacian` and `opts.mass` do not apply). The report
+/// has no component count (a point cloud has no connectivity).
+///
+/// # Errors
+/// [`SpectralError::Laplacian`] (non-finite or too few points, no local
+/// triangle at all), [`SpectralError::SingularMass`] (a point without any
+/// local triangle), plus everything [`eigsh()`] returns.
+///
+/// # Example
+/// ```
+/// // 500 points on the unit sphere: λ₁..λ₃ close to l(l+1) = 2
+/// let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+/// let pts: Vec<[f64; 3]> = (0..500)
+///     .map(|i| {
+///         let y = 1.0 - 2.0 * (i as f64 + 0.5) / 500.0;
+///         let r = (1.0 - y * y).sqrt();
+///         [r * (golden * i as f64).cos(), y, r * (golden * i as f64).sin()]
+///     })
+///     .collect();
+/// let (basis, _) =
+///     spectral_basis::compute_point_cloud_basis(&pts, 4, &Default::default()).unwrap();
+/// assert!(basis.eigenvalues[0].abs() < 1e-8);
+/// assert!((basis.eigenvalues[1] - 2.0).abs() < 0.05);
+/// ```
+pub fn compute_point_cloud_basis(
+    points: &[[f64; 3]],
+    k: usize,
+    opts: &BasisOptions,
+) -> Result<(LbBasis, ConvergenceReport), SpectralError> {
+    let (w, mass, r) = dec_operators::point_cloud_laplacian(
+        points,
+        &dec_operators::PointCloudLaplacianOptions::default(),
+    )
+    .map_err(|e| SpectralError::Laplacian(e.to_string()))?;
+    let res = eigsh(&w, MassRef::Diagonal(&mass), k, opts)?;
+    let mut report = res.report;
+    report.warnings.insert(
+        0,
+        format!(
+            "point-cloud Laplacian: {} local triangles, {} point(s) without one, {} intrinsic flip(s)",
+            r.n_triangles, r.n_points_without_triangles, r.robust.n_flips
+        ),
+    );
+    Ok((
+        LbBasis {
+            eigenvalues: res.eigenvalues,
+            vectors: res.vectors,
+            mass,
         },
         report,
     ))

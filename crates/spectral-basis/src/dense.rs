@@ -4,42 +4,14 @@ use crate::basis::LbBasis;
 use crate::error::SpectralError;
 use crate::mass::MassRef;
 use crate::sign_rule::apply_sign_rule;
-use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::evd::{self_adjoint_evd, self_adjoint_evd_scratch, ComputeEigenvectors};
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
 use faer::sparse::SparseColMat;
-use faer::{Mat, MatRef, Par};
+use faer::{Mat, Par};
 
-/// Eigen-decomposition of a symmetric `h` (`n × n`, lower triangle read)
-/// with the given parallelism (faer's `Mat::self_adjoint_eigen` uses the
-/// global setting, all cores by default, and spawns rayon's pool on first
-/// use): eigenvalues ascending and the eigenvectors as the columns of an
-/// `n × n` matrix. `None` if the EVD fails (non-finite input). Cost O(n³).
-pub(crate) fn sym_eig(h: MatRef<'_, f64>, par: Par) -> Option<(Vec<f64>, Mat<f64>)> {
-    let n = h.nrows();
-    let mut s = Diag::<f64>::zeros(n);
-    let mut u = Mat::<f64>::zeros(n, n);
-    let mut mem = MemBuffer::new(self_adjoint_evd_scratch::<f64>(
-        n,
-        ComputeEigenvectors::Yes,
-        par,
-        Default::default(),
-    ));
-    self_adjoint_evd(
-        h,
-        s.as_mut(),
-        Some(u.as_mut()),
-        par,
-        MemStack::new(&mut mem),
-        Default::default(),
-    )
-    .ok()?;
-    let vals = s.column_vector();
-    Some(((0..n).map(|i| vals[i]).collect(), u))
-}
+pub use dec_operators::sym_eig;
 
 /// Solves `W φ = λ A φ` densely for a diagonal `A` and returns the smallest
 /// `k` eigenpairs, A-orthonormal. Cost O(n³) time, O(n²) memory: use only for

@@ -79,6 +79,9 @@ pub enum SpectralError {
         /// `max_ij |(ΦᵀAΦ − I)_ij|`.
         deviation: f64,
     },
+    /// The robust or point-cloud Laplacian could not be built.
+    #[error("robust Laplacian: {0}")]
+    Laplacian(String),
     /// The requested feature (e.g. a mass kind) is not available.
     #[error("unsupported: {0}")]
     Unsupported(String),

@@ -91,9 +91,10 @@ mod verify;
 
 pub use basis::LbBasis;
 pub use cache::BasisCache;
-pub use compute::compute_basis;
+pub use compute::{compute_basis, compute_point_cloud_basis};
+pub use dec_operators::sym_eig;
 pub use eigsh::{eigsh, EigResult};
 pub use error::SpectralError;
 pub use mass::MassRef;
-pub use options::{BasisOptions, MassKind, ShiftRule};
+pub use options::{BasisOptions, Laplacian, MassKind, ShiftRule};
 pub use report::{Acceptance, ConvergenceReport};

@@ -71,6 +71,21 @@ impl ShiftRule {
 /// Largest `k` for which the automatic block size is 4 (8 above).
 pub const AUTO_BLOCK_SMALL_K: usize = 120;
 
+/// Which discrete Laplace–Beltrami operator [`crate::compute_basis`] uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[non_exhaustive]
+pub enum Laplacian {
+    /// Cotangent stiffness and the mass of [`BasisOptions::mass`]
+    /// (`dec_operators::cotan_laplacian`). Default.
+    #[default]
+    Cotan,
+    /// The robust Laplacian of Sharp & Crane 2020 (tufted cover +
+    /// intrinsic Delaunay, `dec_operators::robust_laplacian`) with its lumped
+    /// mass: for non-manifold, non-orientable or badly triangulated meshes
+    /// (the mass kind is then ignored, with a warning).
+    Robust,
+}
+
 /// Settings of [`crate::compute_basis`] and [`crate::eigsh()`].
 ///
 /// All fields have documented defaults (`BasisOptions::default()`).
@@ -87,6 +102,10 @@ pub const AUTO_BLOCK_SMALL_K: usize = 120;
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub struct BasisOptions {
+    /// Discrete Laplacian. Default [`Laplacian::Cotan`]. A mesh without
+    /// faces (a point cloud) always uses the point-cloud Laplacian
+    /// (`dec_operators::point_cloud_laplacian`, 30 neighbours).
+    pub laplacian: Laplacian,
     /// Mass matrix kind. Default [`MassKind::Lumped`]. Ignored by
     /// [`crate::eigsh()`] (which takes `A` explicitly).
     pub mass: MassKind,
@@ -141,6 +160,7 @@ pub struct BasisOptions {
 impl Default for BasisOptions {
     fn default() -> Self {
         Self {
+            laplacian: Laplacian::Cotan,
             mass: MassKind::Lumped,
             tol: 1e-10,
             usable_tol: 1e-6,

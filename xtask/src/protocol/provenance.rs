@@ -135,6 +135,42 @@ pub fn significant_args(args: &[String]) -> Vec<String> {
     out
 }
 
+/// Options that only choose the data a matching protocol sees or how its
+/// errors are measured (data folder, pairs, seed, shard, samples, geodesic
+/// kind): a real-data report made with these and nothing else (besides the
+/// neutral ones) runs the methods at the configuration the claims of
+/// `cargo xtask reproduce` are about.
+const DATA_OPTIONS: &[&str] = &[
+    "--data",
+    "--pairs",
+    "--pair-list",
+    "--seed",
+    "--shard",
+    "--samples",
+    "--geodesics",
+];
+
+/// The first option of `args` that changes what the methods compute
+/// (`--weights`, `--alpha`, `--no-diagonality`, `--methods`, `--k`,
+/// `--landmarks`, …), i.e. anything but [`DATA_OPTIONS`] and the neutral
+/// ones; `None` when there is none. Real-data reports are not planned by
+/// `reproduce` (their paths are the user's), so this is what makes a claim
+/// refuse, say, a Figure 10 run without the diagonality terms.
+pub fn method_option(args: &[String]) -> Option<String> {
+    let sig = significant_args(args);
+    let mut it = sig.iter();
+    while let Some(a) = it.next() {
+        let name = a.split('=').next().unwrap_or(a);
+        if !DATA_OPTIONS.contains(&name) {
+            return Some(a.clone());
+        }
+        if !a.contains('=') {
+            it.next();
+        }
+    }
+    None
+}
+
 impl Provenance {
     /// Provenance of a run of `protocol` with `args` (the argument vector a
     /// protocol's `run` receives: its first entry, the command name, is
@@ -218,6 +254,32 @@ impl Provenance {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn method_options_are_told_from_data_options() {
+        let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+        let data = s(&[
+            "--data",
+            "d",
+            "--pairs",
+            "30",
+            "--seed=1",
+            "--geodesics",
+            "heat",
+        ]);
+        assert_eq!(method_option(&data), None);
+        assert_eq!(
+            method_option(&s(&["--threads", "2", "--quiet", "--samples", "200"])),
+            None
+        );
+        let fig10 = s(&["--data", "d", "--no-diagonality"]);
+        assert_eq!(method_option(&fig10).as_deref(), Some("--no-diagonality"));
+        let weights = s(&["--weights=paper", "--data", "d"]);
+        assert_eq!(method_option(&weights).as_deref(), Some("--weights=paper"));
+        // a value that looks like an option name is skipped with its option
+        let odd = s(&["--pair-list", "--k", "--methods", "adjoint"]);
+        assert_eq!(method_option(&odd).as_deref(), Some("--methods"));
+    }
 
     #[test]
     fn neutral_options_are_ignored_and_others_are_not() {

@@ -20,7 +20,7 @@ use anyhow::{Context, Result};
 use coupled_solve::{Method, Params};
 use fmap_core::convert::{fmap_to_pointwise, pointwise_to_fmap, Recovery};
 use fmap_core::eval::{self, EvalInput, EvalParams, EvalSampling};
-use fmap_core::geodesic::{fps, Metric};
+use fmap_core::geodesic::Metric;
 use fmap_core::pipeline::{compute_descriptors, match_shapes, DescriptorOptions, PipelineOptions};
 use fmap_core::refine::{icp_refine, zoomout_refine, IcpOptions, ZoomOutOptions};
 use fmap_core::{FunctionalMap, PointMap};
@@ -28,13 +28,59 @@ use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use crate::args::{Cli, MatchArgs, MethodArg, RecoveryArg, RefineArg, UpArg};
+use crate::args::{Cli, MatchArgs, MatchOpts, MethodArg, RecoveryArg, RefineArg, UpArg};
 use crate::common;
 use crate::limits::{usage, MAX_K, MAX_K_INIT, MAX_K_INIT_ADJOINT};
 use crate::output;
 
-/// Runs `adjmap match`.
+/// Runs `adjmap match` and prints its result line.
 pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
+    let line = match_pair(cli, a)?;
+    if cli.json {
+        outln!("{line}");
+        return Ok(ExitCode::SUCCESS);
+    }
+    let num = |k: &str| line[k].as_f64().unwrap_or(f64::NAN);
+    let pictures: Vec<&str> = line["pictures"]
+        .as_array()
+        .map(|v| v.iter().filter_map(|p| p.as_str()).collect())
+        .unwrap_or_default();
+    outln!(
+        "wrote {} (map.map, map.vts, map.txt, map_tgt_to_src.map, C_*.txt, summary.json{})",
+        a.out.display(),
+        if pictures.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; pictures: {} = TGT coloured by geodesic segments | SRC coloured through the map",
+                pictures.join(", ")
+            )
+        }
+    );
+    outln!(
+        "coverage {:.3}, round trip {:.3}, adjoint-vs-inverse gap {:.3}, orientation reversed on {:.1} % of SRC",
+        num("coverage"),
+        num("round_trip"),
+        num("area_preservation_gap"),
+        100.0 * num("reversed_fraction")
+    );
+    if line.get("mean_geodesic_error").is_some() {
+        outln!(
+            "mean geodesic error {:.4} (units of sqrt(area) of TGT), AUC {:.3}",
+            num("mean_geodesic_error"),
+            num("auc")
+        );
+    }
+    outln!("{:.2} s", num("seconds"));
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `adjmap match` on one pair: writes every output under `a.out`
+/// (atomically, all or nothing) and returns the result line (`--json`
+/// output): coverage, bijectivity, round trip, adjoint gaps, reversed
+/// fraction, pictures, seconds, and the evaluation's mean error and AUC
+/// when a ground truth is given.
+pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
     let clock = Instant::now();
     let par = common::par(cli);
     let mut stages = serde_json::Map::new();
@@ -43,7 +89,7 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
     };
 
     // Limits that do not depend on the input: usage errors before any work.
-    check_k_options(a)?;
+    check_k_options(&a.opts)?;
     if a.out.exists() && !a.out.is_dir() {
         usage!(
             "-o {}: exists and is not a directory; --out names the output directory",
@@ -56,14 +102,14 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
     let src = common::load_mesh(&a.src)?;
     let tgt = common::load_mesh(&a.tgt)?;
     let (n_src, n_tgt) = (src.n_vertices(), tgt.n_vertices());
-    let gt = common::ground_truth(&a.gt, n_src, n_tgt)?;
-    let landmarks = match &a.landmarks {
+    let gt = common::ground_truth(&a.opts.gt, n_src, n_tgt)?;
+    let landmarks = match &a.opts.landmarks {
         Some(p) => common::read_landmarks(p, n_src, n_tgt)?,
         None => Vec::new(),
     };
     stage("load", t);
 
-    let zoom = a.refine == RefineArg::Zoomout;
+    let zoom = a.opts.refine == RefineArg::Zoomout;
     let k_basis = basis_size(a);
     // k against the meshes: refused (not silently cut) like `adjmap basis`.
     for (path, n) in [(&a.src, n_src), (&a.tgt, n_tgt)] {
@@ -81,8 +127,8 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
     let (bx, rep_x) = common::basis(cli, &tgt, &a.tgt, k_basis)?;
     let (by, rep_y) = common::basis(cli, &src, &a.src, k_basis)?;
     stage("basis", t);
-    let k_init = a.k_init;
-    let k_final = if zoom { a.k_final } else { k_init };
+    let k_init = a.opts.k_init;
+    let k_final = if zoom { a.opts.k_final } else { k_init };
 
     // Landmarks as (x, y) = (tgt, src).
     let lm_xy: Vec<(u32, u32)> = landmarks.iter().map(|&(s, t)| (t, s)).collect();
@@ -92,11 +138,11 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
 
     let init_report;
     // (C_{X,Y} after refinement, T : Y → X if the refinement produced one)
-    let (c, tm): (FunctionalMap, Option<PointMap>) = if a.method.is_pipeline() {
+    let (c, tm): (FunctionalMap, Option<PointMap>) = if a.opts.method.is_pipeline() {
         let t = Instant::now();
         pb.set_message(format!(
             "{} fit + flip check{}",
-            if a.method == MethodArg::Adjoint {
+            if a.opts.method == MethodArg::Adjoint {
                 "adjoint-coupled"
             } else {
                 "standard"
@@ -111,9 +157,9 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         } else {
             (2 * k_init).min(k_basis)
         };
-        o.zoomout_samples = (a.zoomout_samples > 0).then_some(a.zoomout_samples);
+        o.zoomout_samples = (a.opts.zoomout_samples > 0).then_some(a.opts.zoomout_samples);
         o.par = par;
-        let r = if a.method == MethodArg::Adjoint {
+        let r = if a.opts.method == MethodArg::Adjoint {
             coupled_solve::match_shapes_adjoint(
                 &tgt,
                 &bx,
@@ -151,7 +197,7 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         } else {
             let init = r.candidates[0].init.clone();
             let t = Instant::now();
-            let out = refine_small(a.refine, init, &bx, &by, par)?;
+            let out = refine_small(a.opts.refine, init, &bx, &by, par)?;
             stage("refine", t);
             out
         }
@@ -163,8 +209,8 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         let g = by.project(dy.as_ref(), k_init);
         stage("descriptors", t);
         let t = Instant::now();
-        pb.set_message(format!("estimate ({:?}, k = {k_init})", a.method));
-        let p = Params::with_method(match a.method {
+        pb.set_message(format!("estimate ({:?}, k = {k_init})", a.opts.method));
+        let p = Params::with_method(match a.opts.method {
             MethodArg::Ergb16 => Method::Ergb16,
             _ => Method::Adjoint,
         });
@@ -176,6 +222,14 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
             &p,
         )
         .context("map estimation")?;
+        if !rep.converged {
+            eprintln!(
+                "warning: the {:?} solve stopped at relative residual {:.2e} after {} \
+                 iterations, above its tolerance (summary.json \"init\".\"solver\"); \
+                 the map is its best iterate",
+                rep.method, rep.relative_residual, rep.iterations
+            );
+        }
         let d = adjoint::adjoint_diagnostics(
             &c12,
             &c21,
@@ -185,30 +239,24 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         init_report = json!({ "solver": rep, "adjoint_diagnostics": d });
         stage("estimate", t);
         let t = Instant::now();
-        pb.set_message(format!("refine ({:?})", a.refine));
+        pb.set_message(format!("refine ({:?})", a.opts.refine));
         let out = if zoom {
             let mut zo = ZoomOutOptions::to_size(k_final, 1);
-            if a.zoomout_samples > 0 {
-                let s = a.zoomout_samples.max(k_final);
-                if s < n_tgt {
-                    zo.samples_x = Some(fps(&tgt, s, 0, Metric::Euclidean)?);
-                }
-                if s < n_src {
-                    zo.samples_y = Some(fps(&src, s, 0, Metric::Euclidean)?);
-                }
+            if a.opts.zoomout_samples > 0 {
+                zo = zo.with_samples(&tgt, &src, a.opts.zoomout_samples)?;
             }
             zo.par = par;
             let z = zoomout_refine(&c12, &bx, &by, &zo)?;
             (z.map, Some(z.point_map))
         } else {
-            refine_small(a.refine, c12, &bx, &by, par)?
+            refine_small(a.opts.refine, c12, &bx, &by, par)?
         };
         stage("refine", t);
         out
     };
     let t = Instant::now();
-    pb.set_message(format!("pointwise recovery ({:?})", a.recovery));
-    let t_yx = match (a.recovery, tm) {
+    pb.set_message(format!("pointwise recovery ({:?})", a.opts.recovery));
+    let t_yx = match (a.opts.recovery, tm) {
         (RecoveryArg::BasisChange, _) if !zoom => {
             let cp = pointwise::ChangeOfBasisParams {
                 par,
@@ -276,9 +324,9 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
     )?;
     output::write_vertex_map_reverse(&mut set, &a.out, &t_xy)?;
     let mut pictures = Vec::new();
-    if !a.no_pictures {
+    if !a.opts.no_pictures {
         pb.set_message("pictures");
-        let up = match a.up {
+        let up = match a.opts.up {
             UpArg::Y => viz::render::UpAxis::Y,
             UpArg::Z => viz::render::UpAxis::Z,
         };
@@ -299,7 +347,7 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
             sym_gt: None,
             back_map: Some(&t_xy),
         };
-        let r = eval::evaluate(&input, &eval_params(a.gt.samples, n_src, par))?;
+        let r = eval::evaluate(&input, &eval_params(a.opts.gt.samples, n_src, par))?;
         output::write_curve(&mut set, &a.out.join("accuracy.svg"), &r.curve, "adjmap")?;
         eval_json = serde_json::to_value(&r)?;
         stage("eval", t);
@@ -312,11 +360,11 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         "direction": "T: SRC -> TGT (map.map line i = T(i)); X = TGT, Y = SRC",
         "n_src": n_src, "n_tgt": n_tgt,
         "settings": {
-            "method": value_name(a.method),
-            "refine": value_name(a.refine),
-            "recovery": value_name(a.recovery),
+            "method": value_name(a.opts.method),
+            "refine": value_name(a.opts.refine),
+            "recovery": value_name(a.opts.recovery),
             "k_init": k_init, "k_final": k_final, "k_basis": k_basis,
-            "zoomout_samples": a.zoomout_samples, "landmarks": landmarks.len(),
+            "zoomout_samples": a.opts.zoomout_samples, "landmarks": landmarks.len(),
             "threads": cli.threads,
         },
         "basis": {
@@ -354,38 +402,7 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         line["mean_geodesic_error"] = eval_json["mean_geodesic_error"].clone();
         line["auc"] = eval_json["auc"].clone();
     }
-    if cli.json {
-        outln!("{line}");
-    } else {
-        outln!(
-            "wrote {} (map.map, map.vts, map.txt, map_tgt_to_src.map, C_*.txt, summary.json{})",
-            a.out.display(),
-            if pictures.is_empty() {
-                String::new()
-            } else {
-                format!(
-                    "; pictures: {} = TGT coloured by geodesic segments | SRC coloured through the map",
-                    pictures.join(", ")
-                )
-            }
-        );
-        outln!(
-            "coverage {coverage:.3}, round trip {round_trip:.3}, adjoint-vs-inverse gap {:.3}, orientation reversed on {:.1} % of SRC",
-            diag.area_preservation,
-            100.0 * orient.reversed
-        );
-        if !eval_json.is_null() {
-            outln!(
-                "mean geodesic error {:.4} (units of sqrt(area) of TGT), AUC {:.3}",
-                eval_json["mean_geodesic_error"]
-                    .as_f64()
-                    .unwrap_or(f64::NAN),
-                eval_json["auc"].as_f64().unwrap_or(f64::NAN)
-            );
-        }
-        outln!("{seconds:.2} s");
-    }
-    Ok(ExitCode::SUCCESS)
+    Ok(line)
 }
 
 /// The command-line spelling of a value (`paper-adjoint`, `basis-change`).
@@ -398,32 +415,32 @@ fn value_name(v: impl clap::ValueEnum) -> String {
 /// Eigenpairs needed per shape: ZoomOut needs `k_final`; the flip check
 /// of the pipeline methods `2·k_init`; the raw estimators only `k_init`.
 fn basis_size(a: &MatchArgs) -> usize {
-    if a.refine == RefineArg::Zoomout {
-        a.k_final
-    } else if a.method.is_pipeline() {
-        2 * a.k_init
+    if a.opts.refine == RefineArg::Zoomout {
+        a.opts.k_final
+    } else if a.opts.method.is_pipeline() {
+        2 * a.opts.k_init
     } else {
-        a.k_init
+        a.opts.k_init
     }
-    .max(a.k_init)
+    .max(a.opts.k_init)
 }
 
 /// The k options as given, for messages.
 fn k_option_text(a: &MatchArgs) -> String {
-    if a.refine == RefineArg::Zoomout {
-        format!("--k-final {}", a.k_final)
-    } else if a.method.is_pipeline() {
-        format!("--k-init {} (2·k_init for the flip check)", a.k_init)
+    if a.opts.refine == RefineArg::Zoomout {
+        format!("--k-final {}", a.opts.k_final)
+    } else if a.opts.method.is_pipeline() {
+        format!("--k-init {} (2·k_init for the flip check)", a.opts.k_init)
     } else {
-        format!("--k-init {}", a.k_init)
+        format!("--k-init {}", a.opts.k_init)
     }
 }
 
 /// Usage limits of the k options (independent of the meshes): `1 ≤ k_init
 /// ≤ MAX_K_INIT` (the dense-solve limit of the fits), `k_init ≤ k_final ≤
 /// MAX_K`.
-fn check_k_options(a: &MatchArgs) -> Result<()> {
-    let (max, why) = if a.method == MethodArg::Adjoint {
+pub(crate) fn check_k_options(o: &MatchOpts) -> Result<()> {
+    let (max, why) = if o.method == MethodArg::Adjoint {
         (
             MAX_K_INIT_ADJOINT,
             "--method adjoint solves 2·k_init² unknowns densely, six times",
@@ -431,14 +448,14 @@ fn check_k_options(a: &MatchArgs) -> Result<()> {
     } else {
         (MAX_K_INIT, "the cost of the initial fit grows like k_init⁴")
     };
-    if a.k_init == 0 || a.k_init > max {
-        usage!("--k-init {}: must be in 1..={max} ({why})", a.k_init);
+    if o.k_init == 0 || o.k_init > max {
+        usage!("--k-init {}: must be in 1..={max} ({why})", o.k_init);
     }
-    if a.k_final < a.k_init || a.k_final > MAX_K {
+    if o.k_final < o.k_init || o.k_final > MAX_K {
         usage!(
             "--k-final {}: must be in --k-init..={MAX_K} ({}..={MAX_K})",
-            a.k_final,
-            a.k_init
+            o.k_final,
+            o.k_init
         );
     }
     Ok(())

@@ -1,5 +1,6 @@
 //! One module per subcommand.
 pub mod basis;
+pub mod batch;
 pub mod eval;
 pub mod highlight;
 pub mod matching;

@@ -1,5 +1,5 @@
 //! Helpers shared by the `adjmap` integration tests (`hostile.rs`,
-//! `probe.rs`): running the binary with a timeout, snapshots of a working
+//! `probe.rs`, `cli.rs`, `batch.rs`): running the binary with a timeout, snapshots of a working
 //! directory, the exit-code contract check, tiny inputs.
 #![allow(dead_code)]
 
@@ -7,6 +7,19 @@ use assert_cmd::Command;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
+
+/// `adjmap match` options that keep a tiny-fixture match to about a second
+/// (small k, few ZoomOut and evaluation samples).
+pub const SMALL_MATCH_ARGS: &[&str] = &[
+    "--k-init",
+    "10",
+    "--k-final",
+    "30",
+    "--zoomout-samples",
+    "300",
+    "--samples",
+    "200",
+];
 
 pub fn fixture(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -108,6 +108,17 @@ pub fn generalized_eigenvalues(w: &Mat<f64>, mass: &[f64]) -> Vec<f64> {
     v
 }
 
+/// Largest relative error of the eigenvalues `ev[1..9]` (ascending, `ev[0]`
+/// the zero mode) against the unit sphere's `l(l+1)`: 2 (×3), 6 (×5).
+pub fn unit_sphere_spectrum_error(ev: &[f64]) -> f64 {
+    let exact = [2.0, 2.0, 2.0, 6.0, 6.0, 6.0, 6.0, 6.0];
+    exact
+        .iter()
+        .zip(&ev[1..])
+        .map(|(e, l)| (l - e).abs() / e)
+        .fold(0.0, f64::max)
+}
+
 /// Cotangent of the angle between `u` and `v` via `atan2` (independent of the
 /// dot/cross formula used by the crate).
 pub fn cot_by_angle(u: [f64; 3], v: [f64; 3]) -> f64 {

@@ -11,8 +11,10 @@
 
 use crate::convert::{check_indices, gather_rows, lstsq, nn_rows, pointwise_to_fmap};
 use crate::error::{check_finite_mat, FmapError};
+use crate::geodesic::{canonical_seed, fps, Metric};
 use crate::types::{FunctionalMap, PointMap};
 use faer::Par;
+use mesh_io::TriMesh;
 use spectral_basis::LbBasis;
 
 /// Options of [`zoomout_refine`].
@@ -56,6 +58,37 @@ impl ZoomOutOptions {
             step,
             ..Self::default()
         }
+    }
+
+    /// Sets [`Self::samples_x`] / [`Self::samples_y`] to `n` spatial samples
+    /// of each mesh (at least the final size of its side): Euclidean
+    /// farthest-point samples seeded at [`canonical_seed`], so they do not
+    /// depend on vertex order, rotation or scale. A mesh with at most that
+    /// many vertices keeps `None` (all vertices). The one sampler of every
+    /// ZoomOut caller (library pipeline, `adjmap match`).
+    ///
+    /// # Errors
+    /// Those of [`fps`] (an empty mesh).
+    ///
+    /// # Cost
+    /// `O(n · |V|)` per mesh.
+    pub fn with_samples(
+        mut self,
+        mesh_x: &TriMesh,
+        mesh_y: &TriMesh,
+        n: usize,
+    ) -> Result<Self, FmapError> {
+        let pick = |m: &TriMesh, k: usize| -> Result<Option<Vec<u32>>, FmapError> {
+            let s = n.max(k);
+            if s < m.n_vertices() {
+                Ok(Some(fps(m, s, canonical_seed(m), Metric::Euclidean)?))
+            } else {
+                Ok(None)
+            }
+        };
+        self.samples_x = pick(mesh_x, self.k_final_x)?;
+        self.samples_y = pick(mesh_y, self.k_final_y)?;
+        Ok(self)
     }
 }
 
