@@ -32,7 +32,10 @@
 //!   cover + intrinsic Delaunay flips).
 //! - **Point clouds**: [`point_cloud_laplacian`](fn@point_cloud_laplacian)
 //!   builds the same `(W, A)` from points alone (k-nearest-neighbour local
-//!   Delaunay stars in the tangent plane, then the robust Laplacian).
+//!   Delaunay stars in the tangent plane, then the robust Laplacian);
+//!   [`point_cloud_surface`](fn@point_cloud_surface) winds the same stars
+//!   about a consistently oriented normal field into a proxy triangle mesh
+//!   on the points, for the callers that need faces.
 //! - Matrices are `faer::sparse::SparseColMat<usize, f64>`; sizes are
 //!   `n_vertices × n_vertices` unless stated (gradient `3·n_faces ×
 //!   n_vertices`, rows grouped per face `xyz`).
@@ -84,6 +87,7 @@ pub mod lumped_mass;
 pub mod mesh_geometry;
 pub mod normals;
 pub mod point_cloud_laplacian;
+pub mod point_cloud_surface;
 pub mod robust_laplacian;
 mod topology;
 pub mod validate;
@@ -110,6 +114,7 @@ pub use normals::{face_normals, vertex_normals};
 pub use point_cloud_laplacian::{
     point_cloud_laplacian, PointCloudLaplacianOptions, PointCloudOperators, PointCloudReport,
 };
+pub use point_cloud_surface::{point_cloud_surface, PointCloudSurfaceReport};
 pub use robust_laplacian::{
     robust_laplacian, RobustLaplacianOptions, RobustOperators, RobustReport,
 };

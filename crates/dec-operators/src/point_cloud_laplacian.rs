@@ -118,55 +118,9 @@ pub fn point_cloud_laplacian(
     points: &[[f64; 3]],
     opts: &PointCloudLaplacianOptions,
 ) -> Result<PointCloudOperators, DecError> {
-    let n = points.len();
-    if let Some(v) = points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
-        return Err(DecError::NonFiniteCoordinate { vertex: v });
-    }
-    if opts.n_neighbors < 3 || n < 4 {
-        return Err(DecError::InvalidOption {
-            name: if n < 4 {
-                "number of points (at least 4)"
-            } else {
-                "n_neighbors (at least 3)"
-            },
-            value: if n < 4 {
-                n as f64
-            } else {
-                opts.n_neighbors as f64
-            },
-        });
-    }
-    let k = opts.n_neighbors.min(n - 1);
-    let tree = ImmutableKdTree::<f64, 3>::new_from_slice(points).map_err(|e| {
-        DecError::NeighbourSearch {
-            reason: format!("{e:?}"),
-        }
-    })?;
-    let mut faces: Vec<[u32; 3]> = Vec::new();
-    let mut without = 0;
-    let mut neigh: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
-    for (i, p) in points.iter().enumerate() {
-        neigh.clear();
-        let found = tree
-            .query(p)
-            .nearest_n::<SquaredEuclidean<f64>>(
-                NonZero::new(k + 1).unwrap_or(NonZero::<usize>::MIN),
-            )
-            .execute();
-        neigh.extend(
-            found
-                .iter()
-                .map(|r| (r.distance, r.item as usize))
-                .filter(|&(_, j)| j != i),
-        );
-        neigh.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        neigh.truncate(k);
-        let before = faces.len();
-        local_star(points, i, &neigh, &mut faces);
-        if faces.len() == before {
-            without += 1;
-        }
-    }
+    let local = local_triangulations(points, opts.n_neighbors)?;
+    let faces = local.faces;
+    let without = local.n_without;
     let n_triangles = faces.len();
     let soup = TriMesh::new(points.to_vec(), faces);
     let (w, mass, robust) = robust_laplacian_of_copies(
@@ -185,6 +139,91 @@ pub fn point_cloud_laplacian(
     ))
 }
 
+/// The local Delaunay stars of every point (the first half of
+/// [`point_cloud_laplacian`](fn@point_cloud_laplacian), shared with
+/// [`point_cloud_surface`](fn@crate::point_cloud_surface)).
+pub(crate) struct LocalTriangulations {
+    /// Star triangles, centre first, counter-clockwise about `normals[centre]`.
+    pub faces: Vec<[u32; 3]>,
+    /// `faces[star[i]..star[i + 1]]` are the triangles at centre `i`.
+    pub star: Vec<usize>,
+    /// PCA normal per point (sign arbitrary); `None` for a degenerate
+    /// neighbourhood.
+    pub normals: Vec<Option<[f64; 3]>>,
+    /// The `k` nearest neighbours of each point (itself excluded), nearest first.
+    pub neighbors: Vec<Vec<u32>>,
+    /// Points without a triangle at the centre.
+    pub n_without: usize,
+}
+
+/// Validates `points` and `n_neighbors` and computes the local
+/// triangulations (see [`point_cloud_laplacian`](fn@point_cloud_laplacian)).
+///
+/// # Errors
+/// As [`point_cloud_laplacian`](fn@point_cloud_laplacian) before the
+/// robust Laplacian.
+pub(crate) fn local_triangulations(
+    points: &[[f64; 3]],
+    n_neighbors: usize,
+) -> Result<LocalTriangulations, DecError> {
+    let n = points.len();
+    if let Some(v) = points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+        return Err(DecError::NonFiniteCoordinate { vertex: v });
+    }
+    if n_neighbors < 3 || n < 4 {
+        return Err(DecError::InvalidOption {
+            name: if n < 4 {
+                "number of points (at least 4)"
+            } else {
+                "n_neighbors (at least 3)"
+            },
+            value: if n < 4 { n as f64 } else { n_neighbors as f64 },
+        });
+    }
+    let k = n_neighbors.min(n - 1);
+    let tree = ImmutableKdTree::<f64, 3>::new_from_slice(points).map_err(|e| {
+        DecError::NeighbourSearch {
+            reason: format!("{e:?}"),
+        }
+    })?;
+    let mut out = LocalTriangulations {
+        faces: Vec::new(),
+        star: Vec::with_capacity(n + 1),
+        normals: Vec::with_capacity(n),
+        neighbors: Vec::with_capacity(n),
+        n_without: 0,
+    };
+    out.star.push(0);
+    let mut neigh: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
+    for (i, p) in points.iter().enumerate() {
+        neigh.clear();
+        let found = tree
+            .query(p)
+            .nearest_n::<SquaredEuclidean<f64>>(
+                NonZero::new(k + 1).unwrap_or(NonZero::<usize>::MIN),
+            )
+            .execute();
+        neigh.extend(
+            found
+                .iter()
+                .map(|r| (r.distance, r.item as usize))
+                .filter(|&(_, j)| j != i),
+        );
+        neigh.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        neigh.truncate(k);
+        let before = out.faces.len();
+        let normal = local_star(points, i, &neigh, &mut out.faces);
+        if out.faces.len() == before {
+            out.n_without += 1;
+        }
+        out.star.push(out.faces.len());
+        out.normals.push(normal);
+        out.neighbors
+            .push(neigh.iter().map(|&(_, j)| j as u32).collect());
+    }
+    Ok(out)
+}
+
 /// An edge `(a, b)` of the dual hull whose triangle with the origin has
 /// `|a × b| ≤ COLLINEAR_TOL·|a||b|` (an angle below ~1e-9 rad at the centre,
 /// i.e. the centre on a straight boundary up to round-off) gives no
@@ -192,12 +231,18 @@ pub fn point_cloud_laplacian(
 const COLLINEAR_TOL: f64 = 1e-9;
 
 /// Appends the Delaunay triangles at `points[i]` of its projected
-/// neighbourhood `neigh` (`(squared distance, index)`) to `faces`.
-fn local_star(points: &[[f64; 3]], i: usize, neigh: &[(f64, usize)], faces: &mut Vec<[u32; 3]>) {
+/// neighbourhood `neigh` (`(squared distance, index)`) to `faces`,
+/// counter-clockwise about the returned PCA normal (`None`: degenerate
+/// neighbourhood, no triangles).
+fn local_star(
+    points: &[[f64; 3]],
+    i: usize,
+    neigh: &[(f64, usize)],
+    faces: &mut Vec<[u32; 3]>,
+) -> Option<[f64; 3]> {
     let c = points[i];
-    let Some((e1, e2)) = tangent_frame(points, c, neigh) else {
-        return;
-    };
+    let (e1, e2) = tangent_frame(points, c, neigh)?;
+    let normal = cross(e1, e2);
     // projected neighbours and their polar duals a = 2q/|q|²
     let mut duals: Vec<([f64; 2], usize)> = Vec::with_capacity(neigh.len() + 1);
     let scale = neigh
@@ -213,13 +258,13 @@ fn local_star(points: &[[f64; 3]], i: usize, neigh: &[(f64, usize)], faces: &mut
         }
     }
     if duals.len() < 2 {
-        return;
+        return Some(normal);
     }
     duals.push(([0.0, 0.0], usize::MAX)); // the centre's own dual: the origin
     let hull = convex_hull(&mut duals);
     let m = hull.len();
     if m < 3 {
-        return;
+        return Some(normal);
     }
     for t in 0..m {
         let (a, b) = (hull[t], hull[(t + 1) % m]);
@@ -237,6 +282,7 @@ fn local_star(points: &[[f64; 3]], i: usize, neigh: &[(f64, usize)], faces: &mut
         // counter-clockwise in the tangent frame
         faces.push([i as u32, a.1 as u32, b.1 as u32]);
     }
+    Some(normal)
 }
 
 /// An orthonormal basis of the tangent plane at `c`: the two largest
