@@ -14,8 +14,12 @@
 //! ```
 //!
 //! Variant specs (`+` joins items): `rot`, `permute`, `scale:S`,
-//! `remesh:N`, `aniso:R[@N]`, `decimate:N`, `noise:F`, `nonmanifold:K`
-//! (see [`VariantSpec::parse_short`]). The variants are written by the same
+//! `remesh:N`, `aniso:R[@N]`, `decimate:N`, `noise:F`, `nonmanifold:K`,
+//! `cloud` (see [`VariantSpec::parse_short`]). A `cloud` variant is matched
+//! as point clouds (`clouds/<name>.xyz`: `adjmap match` picks the
+//! point-cloud Laplacian and evaluates on the k-NN graph, reported as
+//! `variant_graph_error`), and its map is then evaluated exactly on the
+//! variant's meshes by `adjmap eval` (`variant_error`). The variants are written by the same
 //! code as `cargo xtask variants` into `WORK/<dataset>/<label>/`, in the
 //! dataset's layout, and re-detected from there. The binary is
 //! `target/release/adjmap` (built with cargo if missing; `--adjmap` to
@@ -26,8 +30,9 @@
 //! original error, the variant error and the change, the command's
 //! warnings and seconds; per variant and overall the largest |change|,
 //! the number of changes above 0.002 and of failures (error above 0.1 or
-//! the command failing), and the ground-truth transport distance (the
-//! error floor a re-tessellation adds; docs/VARIANTS.md).
+//! the command failing), the mean original and variant errors and their
+//! ratio, and the ground-truth transport distance (the error floor a
+//! re-tessellation adds; docs/VARIANTS.md).
 
 use crate::protocol::dataset::{detect, Dataset, Layout};
 use crate::protocol::pairs::select_pairs;
@@ -104,10 +109,12 @@ impl Side {
     }
 }
 
-/// A mesh and its `.vts` ground-truth file.
+/// A mesh, the file `adjmap match` reads for it (the mesh, or its point
+/// cloud for a `cloud` variant) and its `.vts` ground-truth file.
 #[derive(Clone, Debug)]
 struct Shape {
     mesh: PathBuf,
+    input: PathBuf,
     vts: PathBuf,
 }
 
@@ -127,7 +134,12 @@ struct Job {
 /// Result of one `adjmap match` run.
 #[derive(Clone, Debug, serde::Serialize)]
 struct Run {
+    /// Mean geodesic error, exact (for a map between point clouds: of the
+    /// map evaluated on the clouds' meshes by `adjmap eval`).
     error: Option<f64>,
+    /// For a map onto a point cloud: the error `adjmap match` reported
+    /// itself, with k-NN graph geodesics on the target cloud (approximate).
+    graph_error: Option<f64>,
     seconds: f64,
     failure: Option<String>,
     warnings: Vec<String>,
@@ -172,6 +184,7 @@ fn run_json(bin: &Path, args: &[std::ffi::OsString]) -> Run {
         Err(e) => {
             return Run {
                 error: None,
+                graph_error: None,
                 seconds,
                 failure: Some(format!("cannot run {}: {e}", bin.display())),
                 warnings: Vec::new(),
@@ -192,6 +205,7 @@ fn run_json(bin: &Path, args: &[std::ffi::OsString]) -> Run {
             .unwrap_or("");
         return Run {
             error: None,
+            graph_error: None,
             seconds,
             failure: Some(format!("exit {:?}: {last}", out.status.code())),
             warnings,
@@ -202,6 +216,7 @@ fn run_json(bin: &Path, args: &[std::ffi::OsString]) -> Run {
         .and_then(|v| v["mean_geodesic_error"].as_f64());
     Run {
         error: err,
+        graph_error: None,
         seconds,
         failure: err
             .is_none()
@@ -215,8 +230,8 @@ fn match_args(cache: &Path, samples: usize, job: &Job) -> Vec<std::ffi::OsString
     let mut a: Vec<std::ffi::OsString> = vec!["--quiet".into(), "--json".into(), "--cache".into()];
     a.push(cache.into());
     a.push("match".into());
-    a.push(job.src.mesh.clone().into());
-    a.push(job.tgt.mesh.clone().into());
+    a.push(job.src.input.clone().into());
+    a.push(job.tgt.input.clone().into());
     a.push("-o".into());
     a.push(job.out.clone().into());
     a.push("--gt-vts".into());
@@ -285,6 +300,7 @@ fn run_all(
         .map(|r| {
             r.unwrap_or(Run {
                 error: None,
+                graph_error: None,
                 seconds: 0.0,
                 failure: Some("not run".into()),
                 warnings: Vec::new(),
@@ -327,8 +343,14 @@ fn checked_compose(first: &[u32], second: &[u32]) -> Result<Vec<u32>> {
 }
 
 /// The shapes `names` of `ds` with their ground-truth files (identity
-/// ground truth: identity `.vts` written into `gt_dir`).
-fn shapes_of(ds: &Dataset, names: &[String], gt_dir: &Path) -> Result<Vec<Shape>> {
+/// ground truth: identity `.vts` written into `gt_dir`); with `clouds`,
+/// `adjmap match` reads `clouds/<name>.xyz` instead of the mesh.
+fn shapes_of(
+    ds: &Dataset,
+    names: &[String],
+    gt_dir: &Path,
+    clouds: Option<&Path>,
+) -> Result<Vec<Shape>> {
     names
         .iter()
         .map(|n| {
@@ -350,6 +372,10 @@ fn shapes_of(ds: &Dataset, names: &[String], gt_dir: &Path) -> Result<Vec<Shape>
             };
             Ok(Shape {
                 mesh: s.mesh.clone(),
+                input: match clouds {
+                    Some(c) => c.join(format!("{n}.xyz")),
+                    None => s.mesh.clone(),
+                },
                 vts,
             })
         })
@@ -383,7 +409,7 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
     which.dedup();
     let names: Vec<String> = which.iter().map(|&i| ds.shapes[i].name.clone()).collect();
     let work = a.work.join(&ds.name);
-    let originals = shapes_of(&ds, &names, &work.join("identity-gt"))?;
+    let originals = shapes_of(&ds, &names, &work.join("identity-gt"), None)?;
     let shape = |list: &[Shape], i: usize| -> Shape {
         let k = which.iter().position(|&w| w == i).unwrap_or(0);
         list[k].clone()
@@ -402,7 +428,13 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         );
         let manifest = write_variant_dataset(&ds, &a.data, spec, &which, &dir)?;
         let vds = detect(&dir).with_context(|| format!("re-reading {}", dir.display()))?;
-        variant_shapes.push(shapes_of(&vds, &names, &dir.join("identity-gt"))?);
+        let clouds = spec.cloud.then(|| dir.join(crate::variants::CLOUD_DIR));
+        variant_shapes.push(shapes_of(
+            &vds,
+            &names,
+            &dir.join("identity-gt"),
+            clouds.as_deref(),
+        )?);
         let transport: Vec<f64> = manifest["shapes"]
             .as_array()
             .map(|v| {
@@ -483,12 +515,42 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         .iter()
         .map(|j| {
             (
-                format!("match {} → {}", j.src.mesh.display(), j.tgt.mesh.display()),
+                format!(
+                    "match {} → {}",
+                    j.src.input.display(),
+                    j.tgt.input.display()
+                ),
                 match_args(&a.cache, a.samples, j),
             )
         })
         .collect();
-    let results = run_all(&bin, &matches, a.threads)?;
+    let mut results = run_all(&bin, &matches, a.threads)?;
+    // maps between point clouds: the exact error of the map on the
+    // clouds' meshes (point i = vertex i); match's own is on the k-NN graph
+    let clouds: Vec<usize> = (0..jobs.len())
+        .filter(|&k| {
+            let j = &jobs[k];
+            (j.src.input != j.src.mesh || j.tgt.input != j.tgt.mesh) && results[k].error.is_some()
+        })
+        .collect();
+    let exact_evals: Vec<(String, Vec<std::ffi::OsString>)> = clouds
+        .iter()
+        .map(|&k| {
+            let j = &jobs[k];
+            (
+                format!("eval cloud map on the meshes, {}", j.out.display()),
+                eval_args(a.samples, j, &j.out.join("map.txt")),
+            )
+        })
+        .collect();
+    for (&k, exact) in clouds.iter().zip(run_all(&bin, &exact_evals, a.threads)?) {
+        let r = &mut results[k];
+        r.graph_error = r.error;
+        r.error = exact.error;
+        if let Some(f) = exact.failure {
+            r.failure = Some(format!("exact evaluation: {f}"));
+        }
+    }
     // the original map carried to each variant pair: the error floor of
     // the ground-truth transport (0 for rigid, scale and order variants)
     let mut evals = Vec::new();
@@ -601,6 +663,7 @@ fn build_report(
                     "src": ds.shapes[i].name, "tgt": ds.shapes[j].name,
                     "variant": spec, "side": side,
                     "original_error": e0, "variant_error": e1, "change": change,
+                    "variant_graph_error": r.and_then(|r| r.graph_error),
                     "transported_original_error": floor,
                     "matcher_change": matcher_change,
                     "failed": failed,
@@ -624,9 +687,23 @@ fn build_report(
     let variants: Vec<Value> = specs
         .iter()
         .enumerate()
-        .map(|(vi, _)| {
+        .map(|(vi, spec)| {
             let (m, over, fail, n, mm, mover) = per_variant[vi];
             let mut v = variant_info[vi].clone();
+            // mean errors over the runs where both the original and the
+            // variant have one, and their ratio (the point-cloud criterion)
+            let both: Vec<(f64, f64)> = rows
+                .iter()
+                .filter(|r| r["variant"].as_str() == Some(spec.as_str()))
+                .filter_map(|r| Some((r["original_error"].as_f64()?, r["variant_error"].as_f64()?)))
+                .collect();
+            let mean = |f: fn(&(f64, f64)) -> f64| {
+                (!both.is_empty()).then(|| both.iter().map(f).sum::<f64>() / both.len() as f64)
+            };
+            let (mo, mv) = (mean(|p| p.0), mean(|p| p.1));
+            v["mean_original_error"] = json!(mo);
+            v["mean_variant_error"] = json!(mv);
+            v["error_ratio"] = json!(mo.zip(mv).map(|(o, e)| e / o));
             v["runs"] = json!(n);
             v["max_abs_change"] = json!(m);
             v["changes_over_bound"] = json!(over);
@@ -706,6 +783,15 @@ fn print_table(report: &Value) {
             signed(&r["change"]),
             f(&r["transported_original_error"]),
             signed(&r["matcher_change"]),
+        );
+    }
+    for v in report["variants"].as_array().into_iter().flatten() {
+        eprintln!(
+            "variant {}: mean error {} (originals {}), ratio {}",
+            v["spec"].as_str().unwrap_or(""),
+            f(&v["mean_variant_error"]),
+            f(&v["mean_original_error"]),
+            f(&v["error_ratio"]),
         );
     }
     let s = &report["summary"];

@@ -7,7 +7,7 @@
 //! ```text
 //! cargo xtask variants --data DIR --out target/variants/NAME
 //!     [--remesh N] [--anisotropic RATIO] [--decimate N] [--noise F]
-//!     [--nonmanifold K] [--permute] [--rotate] [--scale S] [--seed S]
+//!     [--nonmanifold K] [--permute] [--rotate] [--scale S] [--cloud] [--seed S]
 //!     [--shapes a,b,…] [--threads T]
 //! ```
 //!
@@ -20,7 +20,11 @@
 //! 3. `--nonmanifold K`: K fin triangles glued onto edges;
 //! 4. `--permute`: random vertex order;
 //! 5. `--rotate`: a random rotation (uniform on SO(3)) about the origin;
-//! 6. `--scale S`: uniform scale.
+//! 6. `--scale S`: uniform scale;
+//! 7. `--cloud`: the result's vertices are also written as a point cloud,
+//!    `clouds/<name>.xyz` (point `i` = vertex `i`, so the ground truth and
+//!    transport maps hold for it too; the meshes stay, for exact
+//!    evaluation of maps between the clouds).
 //!
 //! Randomness is seeded per shape by `--seed` and the shape's name
 //! (FNV-1a), so every shape gets its own rotation and the output is
@@ -48,6 +52,10 @@ use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+/// Folder of a variants dataset that holds the point clouds of a `cloud`
+/// variant (`<name>.xyz`, point `i` = vertex `i` of the variant mesh).
+pub const CLOUD_DIR: &str = "clouds";
+
 /// What to do to every shape (see the module docs for the order).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
 pub struct VariantSpec {
@@ -68,6 +76,9 @@ pub struct VariantSpec {
     pub rotate: bool,
     /// Uniform scale factor.
     pub scale: Option<f64>,
+    /// Also write the variant's vertices as a point cloud
+    /// (`clouds/<name>.xyz`, no faces, vertex order).
+    pub cloud: bool,
     /// Base seed.
     pub seed: u64,
 }
@@ -75,7 +86,7 @@ pub struct VariantSpec {
 impl VariantSpec {
     /// Parses a short spec: `+`-joined items `rot`, `permute`,
     /// `scale:S`, `remesh:N`, `aniso:R` (or `aniso:R@N`), `decimate:N`,
-    /// `noise:F`, `nonmanifold:K` — e.g. `aniso:3+nonmanifold:3`.
+    /// `noise:F`, `nonmanifold:K`, `cloud` — e.g. `aniso:3+nonmanifold:3`.
     ///
     /// # Errors
     /// Unknown items or unparsable numbers, naming the item.
@@ -105,6 +116,7 @@ impl VariantSpec {
                 "decimate" => v.decimate = Some(count("vertices")?),
                 "noise" => v.noise = Some(num("fraction of the mean edge")?),
                 "nonmanifold" | "nm" => v.nonmanifold = Some(count("fins")?),
+                "cloud" => v.cloud = true,
                 "aniso" | "anisotropic" => {
                     let (r, n) = val.split_once('@').unwrap_or((val, ""));
                     v.anisotropic = Some(r.parse::<f64>().with_context(|| {
@@ -117,7 +129,7 @@ impl VariantSpec {
                     }
                 }
                 _ => bail!(
-                    "variant `{s}`: unknown item `{item}` (known: rot, permute, scale:S, remesh:N, aniso:R[@N], decimate:N, noise:F, nonmanifold:K)"
+                    "variant `{s}`: unknown item `{item}` (known: rot, permute, scale:S, remesh:N, aniso:R[@N], decimate:N, noise:F, nonmanifold:K, cloud)"
                 ),
             }
         }
@@ -188,6 +200,9 @@ impl VariantSpec {
         }
         if let Some(s) = self.scale {
             parts.push(format!("scale-{s}"));
+        }
+        if self.cloud {
+            parts.push("cloud".into());
         }
         if parts.is_empty() {
             parts.push("identity".into());
@@ -307,7 +322,17 @@ pub fn make_variant(mesh: &TriMesh, spec: &VariantSpec, seed: u64) -> Result<Sha
         let s = op_seed(seed, 2);
         let before = cur.n_vertices();
         let before_faces = cur.n_faces();
-        cur = remesh::add_fins(&cur, k, s);
+        // one call keeps its fins apart (at most ~4.4 % of the edges of a
+        // FAUST-style mesh); further calls, each seeded anew, add the rest
+        let mut round = 0;
+        while cur.n_faces() - before_faces < k {
+            let had = cur.n_faces();
+            cur = remesh::add_fins(&cur, k - (had - before_faces), op_seed(s, round));
+            round += 1;
+            if cur.n_faces() == had {
+                break;
+            }
+        }
         // fin apex → the source vertex of the edge's first endpoint
         for f in &cur.faces[before_faces..] {
             to_source.push(to_source[f[0] as usize]);
@@ -491,6 +516,15 @@ pub fn write_variant_dataset(
                 Layout::Identity => gt(None, ".vts", "vts")?,
             }
             record["output_mesh"] = file_digest(&out_mesh)?;
+            if spec.cloud {
+                let cdir = partial.join(CLOUD_DIR);
+                std::fs::create_dir_all(&cdir)?;
+                let out_cloud = cdir.join(format!("{}.xyz", s.name));
+                let points = TriMesh::new(v.mesh.positions.clone(), Vec::new());
+                mesh_io::write_mesh(&out_cloud, &points)
+                    .with_context(|| format!("writing {}", out_cloud.display()))?;
+                record["output_cloud"] = file_digest(&out_cloud)?;
+            }
             // the vertex maps themselves (0-based, one line per vertex)
             let tdir = partial.join("transport");
             std::fs::create_dir_all(&tdir)?;
@@ -602,6 +636,10 @@ struct Args {
     /// Uniform scale factor.
     #[arg(long, value_name = "S")]
     scale: Option<f64>,
+    /// Also write each variant as a point cloud: `clouds/<name>.xyz` (its
+    /// vertices in order, no faces); the meshes stay for exact evaluation.
+    #[arg(long)]
+    cloud: bool,
     /// Base seed (mixed with each shape's name).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -625,6 +663,7 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
         permute: a.permute,
         rotate: a.rotate,
         scale: a.scale,
+        cloud: a.cloud,
         seed: a.seed,
     };
     spec.check()?;

@@ -121,6 +121,30 @@ pub enum RefineArg {
     None,
 }
 
+/// Discrete Laplacian of the eigenbases.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LaplacianArg {
+    /// Cotangent for manifold meshes and meshes with at most 1 % non-manifold
+    /// edges, robust above, the point-cloud Laplacian for point clouds (a
+    /// note says which, when it is not cotangent).
+    Auto,
+    /// Cotangent Laplacian (refuses point clouds and meshes with more than
+    /// 1 % non-manifold edges).
+    Cotan,
+    /// Robust Laplacian (Sharp & Crane 2020: tufted cover + intrinsic
+    /// Delaunay) for any mesh; the point-cloud Laplacian for point clouds.
+    Robust,
+}
+
+/// Denoising of point clouds.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CloudSmoothingArg {
+    /// One moving-least-squares projection onto local quadrics.
+    Mls,
+    /// The points as given.
+    None,
+}
+
 /// Pointwise recovery.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RecoveryArg {
@@ -150,9 +174,10 @@ pub struct GtArgs {
 /// `adjmap match`.
 #[derive(Args, Debug)]
 pub struct MatchArgs {
-    /// Source mesh (OFF, OBJ, PLY, glTF).
+    /// Source mesh or point cloud (OFF, OBJ, PLY, glTF, XYZ; a file without
+    /// faces is a point cloud).
     pub src: PathBuf,
-    /// Target mesh.
+    /// Target mesh or point cloud.
     pub tgt: PathBuf,
     /// Output directory (created).
     #[arg(short, long)]
@@ -183,6 +208,15 @@ pub struct MatchOpts {
     /// Farthest-point samples per shape used by ZoomOut (0 = all vertices).
     #[arg(long, default_value_t = 1000, allow_negative_numbers = true)]
     pub zoomout_samples: usize,
+    /// Laplacian of the eigenbases.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub laplacian: LaplacianArg,
+    /// Denoising of point clouds before their Laplacian: `mls` moves each
+    /// point onto the least-squares quadric of its 30 nearest neighbours
+    /// (the map still indexes the points as given); `none` (default) uses
+    /// them as is. See docs/CLI.md for what it does and does not fix.
+    #[arg(long, value_enum, default_value = "none")]
+    pub cloud_smoothing: CloudSmoothingArg,
     /// Landmark pairs: text file with lines `src_vertex tgt_vertex` (0-based).
     #[arg(long)]
     pub landmarks: Option<PathBuf>,
@@ -351,11 +385,17 @@ pub struct HighlightArgs {
 /// `adjmap basis`.
 #[derive(Args, Debug)]
 pub struct BasisArgs {
-    /// Mesh.
+    /// Mesh or point cloud.
     pub mesh: PathBuf,
     /// Number of eigenpairs.
     #[arg(short, long, default_value_t = 100, allow_negative_numbers = true)]
     pub k: usize,
+    /// Laplacian.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub laplacian: LaplacianArg,
+    /// Denoising of a point cloud (as `adjmap match --cloud-smoothing`).
+    #[arg(long, value_enum, default_value = "none")]
+    pub cloud_smoothing: CloudSmoothingArg,
 }
 
 /// `adjmap validate`.

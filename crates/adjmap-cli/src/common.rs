@@ -2,16 +2,17 @@
 //! map/function/ground-truth readers and progress spinners.
 
 use anyhow::{bail, Context, Result};
+use dec_operators::PointCloudLaplacianOptions;
 use faer::Par;
 use fmap_core::eval::GroundTruth;
 use fmap_core::PointMap;
 use indicatif::{ProgressBar, ProgressStyle};
 use mesh_io::TriMesh;
-use spectral_basis::{BasisCache, BasisOptions, ConvergenceReport, LbBasis};
+use spectral_basis::{BasisCache, BasisOptions, ConvergenceReport, Laplacian, LbBasis};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use crate::args::{Cli, GtArgs};
+use crate::args::{Cli, CloudSmoothingArg, GtArgs, LaplacianArg};
 
 /// Error of a failed write to stdout (see `outln!`).
 #[derive(Debug)]
@@ -88,31 +89,83 @@ pub fn spinner(cli: &Cli, msg: impl Into<String>) -> ProgressBar {
     pb
 }
 
-/// Largest fraction of non-manifold edges [`load_mesh`] accepts (with a warning).
+/// Largest fraction of non-manifold edges [`load_mesh`] and the cotangent
+/// Laplacian accept (with a warning); above it `--laplacian auto` switches
+/// to the robust Laplacian.
 pub const NON_MANIFOLD_TOLERANCE: f64 = 0.01;
 
-/// Reads a mesh and rejects what the numerics cannot handle, naming the file
-/// and the fix: non-finite coordinates, more than 1 % non-manifold edges,
-/// degenerate faces, unreferenced vertices, meshes without faces.
+/// What an input file holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ShapeKind {
+    /// A triangle mesh.
+    Mesh,
+    /// Points without faces.
+    PointCloud,
+}
+
+/// An input of `match`, `eval` and `basis`, loaded and checked.
+#[derive(Clone, Debug)]
+pub struct LoadedShape {
+    /// The mesh; for a point cloud its oriented proxy triangulation on the
+    /// points (vertex `i` = point `i` in file order,
+    /// `dec_operators::point_cloud_surface`), for the stages that need
+    /// faces (orientation term, orientation check, pictures).
+    pub mesh: TriMesh,
+    /// Mesh or point cloud.
+    pub kind: ShapeKind,
+    /// The Laplacian of its eigenbasis (`Robust` for a point cloud means
+    /// the point-cloud Laplacian).
+    pub laplacian: Laplacian,
+}
+
+impl LoadedShape {
+    /// `"cotan"`, `"robust"` or `"point-cloud"`, for reports.
+    pub fn laplacian_name(&self) -> &'static str {
+        match (self.kind, self.laplacian) {
+            (ShapeKind::PointCloud, _) => "point-cloud",
+            (_, Laplacian::Robust) => "robust",
+            _ => "cotan",
+        }
+    }
+}
+
+/// Reads a mesh for the commands that need a manifold-enough triangle mesh
+/// (`eval` on meshes, `transfer`): [`load_shape`] with `--laplacian cotan`
+/// rules, a point cloud refused.
 pub fn load_mesh(path: &Path) -> Result<TriMesh> {
-    let mesh = mesh_io::read_mesh(path).context("cannot read mesh")?;
+    Ok(load_shape(path, LaplacianArg::Cotan, CloudSmoothingArg::None, false)?.mesh)
+}
+
+/// Reads a mesh or a point cloud (a file without faces) and rejects what
+/// the numerics cannot handle, naming the file and the fix: non-finite
+/// coordinates, degenerate faces, unreferenced vertices; with
+/// `LaplacianArg::Cotan` also point clouds and meshes with more than 1 %
+/// non-manifold edges. `Auto` picks the robust Laplacian for those meshes
+/// and the point-cloud Laplacian (plus an oriented proxy triangulation)
+/// for point clouds, with a note on stderr unless `quiet`. A point cloud's
+/// points are first denoised as `smoothing` says
+/// (`dec_operators::mls_project`); its `mesh` then has the denoised
+/// positions.
+pub fn load_shape(
+    path: &Path,
+    laplacian: LaplacianArg,
+    smoothing: CloudSmoothingArg,
+    quiet: bool,
+) -> Result<LoadedShape> {
+    let shape = mesh_io::read_shape(path).context("cannot read mesh")?;
+    let mesh = match shape {
+        mesh_io::Shape::Mesh(m) => m,
+        mesh_io::Shape::Cloud(pc) => {
+            return load_cloud(path, pc.positions, laplacian, smoothing, quiet)
+        }
+    };
     let r = mesh_io::validate(&mesh);
     let fix = "run `adjmap validate --fix` to write a cleaned copy";
-    if mesh.n_faces() == 0 {
-        bail!("{}: mesh has no faces", path.display());
-    }
-    if r.non_finite_vertices > 0 {
-        let first = mesh
-            .positions
-            .iter()
-            .position(|p| p.iter().any(|v| !v.is_finite()))
-            .unwrap_or(0);
-        bail!(
-            "{}: {} vertices with NaN/infinite coordinates (first: vertex {first}); fix the file",
-            path.display(),
-            r.non_finite_vertices
-        );
-    }
+    check_finite(path, &mesh.positions, r.non_finite_vertices)?;
+    let mut chosen = match laplacian {
+        LaplacianArg::Robust => Laplacian::Robust,
+        _ => Laplacian::Cotan,
+    };
     if r.non_manifold_edges > 0 || r.non_manifold_vertices > 0 {
         let first = first_non_manifold_edge(&mesh)
             .map(|(a, b)| format!(" (first at vertices {a}, {b})"))
@@ -125,14 +178,32 @@ pub fn load_mesh(path: &Path) -> Result<TriMesh> {
         );
         // A few isolated defects (real scans, e.g. SCAPE_a has 2 in ~19k
         // edges) leave the cotan Laplacian well defined: warn and go on.
-        // More than NON_MANIFOLD_TOLERANCE of the edges: refuse.
-        if r.non_manifold_edges as f64 > NON_MANIFOLD_TOLERANCE * r.n_edges.max(1) as f64 {
-            bail!("{msg}; run `adjmap validate {}` for the full report and repair the mesh (`--fix` removes duplicates and degenerate faces)", path.display());
+        // More than NON_MANIFOLD_TOLERANCE of the edges: the robust one.
+        let many = r.non_manifold_edges as f64 > NON_MANIFOLD_TOLERANCE * r.n_edges.max(1) as f64;
+        match (laplacian, many) {
+            (LaplacianArg::Cotan, true) => bail!(
+                "{msg}; the cotangent Laplacian needs a nearly manifold mesh: use --laplacian robust (or auto), or run `adjmap validate {}` for the full report and repair the mesh",
+                path.display()
+            ),
+            (LaplacianArg::Auto, true) => {
+                chosen = Laplacian::Robust;
+                if !quiet {
+                    eprintln!(
+                        "note: {msg} (more than {}% of the edges): using the robust Laplacian (tufted cover + intrinsic Delaunay)",
+                        NON_MANIFOLD_TOLERANCE * 100.0
+                    );
+                }
+            }
+            (LaplacianArg::Robust, _) => {}
+            (_, false) => {
+                if !quiet {
+                    eprintln!(
+                        "warning: {msg}; continuing (below {}% of the edges)",
+                        NON_MANIFOLD_TOLERANCE * 100.0
+                    );
+                }
+            }
         }
-        eprintln!(
-            "warning: {msg}; continuing (below {}% of the edges)",
-            NON_MANIFOLD_TOLERANCE * 100.0
-        );
     }
     if r.degenerate_faces.repeated_index > 0 || r.degenerate_faces.zero_area > 0 {
         bail!(
@@ -148,7 +219,78 @@ pub fn load_mesh(path: &Path) -> Result<TriMesh> {
             r.unreferenced_vertices
         );
     }
-    Ok(mesh)
+    Ok(LoadedShape {
+        mesh,
+        kind: ShapeKind::Mesh,
+        laplacian: chosen,
+    })
+}
+
+/// Neighbours of the point-cloud denoising (as of the point-cloud
+/// Laplacian's local triangulations).
+pub const CLOUD_NEIGHBORS: usize = 30;
+
+/// The point-cloud branch of [`load_shape`].
+fn load_cloud(
+    path: &Path,
+    points: Vec<[f64; 3]>,
+    laplacian: LaplacianArg,
+    smoothing: CloudSmoothingArg,
+    quiet: bool,
+) -> Result<LoadedShape> {
+    let n = points.len();
+    if laplacian == LaplacianArg::Cotan {
+        bail!(
+            "{}: a point cloud ({n} points, no faces): the cotangent Laplacian and this command need a triangle mesh (`adjmap match`, `basis` and `eval` take point clouds with --laplacian auto or robust)",
+            path.display()
+        );
+    }
+    let bad = points
+        .iter()
+        .filter(|p| p.iter().any(|v| !v.is_finite()))
+        .count();
+    check_finite(path, &points, bad)?;
+    let points = match smoothing {
+        CloudSmoothingArg::Mls => dec_operators::mls_project(&points, CLOUD_NEIGHBORS)
+            .with_context(|| format!("{}: point cloud smoothing", path.display()))?,
+        CloudSmoothingArg::None => points,
+    };
+    let (mesh, rep) =
+        dec_operators::point_cloud_surface(&points, &PointCloudLaplacianOptions::default())
+            .with_context(|| format!("{}: point cloud", path.display()))?;
+    if !quiet {
+        eprintln!(
+            "note: {}: point cloud ({n} points): point-cloud Laplacian (k-NN local triangulations); an oriented proxy triangulation ({} triangles, {} components{}) for the orientation stages",
+            path.display(),
+            rep.n_faces,
+            rep.n_components,
+            if rep.n_points_without_triangles > 0 {
+                format!(", {} points without a triangle", rep.n_points_without_triangles)
+            } else {
+                String::new()
+            }
+        );
+    }
+    Ok(LoadedShape {
+        mesh,
+        kind: ShapeKind::PointCloud,
+        laplacian: Laplacian::Robust,
+    })
+}
+
+/// Refuses `bad > 0` non-finite vertices, naming the first.
+fn check_finite(path: &Path, positions: &[[f64; 3]], bad: usize) -> Result<()> {
+    if bad > 0 {
+        let first = positions
+            .iter()
+            .position(|p| p.iter().any(|v| !v.is_finite()))
+            .unwrap_or(0);
+        bail!(
+            "{}: {bad} vertices with NaN/infinite coordinates (first: vertex {first}); fix the file",
+            path.display()
+        );
+    }
+    Ok(())
 }
 
 /// First undirected edge with more than two incident faces, by smallest key.
@@ -162,13 +304,23 @@ fn first_non_manifold_edge(mesh: &TriMesh) -> Option<(u32, u32)> {
     count.into_iter().find(|(_, c)| *c > 2).map(|(e, _)| e)
 }
 
-/// The first `k` LB eigenpairs of `mesh` (cached unless `--no-cache`).
+/// The first `k` LB eigenpairs of `shape` with its Laplacian (cached
+/// unless `--no-cache`); a point cloud's come from the point-cloud
+/// Laplacian of its points, not from the proxy triangulation.
 pub fn basis(
     cli: &Cli,
-    mesh: &TriMesh,
+    shape: &LoadedShape,
     path: &Path,
     k: usize,
 ) -> Result<(LbBasis, ConvergenceReport)> {
+    let cloud;
+    let mesh = match shape.kind {
+        ShapeKind::Mesh => &shape.mesh,
+        ShapeKind::PointCloud => {
+            cloud = TriMesh::new(shape.mesh.positions.clone(), Vec::new());
+            &cloud
+        }
+    };
     if k > mesh.n_vertices() {
         bail!(
             "{}: k = {k} eigenpairs requested but the mesh has {} vertices; lower k",
@@ -177,7 +329,8 @@ pub fn basis(
         );
     }
     // Default options (sequential, bitwise deterministic) so cache keys agree with xtask.
-    let opts = BasisOptions::default();
+    let mut opts = BasisOptions::default();
+    opts.laplacian = shape.laplacian;
     let r = if cli.no_cache {
         spectral_basis::compute_basis(mesh, k, &opts)
     } else {

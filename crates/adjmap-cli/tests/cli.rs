@@ -447,10 +447,10 @@ fn bad_input_exit_codes_and_messages() {
     let nm = write(tmp.path(), "nm.off", NON_MANIFOLD);
     run_match(
         &nm,
-        &[],
+        &["--laplacian", "cotan"],
         &[
             "nm.off: 1 non-manifold edges (first at vertices 0, 1)",
-            "for the full report and repair the mesh",
+            "use --laplacian robust",
         ],
     );
     let short_gt = identity_map(tmp.path(), 100).display().to_string();

@@ -35,7 +35,9 @@
 //!   Delaunay stars in the tangent plane, then the robust Laplacian);
 //!   [`point_cloud_surface`](fn@point_cloud_surface) winds the same stars
 //!   about a consistently oriented normal field into a proxy triangle mesh
-//!   on the points, for the callers that need faces.
+//!   on the points, for the callers that need faces;
+//!   [`mls_project`](fn@mls_project) denoises a scan first (each point onto
+//!   the least-squares quadric of its neighbourhood).
 //! - Matrices are `faer::sparse::SparseColMat<usize, f64>`; sizes are
 //!   `n_vertices × n_vertices` unless stated (gradient `3·n_faces ×
 //!   n_vertices`, rows grouped per face `xyz`).
@@ -85,6 +87,7 @@ pub mod intrinsic_delaunay;
 pub mod intrinsic_triangulation;
 pub mod lumped_mass;
 pub mod mesh_geometry;
+pub mod mls_projection;
 pub mod normals;
 pub mod point_cloud_laplacian;
 pub mod point_cloud_surface;
@@ -110,6 +113,7 @@ pub use intrinsic_triangulation::{
 };
 pub use lumped_mass::lumped_mass;
 pub use mesh_geometry::MeshGeometry;
+pub use mls_projection::mls_project;
 pub use normals::{face_normals, vertex_normals};
 pub use point_cloud_laplacian::{
     point_cloud_laplacian, PointCloudLaplacianOptions, PointCloudOperators, PointCloudReport,

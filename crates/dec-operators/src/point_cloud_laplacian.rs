@@ -156,16 +156,17 @@ pub(crate) struct LocalTriangulations {
     pub n_without: usize,
 }
 
-/// Validates `points` and `n_neighbors` and computes the local
-/// triangulations (see [`point_cloud_laplacian`](fn@point_cloud_laplacian)).
+/// Validates `points` and `n_neighbors` and returns every point's
+/// `min(n_neighbors, n − 1)` nearest neighbours (itself excluded) as
+/// `(squared distance, index)`, nearest first, ties by index.
 ///
 /// # Errors
 /// As [`point_cloud_laplacian`](fn@point_cloud_laplacian) before the
 /// robust Laplacian.
-pub(crate) fn local_triangulations(
+pub(crate) fn neighbourhoods(
     points: &[[f64; 3]],
     n_neighbors: usize,
-) -> Result<LocalTriangulations, DecError> {
+) -> Result<Vec<Vec<(f64, usize)>>, DecError> {
     let n = points.len();
     if let Some(v) = points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
         return Err(DecError::NonFiniteCoordinate { vertex: v });
@@ -186,6 +187,39 @@ pub(crate) fn local_triangulations(
             reason: format!("{e:?}"),
         }
     })?;
+    Ok(points
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let found = tree
+                .query(p)
+                .nearest_n::<SquaredEuclidean<f64>>(
+                    NonZero::new(k + 1).unwrap_or(NonZero::<usize>::MIN),
+                )
+                .execute();
+            let mut neigh: Vec<(f64, usize)> = found
+                .iter()
+                .map(|r| (r.distance, r.item as usize))
+                .filter(|&(_, j)| j != i)
+                .collect();
+            neigh.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            neigh.truncate(k);
+            neigh
+        })
+        .collect())
+}
+
+/// Validates `points` and `n_neighbors` and computes the local
+/// triangulations (see [`point_cloud_laplacian`](fn@point_cloud_laplacian)).
+///
+/// # Errors
+/// As [`neighbourhoods`].
+pub(crate) fn local_triangulations(
+    points: &[[f64; 3]],
+    n_neighbors: usize,
+) -> Result<LocalTriangulations, DecError> {
+    let n = points.len();
+    let all = neighbourhoods(points, n_neighbors)?;
     let mut out = LocalTriangulations {
         faces: Vec::new(),
         star: Vec::with_capacity(n + 1),
@@ -194,25 +228,9 @@ pub(crate) fn local_triangulations(
         n_without: 0,
     };
     out.star.push(0);
-    let mut neigh: Vec<(f64, usize)> = Vec::with_capacity(k + 1);
-    for (i, p) in points.iter().enumerate() {
-        neigh.clear();
-        let found = tree
-            .query(p)
-            .nearest_n::<SquaredEuclidean<f64>>(
-                NonZero::new(k + 1).unwrap_or(NonZero::<usize>::MIN),
-            )
-            .execute();
-        neigh.extend(
-            found
-                .iter()
-                .map(|r| (r.distance, r.item as usize))
-                .filter(|&(_, j)| j != i),
-        );
-        neigh.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        neigh.truncate(k);
+    for (i, neigh) in all.iter().enumerate() {
         let before = out.faces.len();
-        let normal = local_star(points, i, &neigh, &mut out.faces);
+        let normal = local_star(points, i, neigh, &mut out.faces);
         if out.faces.len() == before {
             out.n_without += 1;
         }
@@ -288,7 +306,7 @@ fn local_star(
 /// An orthonormal basis of the tangent plane at `c`: the two largest
 /// principal directions of the neighbourhood (centred at `c`); `None` for a
 /// degenerate neighbourhood.
-fn tangent_frame(
+pub(crate) fn tangent_frame(
     points: &[[f64; 3]],
     c: [f64; 3],
     neigh: &[(f64, usize)],

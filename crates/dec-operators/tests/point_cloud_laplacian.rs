@@ -194,3 +194,89 @@ fn bad_inputs_are_typed_errors() {
     let line: Vec<[f64; 3]> = (0..20).map(|i| [i as f64, 0.0, 0.0]).collect();
     assert!(point_cloud_laplacian(&line, &PointCloudLaplacianOptions::default()).is_err());
 }
+
+/// The Laplace–Beltrami spectrum of the torus of revolution
+/// `((R + r cos θ) cos φ, (R + r cos θ) sin φ, r sin θ)` by separation of
+/// variables: `f = g(θ) e^{imφ}` turns `Δf = −λf` into the periodic
+/// Sturm–Liouville problem `∫ (ρ/r) g'² + m² (r/ρ) g² dθ = λ ∫ r ρ g² dθ`
+/// (`ρ = R + r cos θ`), solved here by second-order finite differences on
+/// `n_theta` nodes (relative error `O(n_theta⁻²)`, ~1e-5 at 600).
+/// Returns the smallest `count` eigenvalues over `m = 0..=m_max`, each
+/// `m > 0` twice (`cos mφ`, `sin mφ`).
+fn torus_spectrum(big_r: f64, r: f64, n_theta: usize, m_max: usize, count: usize) -> Vec<f64> {
+    let h = std::f64::consts::TAU / n_theta as f64;
+    let rho = |t: f64| big_r + r * t.cos();
+    let mut all = Vec::new();
+    for m in 0..=m_max {
+        // K g = λ M g with M = diag(r ρ_i h), K from the midpoint rule
+        let mut k = Mat::<f64>::zeros(n_theta, n_theta);
+        let mass: Vec<f64> = (0..n_theta).map(|i| r * rho(i as f64 * h) * h).collect();
+        for i in 0..n_theta {
+            let j = (i + 1) % n_theta;
+            let c = rho((i as f64 + 0.5) * h) / r / h; // ∫ (ρ/r) g'² over a cell
+            k[(i, i)] += c;
+            k[(j, j)] += c;
+            k[(i, j)] -= c;
+            k[(j, i)] -= c;
+            k[(i, i)] += (m * m) as f64 * r / rho(i as f64 * h) * h;
+        }
+        for (mi, ev) in generalized_eigenvalues(&k, &mass).into_iter().enumerate() {
+            if mi > 8 {
+                break;
+            }
+            all.push(ev);
+            if m > 0 {
+                all.push(ev);
+            }
+        }
+    }
+    all.sort_by(f64::total_cmp);
+    all.truncate(count);
+    all
+}
+
+#[test]
+fn torus_samples_converge_to_the_torus_spectrum() {
+    let (big_r, r) = (1.0, 0.4);
+    let reference = torus_spectrum(big_r, r, 600, 6, 16);
+    // the reference itself: m = 0..=6 covers the first 16 (λ grows like m²/R²)
+    assert!(reference[0].abs() < 1e-10 && reference[15] < 36.0 / (big_r + r).powi(2));
+    let mut errors = Vec::new();
+    for (nu, nv) in [(30, 12), (45, 18), (66, 26)] {
+        // a jittered parameter grid (denser on the inner side, like a mesh)
+        let pts: Vec<[f64; 3]> = (0..nu * nv)
+            .map(|i| {
+                let (a, b) = ((i % nu) as f64, (i / nu) as f64);
+                let phi = std::f64::consts::TAU * (a + 0.2 * noise(5, i as u64)) / nu as f64;
+                let th = std::f64::consts::TAU * (b + 0.2 * noise(6, i as u64)) / nv as f64;
+                let rho = big_r + r * th.cos();
+                [rho * phi.cos(), rho * phi.sin(), r * th.sin()]
+            })
+            .collect();
+        let (w, mass, report) = laplacian(&pts);
+        assert_laplacian(&w, &mass);
+        assert_eq!(report.n_points_without_triangles, 0);
+        let area: f64 = mass.iter().sum();
+        let exact_area = 4.0 * std::f64::consts::PI.powi(2) * big_r * r;
+        let ev = generalized_eigenvalues(&w, &mass);
+        let err = (1..16)
+            .map(|i| (ev[i] - reference[i]).abs() / reference[i])
+            .fold(0.0, f64::max);
+        eprintln!(
+            "{} points: area {area:.4} (exact {exact_area:.4}), eigenvalues 1–15 max rel error {err:.3e}",
+            pts.len()
+        );
+        errors.push((err, area / exact_area - 1.0));
+    }
+    // measured: 0.17, 0.034, 0.015 (areas +18 %, −0.4 %, −0.1 %); the
+    // coarsest sample has 12 points around the tube, fewer than the 30
+    // neighbours reach
+    assert!(
+        errors[2].0 < errors[1].0 && errors[1].0 < errors[0].0,
+        "{errors:?}"
+    );
+    assert!(
+        errors[2].0 < 0.025 && errors[2].1.abs() < 0.01,
+        "{errors:?}"
+    );
+}

@@ -14,27 +14,30 @@ pub fn run(cli: &Cli, a: &BasisArgs) -> Result<ExitCode> {
     if a.k == 0 || a.k > crate::limits::MAX_K {
         crate::limits::usage!("-k {}: must be in 1..={}", a.k, crate::limits::MAX_K);
     }
-    let mesh = common::load_mesh(&a.mesh)?;
+    let shape = common::load_shape(&a.mesh, a.laplacian, a.cloud_smoothing, cli.quiet)?;
+    let mesh = &shape.mesh;
     let pb = common::spinner(
         cli,
         format!("eigenbasis of {} (k = {})", a.mesh.display(), a.k),
     );
-    let (b, rep) = common::basis(cli, &mesh, &a.mesh, a.k)?;
+    let (b, rep) = common::basis(cli, &shape, &a.mesh, a.k)?;
     pb.finish_and_clear();
     let seconds = clock.elapsed().as_secs_f64();
     if cli.json {
         outln!(
             "{}",
             json!({ "mesh": a.mesh.display().to_string(), "n_vertices": mesh.n_vertices(), "k": b.k(),
+                "laplacian": shape.laplacian_name(),
                 "eigenvalues": b.eigenvalues, "report": rep, "seconds": seconds,
                 "cache_dir": (!cli.no_cache).then(|| common::cache_dir(cli).display().to_string()) })
         );
     } else {
         outln!(
-            "{}: {} vertices, k = {} ({}{})",
+            "{}: {} vertices, k = {} ({} Laplacian, {}{})",
             a.mesh.display(),
             mesh.n_vertices(),
             b.k(),
+            shape.laplacian_name(),
             rep.method,
             if rep.from_cache { ", from cache" } else { "" }
         );

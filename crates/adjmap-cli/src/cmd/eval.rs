@@ -1,14 +1,16 @@
 //! `adjmap eval MAP --src SRC --tgt TGT --gt… [--plot curve.svg]`: the
 //! evaluation protocol (mean geodesic error in units of √area(TGT), accuracy
-//! curve, coverage, bijectivity) on any map `SRC → TGT`.
+//! curve, coverage, bijectivity) on any map `SRC → TGT`; on a TGT point
+//! cloud with graph geodesics of its k-NN graph (approximate).
 
 use anyhow::{bail, Result};
-use fmap_core::eval::{self, EvalInput, GroundTruth};
+use fmap_core::eval::{EvalInput, GroundTruth};
 use serde_json::json;
 use std::process::ExitCode;
 
-use crate::args::{Cli, EvalArgs};
-use crate::{cmd::matching::eval_params, common, output};
+use crate::args::{Cli, CloudSmoothingArg, EvalArgs, LaplacianArg};
+use crate::cmd::matching::{eval_params, evaluate};
+use crate::{common, output};
 
 /// Runs `adjmap eval`.
 pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
@@ -21,8 +23,12 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
             "no ground truth: pass --gt MAPFILE, --gt-vts SRC.vts TGT.vts or --gt-identity"
         );
     }
-    let src = common::load_mesh(&a.src)?;
-    let tgt = common::load_mesh(&a.tgt)?;
+    // point clouds as given (as by default in `adjmap match`, so that both
+    // evaluate a map with the same graph geodesics)
+    let load = |p| common::load_shape(p, LaplacianArg::Auto, CloudSmoothingArg::None, cli.quiet);
+    let src_shape = load(&a.src)?;
+    let tgt_shape = load(&a.tgt)?;
+    let (src, tgt) = (&src_shape.mesh, &tgt_shape.mesh);
     let (n_src, n_tgt) = (src.n_vertices(), tgt.n_vertices());
     let map = common::read_point_map(&a.map, n_src, n_tgt)?;
     let Some(gt) = common::ground_truth(&a.gt, n_src, n_tgt)? else {
@@ -38,16 +44,28 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
         }
         (None, _) => None,
     };
-    let pb = common::spinner(cli, "evaluating (exact geodesics on TGT)");
+    let pb = common::spinner(
+        cli,
+        match tgt_shape.kind {
+            common::ShapeKind::Mesh => "evaluating (exact geodesics on TGT)",
+            common::ShapeKind::PointCloud => {
+                "evaluating (k-NN graph geodesics on the TGT point cloud)"
+            }
+        },
+    );
     let input = EvalInput {
-        mesh_x: &tgt,
-        mesh_y: &src,
+        mesh_x: tgt,
+        mesh_y: src,
         map: &map,
         gt: &gt,
         sym_gt: sym.as_ref(),
         back_map: None,
     };
-    let r = eval::evaluate(&input, &eval_params(a.gt.samples, n_src, common::par(cli)))?;
+    let r = evaluate(
+        &input,
+        &tgt_shape,
+        eval_params(a.gt.samples, n_src, common::par(cli)),
+    )?;
     pb.finish_and_clear();
     if let Some(p) = &a.plot {
         let label = a

@@ -99,8 +99,10 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
 
     let t = Instant::now();
     let pb = common::spinner(cli, "loading meshes");
-    let src = common::load_mesh(&a.src)?;
-    let tgt = common::load_mesh(&a.tgt)?;
+    let load = |p| common::load_shape(p, a.opts.laplacian, a.opts.cloud_smoothing, cli.quiet);
+    let src_shape = load(&a.src)?;
+    let tgt_shape = load(&a.tgt)?;
+    let (src, tgt) = (&src_shape.mesh, &tgt_shape.mesh);
     let (n_src, n_tgt) = (src.n_vertices(), tgt.n_vertices());
     let gt = common::ground_truth(&a.opts.gt, n_src, n_tgt)?;
     let landmarks = match &a.opts.landmarks {
@@ -124,8 +126,8 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
     }
     let t = Instant::now();
     pb.set_message(format!("eigenbases (k = {k_basis})"));
-    let (bx, rep_x) = common::basis(cli, &tgt, &a.tgt, k_basis)?;
-    let (by, rep_y) = common::basis(cli, &src, &a.src, k_basis)?;
+    let (bx, rep_x) = common::basis(cli, &tgt_shape, &a.tgt, k_basis)?;
+    let (by, rep_y) = common::basis(cli, &src_shape, &a.src, k_basis)?;
     stage("basis", t);
     let k_init = a.opts.k_init;
     let k_final = if zoom { a.opts.k_final } else { k_init };
@@ -161,16 +163,16 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         o.par = par;
         let r = if a.opts.method == MethodArg::Adjoint {
             coupled_solve::match_shapes_adjoint(
-                &tgt,
+                tgt,
                 &bx,
-                &src,
+                src,
                 &by,
                 &o,
                 &coupled_solve::joint::default_fits(),
             )
             .context("adjoint-coupled matching pipeline")?
         } else {
-            match_shapes(&tgt, &bx, &src, &by, &o).context("matching pipeline")?
+            match_shapes(tgt, &bx, src, &by, &o).context("matching pipeline")?
         };
         init_report = json!({
             "orientation_candidates": r.candidates.iter().map(|c| json!({
@@ -243,7 +245,7 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         let out = if zoom {
             let mut zo = ZoomOutOptions::to_size(k_final, 1);
             if a.opts.zoomout_samples > 0 {
-                zo = zo.with_samples(&tgt, &src, a.opts.zoomout_samples)?;
+                zo = zo.with_samples(tgt, src, a.opts.zoomout_samples)?;
             }
             zo.par = par;
             let z = zoomout_refine(&c12, &bx, &by, &zo)?;
@@ -287,8 +289,8 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
     let round_trip = eval::round_trip_fraction(&t_yx, &t_xy)?;
     // Orientation of the final map, independent of how it was made.
     let orient = fmap_core::map_orientation::map_orientation(
-        &src,
-        &tgt,
+        src,
+        tgt,
         &t_yx,
         &fmap_core::map_orientation::OrientationOptions::default(),
     )
@@ -331,7 +333,7 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
             UpArg::Z => viz::render::UpAxis::Z,
         };
         pictures =
-            output::write_correspondence_pictures(&mut set, &a.out, &src, &tgt, &t_yx.target, up)?;
+            output::write_correspondence_pictures(&mut set, &a.out, src, tgt, &t_yx.target, up)?;
     }
     stage("write", t);
 
@@ -340,14 +342,18 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         let t = Instant::now();
         pb.set_message("evaluating against the ground truth");
         let input = EvalInput {
-            mesh_x: &tgt,
-            mesh_y: &src,
+            mesh_x: tgt,
+            mesh_y: src,
             map: &t_yx,
             gt,
             sym_gt: None,
             back_map: Some(&t_xy),
         };
-        let r = eval::evaluate(&input, &eval_params(a.opts.gt.samples, n_src, par))?;
+        let r = evaluate(
+            &input,
+            &tgt_shape,
+            eval_params(a.opts.gt.samples, n_src, par),
+        )?;
         output::write_curve(&mut set, &a.out.join("accuracy.svg"), &r.curve, "adjmap")?;
         eval_json = serde_json::to_value(&r)?;
         stage("eval", t);
@@ -365,6 +371,8 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
             "recovery": value_name(a.opts.recovery),
             "k_init": k_init, "k_final": k_final, "k_basis": k_basis,
             "zoomout_samples": a.opts.zoomout_samples, "landmarks": landmarks.len(),
+            "laplacian": { "src": src_shape.laplacian_name(), "tgt": tgt_shape.laplacian_name() },
+            "cloud_smoothing": value_name(a.opts.cloud_smoothing),
             "threads": cli.threads,
         },
         "basis": {
@@ -478,6 +486,40 @@ fn refine_small(
             (r.map, Some(r.point_map))
         }
         RefineArg::None | RefineArg::Zoomout => (c, None),
+    })
+}
+
+/// The evaluation of `input.map : SRC → TGT` (`mesh_x` = TGT): exact
+/// polyhedral geodesics on a TGT mesh; on a TGT point cloud the graph
+/// geodesics of its k-NN graph (approximate: `fmap_core::geodesic::KnnGraph`)
+/// in units of `√area` with the area of the point-cloud Laplacian's mass
+/// (the proxy triangulation's overlapping triangles overstate it).
+///
+/// # Errors
+/// The evaluation's.
+pub fn evaluate(
+    input: &EvalInput<'_>,
+    tgt: &common::LoadedShape,
+    params: EvalParams,
+) -> Result<eval::EvalReport> {
+    Ok(match tgt.kind {
+        common::ShapeKind::Mesh => eval::evaluate(input, &params)?,
+        common::ShapeKind::PointCloud => {
+            let t0 = Instant::now();
+            let points = &tgt.mesh.positions;
+            let graph = fmap_core::geodesic::KnnGraph::new(
+                points,
+                fmap_core::geodesic::KNN_GRAPH_NEIGHBORS,
+            )?;
+            let (_, mass, _) = dec_operators::point_cloud_laplacian(
+                points,
+                &dec_operators::PointCloudLaplacianOptions::default(),
+            )?;
+            let params = params.with_area_x(Some(mass.iter().sum()));
+            let mut r = eval::evaluate_with(input, &graph, &params)?;
+            r.seconds = t0.elapsed().as_secs_f64();
+            r
+        }
     })
 }
 

@@ -67,6 +67,11 @@ pub struct EvalParams {
     /// good map's curve and AUC stay exact); `Some(f64::INFINITY)` with a
     /// full-row or table solver = every error exact.
     pub exact_cutoff: Option<f64>,
+    /// Area of X for the `√area(X)` unit of the errors. Default `None` =
+    /// the surface area of `mesh_x`; set it when `mesh_x` only stands in
+    /// for the surface (a point cloud's proxy triangulation, whose
+    /// overlapping triangles overstate the area).
+    pub area_x: Option<f64>,
 }
 
 impl Default for EvalParams {
@@ -78,6 +83,7 @@ impl Default for EvalParams {
             distortion: DistortionMetric::Euclidean,
             par: Par::Seq,
             exact_cutoff: None,
+            area_x: None,
         }
     }
 }
@@ -86,6 +92,11 @@ impl EvalParams {
     /// Sets the evaluated subset.
     pub fn with_sampling(mut self, sampling: EvalSampling) -> Self {
         self.sampling = sampling;
+        self
+    }
+    /// Sets the area of X ([`EvalParams::area_x`]).
+    pub fn with_area_x(mut self, area_x: Option<f64>) -> Self {
+        self.area_x = area_x;
         self
     }
     /// Sets the parallelism.
@@ -237,7 +248,7 @@ pub fn evaluate_with(
             what: "evaluated ground-truth pairs",
         });
     }
-    let area_x = input.mesh_x.surface_area();
+    let area_x = params.area_x.unwrap_or_else(|| input.mesh_x.surface_area());
     let cutoff = params.exact_cutoff.unwrap_or(params.max_threshold);
     let mut landmarks = None;
     let mut errors_of = |pairs: Vec<(u32, u32)>| {

@@ -62,29 +62,47 @@ impl EdgeGraph {
     /// Empty `sources` or an index `≥ n`.
     pub fn distances_within(&self, sources: &[u32], radius: f64) -> Result<Vec<f64>, FmapError> {
         check_sources(sources, self.topo.n_vertices)?;
-        let mut dist = vec![f64::INFINITY; self.topo.n_vertices];
-        let mut heap = BinaryHeap::new();
-        for &s in sources {
-            dist[s as usize] = 0.0;
-            heap.push(Entry(0.0, s));
-        }
-        while let Some(Entry(d, v)) = heap.pop() {
-            if d > dist[v as usize] {
-                continue;
-            }
-            if d > radius {
-                break;
-            }
-            for &(u, l) in self.topo.neighbors(v as usize) {
-                let nd = d + l;
-                if nd < dist[u as usize] {
-                    dist[u as usize] = nd;
-                    heap.push(Entry(nd, u));
-                }
-            }
-        }
-        Ok(dist)
+        Ok(dijkstra_within(
+            self.topo.n_vertices,
+            sources,
+            radius,
+            |v| self.topo.neighbors(v),
+        ))
     }
+}
+
+/// Dijkstra from the (checked) `sources` over the graph whose edges out of
+/// `v` are `neighbors(v)` (`(vertex, length)`), stopped at `radius`; the
+/// one shortest-path loop of [`EdgeGraph`] and
+/// [`KnnGraph`](super::KnnGraph). `n` entries, `+∞` where unreached.
+pub(super) fn dijkstra_within<'a>(
+    n: usize,
+    sources: &[u32],
+    radius: f64,
+    neighbors: impl Fn(usize) -> &'a [(u32, f64)],
+) -> Vec<f64> {
+    let mut dist = vec![f64::INFINITY; n];
+    let mut heap = BinaryHeap::new();
+    for &s in sources {
+        dist[s as usize] = 0.0;
+        heap.push(Entry(0.0, s));
+    }
+    while let Some(Entry(d, v)) = heap.pop() {
+        if d > dist[v as usize] {
+            continue;
+        }
+        if d > radius {
+            break;
+        }
+        for &(u, l) in neighbors(v as usize) {
+            let nd = d + l;
+            if nd < dist[u as usize] {
+                dist[u as usize] = nd;
+                heap.push(Entry(nd, u));
+            }
+        }
+    }
+    dist
 }
 
 /// One-off Dijkstra distances along edges from `sources` (`n` entries).

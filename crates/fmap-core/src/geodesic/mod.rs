@@ -1,4 +1,4 @@
-//! Geodesic distances on triangle meshes (exact, heat method, Dijkstra) and farthest-point sampling.
+//! Geodesic distances on triangle meshes (exact, heat method, Dijkstra), graph distances on point clouds, and farthest-point sampling.
 //!
 //! Every solver takes a multi-source list `sources: &[u32]` and returns the
 //! distance from the *nearest* source to every vertex (`Vec<f64>`, `n`
@@ -9,6 +9,7 @@
 //! | [`ExactGeodesic`] (window propagation, improved Chen–Han) | exact polyhedral distance (≤ 1e-11 rel.) | ~O(n^1.5) |
 //! | [`HeatSolver`] (Crane et al. 2013) | O(h) approximation, smooth | two sparse solves after one factorisation |
 //! | [`EdgeGraph`] (Dijkstra) | upper bound, metrication error (≈ 2–8 %) | O(n log n) |
+//! | [`KnnGraph`] (Dijkstra on a point cloud's k-NN graph) | approximate (module docs of `knn_graph`) | O(n log n) |
 //!
 //! [`distance_rows`] computes many rows in parallel over sources (never an
 //! `n × n` matrix unless asked via [`distance_matrix`]); [`fps`] is
@@ -18,6 +19,7 @@ mod dijkstra;
 mod exact;
 mod fps;
 mod heat;
+mod knn_graph;
 mod radix_heap;
 pub(crate) mod rows;
 mod topology;
@@ -26,4 +28,5 @@ pub use dijkstra::{dijkstra_distances, EdgeGraph};
 pub use exact::{exact_geodesic_distances, ExactGeodesic, ExactInfo};
 pub use fps::{canonical_seed, fps, Metric};
 pub use heat::{heat_geodesic_distances, HeatSolver};
+pub use knn_graph::{KnnGraph, KNN_GRAPH_NEIGHBORS};
 pub use rows::{distance_matrix, distance_rows, DistanceSolver};

@@ -93,6 +93,15 @@ impl DistanceSolver for HeatSolver {
     }
 }
 
+impl DistanceSolver for super::KnnGraph {
+    fn n_vertices(&self) -> usize {
+        super::KnnGraph::n_vertices(self)
+    }
+    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+        self.distances(sources)
+    }
+}
+
 impl DistanceSolver for EdgeGraph {
     fn n_vertices(&self) -> usize {
         EdgeGraph::n_vertices(self)
