@@ -194,3 +194,22 @@ fn a_mesh_with_5_percent_non_manifold_edges_is_matched() {
         "{text}"
     );
 }
+
+#[test]
+fn validate_points_a_cloud_to_the_commands_that_take_it() {
+    let tmp = TempDir::new().unwrap();
+    let mesh = mesh_io::read_mesh(common::fixture("faust/tr_reg_000.off")).unwrap();
+    let cloud = write(tmp.path(), "c.xyz", xyz(&mesh.positions));
+    let o = adjmap(tmp.path())
+        .arg("validate")
+        .arg(&cloud)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{text}");
+    assert!(text.contains("no faces (a point cloud"), "{text}");
+    assert!(
+        text.contains("take it as it is") && !text.contains("--fix"),
+        "{text}"
+    );
+}

@@ -154,10 +154,15 @@ pub fn run(cli: &Cli, a: &ValidateArgs) -> Result<ExitCode> {
             }
             entry["fixed"] = json!({ "mesh": mp.display().to_string(), "reindex": rp.display().to_string(), "remaining_problems": after });
         } else if !ok && !cli.json {
-            outln!(
-                "  run `adjmap validate --fix {}` to write a cleaned copy",
-                path.display()
-            );
+            if mesh.n_faces() == 0 {
+                // cleaning would drop every point: say what takes it instead
+                outln!("  a point cloud: `adjmap match`, `basis` and `eval` take it as it is (point-cloud Laplacian)");
+            } else {
+                outln!(
+                    "  run `adjmap validate --fix {}` to write a cleaned copy",
+                    path.display()
+                );
+            }
         }
         all_ok &= ok;
         reports.push(entry);
