@@ -161,7 +161,7 @@ pub fn load_shape(
     };
     let r = mesh_io::validate(&mesh);
     let fix = "run `adjmap validate --fix` to write a cleaned copy";
-    check_finite(path, &mesh.positions, r.non_finite_vertices)?;
+    check_finite(path, &mesh.positions)?;
     let mut chosen = match laplacian {
         LaplacianArg::Robust => Laplacian::Robust,
         _ => Laplacian::Cotan,
@@ -245,11 +245,7 @@ fn load_cloud(
             path.display()
         );
     }
-    let bad = points
-        .iter()
-        .filter(|p| p.iter().any(|v| !v.is_finite()))
-        .count();
-    check_finite(path, &points, bad)?;
+    check_finite(path, &points)?;
     let points = match smoothing {
         CloudSmoothingArg::Mls => dec_operators::mls_project(&points, CLOUD_NEIGHBORS)
             .with_context(|| format!("{}: point cloud smoothing", path.display()))?,
@@ -278,13 +274,11 @@ fn load_cloud(
     })
 }
 
-/// Refuses `bad > 0` non-finite vertices, naming the first.
-fn check_finite(path: &Path, positions: &[[f64; 3]], bad: usize) -> Result<()> {
-    if bad > 0 {
-        let first = positions
-            .iter()
-            .position(|p| p.iter().any(|v| !v.is_finite()))
-            .unwrap_or(0);
+/// Refuses NaN/infinite coordinates, naming how many and the first.
+fn check_finite(path: &Path, positions: &[[f64; 3]]) -> Result<()> {
+    let bad = |p: &&[f64; 3]| p.iter().any(|v| !v.is_finite());
+    if let Some(first) = positions.iter().position(|p| bad(&p)) {
+        let bad = positions.iter().filter(bad).count();
         bail!(
             "{}: {bad} vertices with NaN/infinite coordinates (first: vertex {first}); fix the file",
             path.display()

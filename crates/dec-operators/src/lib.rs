@@ -88,6 +88,7 @@ pub mod intrinsic_triangulation;
 pub mod lumped_mass;
 pub mod mesh_geometry;
 pub mod mls_projection;
+pub mod nearest_neighbors;
 pub mod normals;
 pub mod point_cloud_laplacian;
 pub mod point_cloud_surface;
@@ -114,6 +115,7 @@ pub use intrinsic_triangulation::{
 pub use lumped_mass::lumped_mass;
 pub use mesh_geometry::MeshGeometry;
 pub use mls_projection::mls_project;
+pub use nearest_neighbors::nearest_neighbors;
 pub use normals::{face_normals, vertex_normals};
 pub use point_cloud_laplacian::{
     point_cloud_laplacian, PointCloudLaplacianOptions, PointCloudOperators, PointCloudReport,

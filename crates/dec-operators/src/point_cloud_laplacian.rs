@@ -5,9 +5,6 @@
 //! triangles at the centre points, then the robust (tufted-cover,
 //! intrinsic Delaunay) Laplacian of that triangle soup.
 
-use std::num::NonZero;
-
-use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use mesh_io::mesh::{cross, dot, norm, sub};
 use mesh_io::TriMesh;
 
@@ -156,9 +153,8 @@ pub(crate) struct LocalTriangulations {
     pub n_without: usize,
 }
 
-/// Validates `points` and `n_neighbors` and returns every point's
-/// `min(n_neighbors, n − 1)` nearest neighbours (itself excluded) as
-/// `(squared distance, index)`, nearest first, ties by index.
+/// Validates `points` and `n_neighbors` for the local triangulations and
+/// returns [`nearest_neighbors`](fn@crate::nearest_neighbors).
 ///
 /// # Errors
 /// As [`point_cloud_laplacian`](fn@point_cloud_laplacian) before the
@@ -181,32 +177,7 @@ pub(crate) fn neighbourhoods(
             value: if n < 4 { n as f64 } else { n_neighbors as f64 },
         });
     }
-    let k = n_neighbors.min(n - 1);
-    let tree = ImmutableKdTree::<f64, 3>::new_from_slice(points).map_err(|e| {
-        DecError::NeighbourSearch {
-            reason: format!("{e:?}"),
-        }
-    })?;
-    Ok(points
-        .iter()
-        .enumerate()
-        .map(|(i, p)| {
-            let found = tree
-                .query(p)
-                .nearest_n::<SquaredEuclidean<f64>>(
-                    NonZero::new(k + 1).unwrap_or(NonZero::<usize>::MIN),
-                )
-                .execute();
-            let mut neigh: Vec<(f64, usize)> = found
-                .iter()
-                .map(|r| (r.distance, r.item as usize))
-                .filter(|&(_, j)| j != i)
-                .collect();
-            neigh.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            neigh.truncate(k);
-            neigh
-        })
-        .collect())
+    crate::nearest_neighbors(points, n_neighbors)
 }
 
 /// Validates `points` and `n_neighbors` and computes the local

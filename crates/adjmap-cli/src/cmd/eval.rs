@@ -65,6 +65,7 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
         &input,
         &tgt_shape,
         eval_params(a.gt.samples, n_src, common::par(cli)),
+        None,
     )?;
     pb.finish_and_clear();
     if let Some(p) = &a.plot {

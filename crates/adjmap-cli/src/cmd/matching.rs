@@ -353,6 +353,7 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
             &input,
             &tgt_shape,
             eval_params(a.opts.gt.samples, n_src, par),
+            Some(bx.mass.iter().sum()),
         )?;
         output::write_curve(&mut set, &a.out.join("accuracy.svg"), &r.curve, "adjmap")?;
         eval_json = serde_json::to_value(&r)?;
@@ -493,7 +494,9 @@ fn refine_small(
 /// polyhedral geodesics on a TGT mesh; on a TGT point cloud the graph
 /// geodesics of its k-NN graph (approximate: `fmap_core::geodesic::KnnGraph`)
 /// in units of `√area` with the area of the point-cloud Laplacian's mass
-/// (the proxy triangulation's overlapping triangles overstate it).
+/// (the proxy triangulation's overlapping triangles overstate it):
+/// `cloud_area` if the caller has it (the sum of TGT's basis masses), else
+/// computed here.
 ///
 /// # Errors
 /// The evaluation's.
@@ -501,6 +504,7 @@ pub fn evaluate(
     input: &EvalInput<'_>,
     tgt: &common::LoadedShape,
     params: EvalParams,
+    cloud_area: Option<f64>,
 ) -> Result<eval::EvalReport> {
     Ok(match tgt.kind {
         common::ShapeKind::Mesh => eval::evaluate(input, &params)?,
@@ -511,11 +515,17 @@ pub fn evaluate(
                 points,
                 fmap_core::geodesic::KNN_GRAPH_NEIGHBORS,
             )?;
-            let (_, mass, _) = dec_operators::point_cloud_laplacian(
-                points,
-                &dec_operators::PointCloudLaplacianOptions::default(),
-            )?;
-            let params = params.with_area_x(Some(mass.iter().sum()));
+            let area = match cloud_area {
+                Some(a) => a,
+                None => dec_operators::point_cloud_laplacian(
+                    points,
+                    &dec_operators::PointCloudLaplacianOptions::default(),
+                )?
+                .1
+                .iter()
+                .sum(),
+            };
+            let params = params.with_area_x(Some(area));
             let mut r = eval::evaluate_with(input, &graph, &params)?;
             r.seconds = t0.elapsed().as_secs_f64();
             r

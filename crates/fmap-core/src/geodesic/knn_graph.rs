@@ -11,10 +11,6 @@
 //! shorter than the surface's. It is what evaluates maps between point
 //! clouds when no mesh exists (`adjmap match`/`eval` on point clouds).
 
-use std::num::NonZero;
-
-use kiddo::{ImmutableKdTree, SquaredEuclidean};
-
 use super::dijkstra::dijkstra_within;
 use super::topology::check_sources;
 use crate::error::FmapError;
@@ -64,26 +60,13 @@ impl KnnGraph {
                 got: 0,
             });
         }
-        let k = k.min(n - 1);
-        let tree = ImmutableKdTree::<f64, 3>::new_from_slice(points).map_err(|_| {
-            FmapError::DegenerateMesh {
+        let lists =
+            dec_operators::nearest_neighbors(points, k).map_err(|_| FmapError::DegenerateMesh {
                 reason: "point cloud k-d tree cannot be built",
-            }
-        })?;
+            })?;
         let mut adj: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
-        for (i, p) in points.iter().enumerate() {
-            let mut found: Vec<(f64, usize)> = tree
-                .query(p)
-                .nearest_n::<SquaredEuclidean<f64>>(
-                    NonZero::new(k + 1).unwrap_or(NonZero::<usize>::MIN),
-                )
-                .execute()
-                .iter()
-                .map(|r| (r.distance, r.item as usize))
-                .filter(|&(_, j)| j != i)
-                .collect();
-            found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-            for &(d2, j) in found.iter().take(k) {
+        for (i, found) in lists.iter().enumerate() {
+            for &(d2, j) in found {
                 let l = d2.sqrt();
                 adj[i].push((j as u32, l));
                 adj[j].push((i as u32, l));
