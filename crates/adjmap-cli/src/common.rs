@@ -94,14 +94,8 @@ pub fn spinner(cli: &Cli, msg: impl Into<String>) -> ProgressBar {
 /// to the robust Laplacian.
 pub const NON_MANIFOLD_TOLERANCE: f64 = 0.01;
 
-/// What an input file holds.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ShapeKind {
-    /// A triangle mesh.
-    Mesh,
-    /// Points without faces.
-    PointCloud,
-}
+/// What an input file holds: a triangle mesh or points without faces.
+pub use adjmap_pipeline::ShapeKind;
 
 /// An input of `match`, `eval` and `basis`, loaded and checked.
 #[derive(Clone, Debug)]

@@ -9,8 +9,8 @@ use serde_json::json;
 use std::process::ExitCode;
 
 use crate::args::{Cli, CloudSmoothingArg, EvalArgs, LaplacianArg};
-use crate::cmd::matching::{eval_params, evaluate};
 use crate::{common, output};
+use adjmap_pipeline::{eval_params, evaluate};
 
 /// Runs `adjmap eval`.
 pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
@@ -63,7 +63,7 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
     };
     let r = evaluate(
         &input,
-        &tgt_shape,
+        tgt_shape.kind,
         eval_params(a.gt.samples, n_src, common::par(cli)),
         None,
     )?;

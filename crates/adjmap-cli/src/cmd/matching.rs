@@ -16,14 +16,9 @@
 //! `T' : TGT → SRC` is recovered from the area adjoint `C_{X,Y}ᵀ` and
 //! `C_{Y,X}` is its pull-back; the adjoint-vs-inverse gaps compare the two.
 
-use anyhow::{Context, Result};
-use coupled_solve::{Method, Params};
-use fmap_core::convert::{fmap_to_pointwise, pointwise_to_fmap, Recovery};
-use fmap_core::eval::{self, EvalInput, EvalParams, EvalSampling};
-use fmap_core::geodesic::Metric;
-use fmap_core::pipeline::{compute_descriptors, match_shapes, DescriptorOptions, PipelineOptions};
-use fmap_core::refine::{icp_refine, zoomout_refine, IcpOptions, ZoomOutOptions};
-use fmap_core::{FunctionalMap, PointMap};
+use adjmap_pipeline::{eval_params, MatchOptions, Method, PointRecovery, Refine};
+use anyhow::Result;
+use fmap_core::eval::EvalInput;
 use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -84,9 +79,10 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
     let clock = Instant::now();
     let par = common::par(cli);
     let mut stages = serde_json::Map::new();
-    let mut stage = |name: &str, t: Instant| {
-        stages.insert(name.into(), json!(t.elapsed().as_secs_f64()));
-    };
+    let stage =
+        |stages: &mut serde_json::Map<String, serde_json::Value>, name: &str, t: Instant| {
+            stages.insert(name.into(), json!(t.elapsed().as_secs_f64()));
+        };
 
     // Limits that do not depend on the input: usage errors before any work.
     check_k_options(&a.opts)?;
@@ -109,10 +105,10 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         Some(p) => common::read_landmarks(p, n_src, n_tgt)?,
         None => Vec::new(),
     };
-    stage("load", t);
+    stage(&mut stages, "load", t);
 
-    let zoom = a.opts.refine == RefineArg::Zoomout;
-    let k_basis = basis_size(a);
+    let opts = match_options(&a.opts, &landmarks, par);
+    let k_basis = opts.basis_size();
     // k against the meshes: refused (not silently cut) like `adjmap basis`.
     for (path, n) in [(&a.src, n_src), (&a.tgt, n_tgt)] {
         if k_basis > n {
@@ -120,7 +116,11 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
                 "{}: {} needs {k_basis} eigenpairs but the mesh has only {n} vertices; lower {}",
                 path.display(),
                 k_option_text(a),
-                if zoom { "--k-final" } else { "--k-init" }
+                if opts.refine == Refine::Zoomout {
+                    "--k-final"
+                } else {
+                    "--k-init"
+                }
             );
         }
     }
@@ -128,182 +128,34 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
     pb.set_message(format!("eigenbases (k = {k_basis})"));
     let (bx, rep_x) = common::basis(cli, &tgt_shape, &a.tgt, k_basis)?;
     let (by, rep_y) = common::basis(cli, &src_shape, &a.src, k_basis)?;
-    stage("basis", t);
-    let k_init = a.opts.k_init;
-    let k_final = if zoom { a.opts.k_final } else { k_init };
+    stage(&mut stages, "basis", t);
 
-    // Landmarks as (x, y) = (tgt, src).
-    let lm_xy: Vec<(u32, u32)> = landmarks.iter().map(|&(s, t)| (t, s)).collect();
-    let mut dopts = DescriptorOptions::default();
-    dopts.k_descr = dopts.k_descr.min(k_basis);
-    dopts.landmarks = lm_xy;
-
-    let init_report;
-    // (C_{X,Y} after refinement, T : Y → X if the refinement produced one)
-    let (c, tm): (FunctionalMap, Option<PointMap>) = if a.opts.method.is_pipeline() {
-        let t = Instant::now();
-        pb.set_message(format!(
-            "{} fit + flip check{}",
-            if a.opts.method == MethodArg::Adjoint {
-                "adjoint-coupled"
-            } else {
-                "standard"
-            },
-            if zoom { " + ZoomOut" } else { "" }
-        ));
-        let mut o = PipelineOptions::default();
-        o.descriptors = dopts;
-        o.k_init = k_init;
-        o.k_final = if zoom {
-            k_final
-        } else {
-            (2 * k_init).min(k_basis)
-        };
-        o.zoomout_samples = (a.opts.zoomout_samples > 0).then_some(a.opts.zoomout_samples);
-        o.par = par;
-        let r = if a.opts.method == MethodArg::Adjoint {
-            coupled_solve::match_shapes_adjoint(
-                tgt,
-                &bx,
-                src,
-                &by,
-                &o,
-                &coupled_solve::joint::default_fits(),
-            )
-            .context("adjoint-coupled matching pipeline")?
-        } else {
-            match_shapes(tgt, &bx, src, &by, &o).context("matching pipeline")?
-        };
-        init_report = json!({
-            "orientation_candidates": r.candidates.iter().map(|c| json!({
-                "reversing": c.reversing, "fit_index": c.fit_index,
-                "orientation_score": c.orientation_score,
-                "refined": c.refined.as_ref().map(|f| json!({
-                    "descriptor_error": f.descriptor_error,
-                    "reversed_fraction": f.orientation.reversed,
-                    "preserved_fraction": f.orientation.preserved,
-                    "torn_fraction": f.orientation.torn,
-                    "selection_score": f.selection_score,
-                    "zoomout_residual": f.zoomout_residual,
-                })),
-            })).collect::<Vec<_>>(),
-            "zoomout_residual": r.zoomout_residual,
-            "stage_seconds": {
-                "descriptors": r.timings.descriptors, "sampling": r.timings.sampling,
-                "fit": r.timings.fit, "check": r.timings.check, "zoomout": r.timings.zoomout,
-            },
-        });
-        stage("pipeline", t);
-        if zoom {
-            (r.fmap, Some(r.point_map))
-        } else {
-            let init = r.candidates[0].init.clone();
-            let t = Instant::now();
-            let out = refine_small(a.opts.refine, init, &bx, &by, par)?;
-            stage("refine", t);
-            out
+    pb.set_message(format!(
+        "{:?} fit{}, reverse map, diagnostics",
+        opts.method,
+        match opts.refine {
+            Refine::Zoomout => " + ZoomOut",
+            Refine::Icp => " + ICP",
+            Refine::None => "",
         }
-    } else {
-        let t = Instant::now();
-        pb.set_message("descriptors");
-        let (dx, dy) = compute_descriptors(&bx, &by, &dopts)?;
-        let f = bx.project(dx.as_ref(), k_init);
-        let g = by.project(dy.as_ref(), k_init);
-        stage("descriptors", t);
-        let t = Instant::now();
-        pb.set_message(format!("estimate ({:?}, k = {k_init})", a.opts.method));
-        let p = Params::with_method(match a.opts.method {
-            MethodArg::Ergb16 => Method::Ergb16,
-            _ => Method::Adjoint,
-        });
-        let (c12, c21, rep) = coupled_solve::estimate_pair(
-            f.as_ref(),
-            g.as_ref(),
-            &bx.eigenvalues[..k_init],
-            &by.eigenvalues[..k_init],
-            &p,
-        )
-        .context("map estimation")?;
-        if !rep.converged {
-            eprintln!(
-                "warning: the {:?} solve stopped at relative residual {:.2e} after {} \
-                 iterations, above its tolerance (summary.json \"init\".\"solver\"); \
-                 the map is its best iterate",
-                rep.method, rep.relative_residual, rep.iterations
-            );
-        }
-        let d = adjoint::adjoint_diagnostics(
-            &c12,
-            &c21,
-            &bx.eigenvalues[..k_init],
-            &by.eigenvalues[..k_init],
-        )?;
-        init_report = json!({ "solver": rep, "adjoint_diagnostics": d });
-        stage("estimate", t);
-        let t = Instant::now();
-        pb.set_message(format!("refine ({:?})", a.opts.refine));
-        let out = if zoom {
-            let mut zo = ZoomOutOptions::to_size(k_final, 1);
-            if a.opts.zoomout_samples > 0 {
-                zo = zo.with_samples(tgt, src, a.opts.zoomout_samples)?;
-            }
-            zo.par = par;
-            let z = zoomout_refine(&c12, &bx, &by, &zo)?;
-            (z.map, Some(z.point_map))
-        } else {
-            refine_small(a.opts.refine, c12, &bx, &by, par)?
-        };
-        stage("refine", t);
-        out
-    };
-    let t = Instant::now();
-    pb.set_message(format!("pointwise recovery ({:?})", a.opts.recovery));
-    let t_yx = match (a.opts.recovery, tm) {
-        (RecoveryArg::BasisChange, _) if !zoom => {
-            let cp = pointwise::ChangeOfBasisParams {
-                par,
-                ..Default::default()
-            };
-            pointwise::recover_from_fmap(&c, &bx, &by, &cp)
-                .context("basis-change recovery")?
-                .map
-        }
-        (_, Some(tm)) => tm,
-        (_, None) => fmap_to_pointwise(&c, &bx, &by, Recovery::Spectral, par)?,
-    };
-    stage("pointwise", t);
-    let c_xy = c;
-
-    // The other direction: T' : TGT → SRC from the area adjoint C_{X,Y}ᵀ
-    // (≈ C_{X,Y}⁻¹ for near-isometries, paper §4), then C_{Y,X} = pull-back of T'.
-    let t = Instant::now();
-    pb.set_message("reverse map and diagnostics");
-    let (ky, kx) = (c_xy.k_to(), c_xy.k_from());
-    let c_adj = FunctionalMap::new(c_xy.c.transpose().to_owned());
-    let t_xy = fmap_to_pointwise(&c_adj, &by, &bx, Recovery::Spectral, par)?;
-    let c_yx = pointwise_to_fmap(&t_xy, &by, ky, &bx, kx, par)?;
-    let diag =
-        adjoint::adjoint_diagnostics(&c_xy, &c_yx, &bx.eigenvalues[..kx], &by.eigenvalues[..ky])?;
-    let coverage = eval::coverage(&t_yx, &bx.mass)?;
-    let surjectivity = eval::surjectivity(&t_yx);
-    let round_trip = eval::round_trip_fraction(&t_yx, &t_xy)?;
-    // Orientation of the final map, independent of how it was made.
-    let orient = fmap_core::map_orientation::map_orientation(
-        src,
-        tgt,
-        &t_yx,
-        &fmap_core::map_orientation::OrientationOptions::default(),
-    )
-    .context("orientation check of the final map")?;
-    if orient.reversed > 0.2 {
-        eprintln!(
-            "warning: the map reverses orientation on {:.0} % of SRC (local check, \
-             summary.json \"orientation\"): likely a left-right flip; check the \
-             picture, or add a few --landmarks",
-            100.0 * orient.reversed
-        );
+    ));
+    let r = adjmap_pipeline::match_shapes(src, &by, tgt, &bx, &opts)?;
+    for (name, secs) in &r.stage_seconds {
+        stages.insert((*name).into(), json!(secs));
     }
-    stage("diagnostics", t);
+    for w in &r.warnings {
+        eprintln!("warning: {w}");
+    }
+    let (t_yx, t_xy, c_xy, c_yx) = (&r.src_to_tgt, &r.tgt_to_src, &r.c_xy, &r.c_yx);
+    let (k_init, k_final) = (r.k_init, r.k_final);
+    let d = &r.diagnostics;
+    let (diag, coverage, surjectivity, round_trip, orient) = (
+        d.adjoint_vs_inverse,
+        d.coverage,
+        d.surjectivity,
+        d.round_trip,
+        &d.orientation,
+    );
 
     let t = Instant::now();
     pb.set_message("writing outputs");
@@ -311,7 +163,7 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
     // `output::OutputSet`): a failure leaves nothing new behind.
     let mut set = output::OutputSet::new();
     set.dir(&a.out)?;
-    output::write_maps(&mut set, &a.out, &t_yx)?;
+    output::write_maps(&mut set, &a.out, t_yx)?;
     output::write_matrix(
         &mut set,
         &a.out.join("C_tgt_to_src.txt"),
@@ -324,7 +176,7 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         &c_yx.c,
         "C_{Y,X}: L2(SRC) -> L2(TGT), k_TGT x k_SRC, induced by T': TGT -> SRC",
     )?;
-    output::write_vertex_map_reverse(&mut set, &a.out, &t_xy)?;
+    output::write_vertex_map_reverse(&mut set, &a.out, t_xy)?;
     let mut pictures = Vec::new();
     if !a.opts.no_pictures {
         pb.set_message("pictures");
@@ -335,7 +187,7 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         pictures =
             output::write_correspondence_pictures(&mut set, &a.out, src, tgt, &t_yx.target, up)?;
     }
-    stage("write", t);
+    stage(&mut stages, "write", t);
 
     let mut eval_json = serde_json::Value::Null;
     if let Some(gt) = &gt {
@@ -344,20 +196,20 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         let input = EvalInput {
             mesh_x: tgt,
             mesh_y: src,
-            map: &t_yx,
+            map: t_yx,
             gt,
             sym_gt: None,
-            back_map: Some(&t_xy),
+            back_map: Some(t_xy),
         };
-        let r = evaluate(
+        let r = adjmap_pipeline::evaluate(
             &input,
-            &tgt_shape,
+            tgt_shape.kind,
             eval_params(a.opts.gt.samples, n_src, par),
             Some(bx.mass.iter().sum()),
         )?;
         output::write_curve(&mut set, &a.out.join("accuracy.svg"), &r.curve, "adjmap")?;
         eval_json = serde_json::to_value(&r)?;
-        stage("eval", t);
+        stage(&mut stages, "eval", t);
     }
     pb.finish_and_clear();
     let seconds = clock.elapsed().as_secs_f64();
@@ -380,7 +232,7 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
             "tgt": common::basis_json(&rep_x),
             "src": common::basis_json(&rep_y),
         },
-        "init": init_report,
+        "init": serde_json::to_value(&r.init)?,
         "diagnostics": {
             "adjoint_vs_inverse": diag,
             "coverage": coverage,
@@ -421,19 +273,6 @@ fn value_name(v: impl clap::ValueEnum) -> String {
         .unwrap_or_default()
 }
 
-/// Eigenpairs needed per shape: ZoomOut needs `k_final`; the flip check
-/// of the pipeline methods `2·k_init`; the raw estimators only `k_init`.
-fn basis_size(a: &MatchArgs) -> usize {
-    if a.opts.refine == RefineArg::Zoomout {
-        a.opts.k_final
-    } else if a.opts.method.is_pipeline() {
-        2 * a.opts.k_init
-    } else {
-        a.opts.k_init
-    }
-    .max(a.opts.k_init)
-}
-
 /// The k options as given, for messages.
 fn k_option_text(a: &MatchArgs) -> String {
     if a.opts.refine == RefineArg::Zoomout {
@@ -470,79 +309,33 @@ pub(crate) fn check_k_options(o: &MatchOpts) -> Result<()> {
     Ok(())
 }
 
-/// ICP or no refinement of a `k_init` map `C_{X,Y}`; returns the map and,
-/// for ICP, its pointwise map `T : Y → X`.
-fn refine_small(
-    refine: RefineArg,
-    c: FunctionalMap,
-    bx: &spectral_basis::LbBasis,
-    by: &spectral_basis::LbBasis,
+/// The library options of `adjmap match`'s options; `landmarks` as read
+/// (`(src, tgt)` vertex pairs).
+pub(crate) fn match_options(
+    o: &MatchOpts,
+    landmarks: &[(u32, u32)],
     par: faer::Par,
-) -> Result<(FunctionalMap, Option<PointMap>)> {
-    Ok(match refine {
-        RefineArg::Icp => {
-            let mut o = IcpOptions::default();
-            o.par = par;
-            let r = icp_refine(&c, bx, by, &o)?;
-            (r.map, Some(r.point_map))
-        }
-        RefineArg::None | RefineArg::Zoomout => (c, None),
-    })
-}
-
-/// The evaluation of `input.map : SRC → TGT` (`mesh_x` = TGT): exact
-/// polyhedral geodesics on a TGT mesh; on a TGT point cloud the graph
-/// geodesics of its k-NN graph (approximate: `fmap_core::geodesic::KnnGraph`)
-/// in units of `√area` with the area of the point-cloud Laplacian's mass
-/// (the proxy triangulation's overlapping triangles overstate it):
-/// `cloud_area` if the caller has it (the sum of TGT's basis masses), else
-/// computed here.
-///
-/// # Errors
-/// The evaluation's.
-pub fn evaluate(
-    input: &EvalInput<'_>,
-    tgt: &common::LoadedShape,
-    params: EvalParams,
-    cloud_area: Option<f64>,
-) -> Result<eval::EvalReport> {
-    Ok(match tgt.kind {
-        common::ShapeKind::Mesh => eval::evaluate(input, &params)?,
-        common::ShapeKind::PointCloud => {
-            let t0 = Instant::now();
-            let points = &tgt.mesh.positions;
-            let graph = fmap_core::geodesic::KnnGraph::new(
-                points,
-                fmap_core::geodesic::KNN_GRAPH_NEIGHBORS,
-            )?;
-            let area = match cloud_area {
-                Some(a) => a,
-                None => dec_operators::point_cloud_laplacian(
-                    points,
-                    &dec_operators::PointCloudLaplacianOptions::default(),
-                )?
-                .1
-                .iter()
-                .sum(),
-            };
-            let params = params.with_area_x(Some(area));
-            let mut r = eval::evaluate_with(input, &graph, &params)?;
-            r.seconds = t0.elapsed().as_secs_f64();
-            r
-        }
-    })
-}
-
-/// Evaluation parameters: `samples` farthest-point samples of SRC (0 or
-/// ≥ n_src: all).
-pub fn eval_params(samples: usize, n_src: usize, par: faer::Par) -> EvalParams {
-    let p = EvalParams::default().with_par(par);
-    if samples == 0 || samples >= n_src {
-        p
-    } else {
-        p.with_sampling(EvalSampling::Fps {
-            n_samples: samples,
-            metric: Metric::Euclidean,
-        })
-    }
+) -> MatchOptions {
+    let mut m = MatchOptions::default();
+    m.method = match o.method {
+        MethodArg::Adjoint => Method::Adjoint,
+        MethodArg::Standard => Method::Standard,
+        MethodArg::Ergb16 => Method::Ergb16,
+        MethodArg::PaperAdjoint => Method::PaperAdjoint,
+    };
+    m.refine = match o.refine {
+        RefineArg::Zoomout => Refine::Zoomout,
+        RefineArg::Icp => Refine::Icp,
+        RefineArg::None => Refine::None,
+    };
+    m.recovery = match o.recovery {
+        RecoveryArg::Nn => PointRecovery::Nn,
+        RecoveryArg::BasisChange => PointRecovery::BasisChange,
+    };
+    m.k_init = o.k_init;
+    m.k_final = o.k_final;
+    m.zoomout_samples = (o.zoomout_samples > 0).then_some(o.zoomout_samples);
+    m.landmarks = landmarks.to_vec();
+    m.par = par;
+    m
 }

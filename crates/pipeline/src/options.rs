@@ -1,0 +1,129 @@
+//! What [`crate::match_shapes`] runs: the estimator, the refinement, the
+//! pointwise recovery and the sizes.
+
+use faer::Par;
+use serde::Serialize;
+
+/// Estimator of the initial `k_init × k_init` map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// The paper's adjoint-coupled bidirectional fit (§5) inside fmap-core's
+    /// orientation-aware pipeline (WKS, orientation term, flip check
+    /// between the orientation-preserving and -reversing candidates):
+    /// `coupled_solve::match_shapes_adjoint` with
+    /// `coupled_solve::joint::default_fits`. The default.
+    Adjoint,
+    /// The one-directional least-squares fit in the same pipeline
+    /// (`fmap_core::pipeline::match_shapes`).
+    Standard,
+    /// Coupled functional maps (Eynard et al. 2016) on WKS, no orientation
+    /// term (`coupled_solve::estimate_pair`).
+    Ergb16,
+    /// The paper's §5 energy exactly as published (WKS, no orientation
+    /// term, no flip check): `coupled_solve::estimate_pair`.
+    PaperAdjoint,
+}
+
+impl Method {
+    /// Whether the method runs inside fmap-core's orientation-aware pipeline.
+    pub fn is_pipeline(self) -> bool {
+        matches!(self, Method::Adjoint | Method::Standard)
+    }
+}
+
+/// Refinement of the initial map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Refine {
+    /// ZoomOut from `k_init` to `k_final` (the default).
+    Zoomout,
+    /// Spectral ICP at `k_init`.
+    Icp,
+    /// None.
+    None,
+}
+
+/// How the final pointwise map is read off the functional map.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PointRecovery {
+    /// Nearest neighbours in the spectral embedding \[OBCS*12\] (ZoomOut and
+    /// ICP produce their own map; the default).
+    Nn,
+    /// The paper's adjoint-driven change of basis (§7,
+    /// `pointwise::recover_from_fmap`); only without ZoomOut, whose own map
+    /// is kept otherwise.
+    BasisChange,
+}
+
+/// Options of [`crate::match_shapes`]. `Default` is `adjmap match`'s
+/// default: adjoint fit at `k_init = 20`, ZoomOut to `k_final = 100` on
+/// 1000 farthest-point samples per shape, nearest-neighbour recovery,
+/// sequential.
+///
+/// The defaults and where they were chosen: `k_init = 20` and the fits of
+/// `coupled_solve::joint::default_fits` on the training split of FAUST_r
+/// (tr_reg_000–019, docs/BENCHMARKS.md "Matcher selection"); `k_final =
+/// 100` and ZoomOut's samples as in the ZoomOut paper, not tuned here.
+#[derive(Clone, Debug)]
+#[non_exhaustive]
+pub struct MatchOptions {
+    /// Estimator of the initial map.
+    pub method: Method,
+    /// Refinement.
+    pub refine: Refine,
+    /// Pointwise recovery.
+    pub recovery: PointRecovery,
+    /// Size of the initial map (`k_init × k_init`).
+    pub k_init: usize,
+    /// Size after ZoomOut (ignored unless `refine == Zoomout`).
+    pub k_final: usize,
+    /// Euclidean farthest-point samples per shape for ZoomOut (`None`: all
+    /// vertices). Default `Some(1000)`.
+    pub zoomout_samples: Option<usize>,
+    /// Landmark pairs `(src vertex, tgt vertex)`, 0-based.
+    pub landmarks: Vec<(u32, u32)>,
+    /// Parallelism of the heavy stages (results are identical for every
+    /// value).
+    pub par: Par,
+}
+
+impl Default for MatchOptions {
+    fn default() -> Self {
+        Self {
+            method: Method::Adjoint,
+            refine: Refine::Zoomout,
+            recovery: PointRecovery::Nn,
+            k_init: 20,
+            k_final: 100,
+            zoomout_samples: Some(1000),
+            landmarks: Vec::new(),
+            par: Par::Seq,
+        }
+    }
+}
+
+impl MatchOptions {
+    /// Eigenpairs needed per shape: ZoomOut needs `k_final`; the flip check
+    /// of the pipeline methods `2·k_init`; the raw estimators only `k_init`.
+    pub fn basis_size(&self) -> usize {
+        if self.refine == Refine::Zoomout {
+            self.k_final
+        } else if self.method.is_pipeline() {
+            2 * self.k_init
+        } else {
+            self.k_init
+        }
+        .max(self.k_init)
+    }
+
+    /// `k_final` as used: `k_final` with ZoomOut, else `k_init`.
+    pub fn k_final_used(&self) -> usize {
+        if self.refine == Refine::Zoomout {
+            self.k_final
+        } else {
+            self.k_init
+        }
+    }
+}

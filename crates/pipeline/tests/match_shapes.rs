@@ -1,0 +1,136 @@
+//! `adjmap_pipeline::match_shapes` on a fixture pair with a known
+//! correspondence (the tiny FAUST-style fixtures share one template, so the
+//! ground truth is the identity).
+
+use adjmap_pipeline::{
+    eval_params, evaluate, match_shapes, MatchOptions, Method, PipelineError, Refine, ShapeKind,
+};
+use faer::Par;
+use fmap_core::convert::{fmap_to_pointwise, Recovery};
+use fmap_core::eval::{EvalInput, GroundTruth};
+use fmap_core::FunctionalMap;
+use mesh_io::TriMesh;
+use spectral_basis::{compute_basis, BasisOptions, LbBasis};
+
+fn fixture(name: &str) -> TriMesh {
+    let p = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/tiny/faust/");
+    mesh_io::read_mesh(format!("{p}{name}.off")).unwrap()
+}
+
+fn basis(m: &TriMesh, k: usize) -> LbBasis {
+    compute_basis(m, k, &BasisOptions::default()).unwrap().0
+}
+
+fn error(src: &TriMesh, tgt: &TriMesh, map: &fmap_core::PointMap) -> f64 {
+    let n = src.n_vertices() as u32;
+    let gt = GroundTruth::Dense((0..n).collect());
+    let input = EvalInput {
+        mesh_x: tgt,
+        mesh_y: src,
+        map,
+        gt: &gt,
+        sym_gt: None,
+        back_map: None,
+    };
+    evaluate(
+        &input,
+        ShapeKind::Mesh,
+        eval_params(300, src.n_vertices(), Par::Seq),
+        None,
+    )
+    .unwrap()
+    .mean_geodesic_error
+}
+
+#[test]
+fn both_directions_are_good_and_the_reverse_map_is_the_area_adjoints() {
+    let (src, tgt) = (fixture("tr_reg_000"), fixture("tr_reg_001"));
+    let mut o = MatchOptions::default();
+    o.k_init = 15;
+    o.k_final = 40;
+    o.zoomout_samples = Some(400);
+    let (bs, bt) = (basis(&src, o.basis_size()), basis(&tgt, o.basis_size()));
+    let r = match_shapes(&src, &bs, &tgt, &bt, &o).unwrap();
+    // T : SRC → TGT and T' : TGT → SRC, shapes and sizes.
+    assert_eq!(r.src_to_tgt.target.len(), src.n_vertices());
+    assert_eq!(r.src_to_tgt.n_target, tgt.n_vertices());
+    assert_eq!(r.tgt_to_src.target.len(), tgt.n_vertices());
+    assert_eq!((r.c_xy.k_to(), r.c_xy.k_from()), (40, 40));
+    // Both maps are close to the identity ground truth (a flipped or
+    // swapped direction would be ~0.3 or worse).
+    let e_fwd = error(&src, &tgt, &r.src_to_tgt);
+    let e_rev = error(&tgt, &src, &r.tgt_to_src);
+    eprintln!("forward {e_fwd:.4}, reverse {e_rev:.4}");
+    assert!(e_fwd < 0.05, "forward error {e_fwd}");
+    assert!(e_rev < 0.06, "reverse error {e_rev}");
+    // T' is read off C_{X,Y}ᵀ (the area adjoint in LB bases), exactly.
+    let adj = FunctionalMap::new(r.c_xy.c.transpose().to_owned());
+    let t = fmap_to_pointwise(&adj, &bs, &bt, Recovery::Spectral, Par::Seq).unwrap();
+    assert_eq!(t.target, r.tgt_to_src.target);
+    // The near-isometry makes the adjoint close to the inverse (Prop. 3.1).
+    assert!(r.diagnostics.adjoint_vs_inverse.area_preservation < 0.5);
+    assert!(r.diagnostics.orientation.reversed < 0.2);
+    assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    // Identical for every thread count.
+    o.par = Par::rayon(2);
+    let r2 = match_shapes(&src, &bs, &tgt, &bt, &o).unwrap();
+    assert_eq!(r2.src_to_tgt.target, r.src_to_tgt.target);
+    assert_eq!(r2.tgt_to_src.target, r.tgt_to_src.target);
+}
+
+#[test]
+fn raw_estimator_with_basis_change_recovery() {
+    let (src, tgt) = (fixture("tr_reg_000"), fixture("tr_reg_002"));
+    let mut o = MatchOptions::default();
+    o.method = Method::PaperAdjoint;
+    o.refine = Refine::None;
+    o.recovery = adjmap_pipeline::PointRecovery::BasisChange;
+    o.k_init = 20;
+    assert_eq!(o.basis_size(), 20);
+    let (bs, bt) = (basis(&src, 20), basis(&tgt, 20));
+    let r = match_shapes(&src, &bs, &tgt, &bt, &o).unwrap();
+    assert!(matches!(r.init, adjmap_pipeline::InitReport::Raw { .. }));
+    assert_eq!((r.k_init, r.k_final), (20, 20));
+    let names: Vec<_> = r.stage_seconds.iter().map(|s| s.0).collect();
+    assert_eq!(
+        names,
+        [
+            "descriptors",
+            "estimate",
+            "refine",
+            "pointwise",
+            "diagnostics"
+        ]
+    );
+    let e = error(&src, &tgt, &r.src_to_tgt);
+    eprintln!("paper-adjoint + basis change {e:.4}");
+    assert!(e.is_finite() && e < 0.5);
+}
+
+#[test]
+fn bad_options_are_typed_errors_naming_the_problem() {
+    let (src, tgt) = (fixture("tr_reg_000"), fixture("tr_reg_001"));
+    let (bs, bt) = (basis(&src, 12), basis(&tgt, 12));
+    let msg = |o: &MatchOptions| match match_shapes(&src, &bs, &tgt, &bt, o) {
+        Err(PipelineError::InvalidOption(m)) => m,
+        other => panic!("expected InvalidOption, got {:?}", other.map(|_| ())),
+    };
+    let mut o = MatchOptions::default();
+    assert!(msg(&o).contains("need 100 eigenpairs but the basis has 12"));
+    o.k_init = 0;
+    assert!(msg(&o).contains("k_init"));
+    o.k_init = 6;
+    o.k_final = 5;
+    assert!(msg(&o).contains("k_final = 5 is below k_init = 6"));
+    o.k_final = 12;
+    o.landmarks = vec![(0, 0), (5, 99_999)];
+    assert!(msg(&o).contains("landmark (5, 99999) out of range"));
+    o.landmarks.clear();
+    let small = basis(&fixture("tr_reg_002"), 12);
+    let mut cut = small.clone();
+    cut.vectors = cut.vectors.subrows(0, 100).to_owned();
+    match match_shapes(&src, &cut, &tgt, &bt, &o) {
+        Err(PipelineError::InvalidOption(m)) => assert!(m.contains("SRC: the basis has 100 rows")),
+        other => panic!("{:?}", other.map(|_| ())),
+    }
+}
