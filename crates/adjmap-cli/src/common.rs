@@ -92,7 +92,7 @@ pub fn spinner(cli: &Cli, msg: impl Into<String>) -> ProgressBar {
 /// Largest fraction of non-manifold edges [`load_mesh`] and the cotangent
 /// Laplacian accept (with a warning); above it `--laplacian auto` switches
 /// to the robust Laplacian.
-pub const NON_MANIFOLD_TOLERANCE: f64 = 0.01;
+pub use adjmap_pipeline::NON_MANIFOLD_TOLERANCE;
 
 /// What an input file holds: a triangle mesh or points without faces.
 pub use adjmap_pipeline::ShapeKind;
@@ -170,10 +170,10 @@ pub fn load_shape(
             r.non_manifold_edges,
             r.non_manifold_vertices
         );
-        // A few isolated defects (real scans, e.g. SCAPE_a has 2 in ~19k
-        // edges) leave the cotan Laplacian well defined: warn and go on.
-        // More than NON_MANIFOLD_TOLERANCE of the edges: the robust one.
-        let many = r.non_manifold_edges as f64 > NON_MANIFOLD_TOLERANCE * r.n_edges.max(1) as f64;
+        // A few isolated defects: warn and go on with cotan; more than
+        // NON_MANIFOLD_TOLERANCE of the edges: the robust one.
+        let many =
+            adjmap_pipeline::auto_laplacian(&mesh, &r) == adjmap_pipeline::AutoLaplacian::Robust;
         match (laplacian, many) {
             (LaplacianArg::Cotan, true) => bail!(
                 "{msg}; the cotangent Laplacian needs a nearly manifold mesh: use --laplacian robust (or auto), or run `adjmap validate {}` for the full report and repair the mesh",

@@ -18,6 +18,7 @@
 //! # Entry points
 //! - [`match_shapes`] with [`MatchOptions`] → [`Correspondence`].
 //! - [`evaluate`]: the exact-geodesic evaluation `adjmap eval` runs.
+//! - [`auto_laplacian`]: the Laplacian "auto" picks for a shape.
 //!
 //! # Example
 //! ```
@@ -44,12 +45,14 @@
 
 mod error;
 mod evaluate;
+mod laplacian_choice;
 mod options;
 mod report;
 mod run;
 
 pub use error::PipelineError;
 pub use evaluate::{eval_params, evaluate, ShapeKind};
+pub use laplacian_choice::{auto_laplacian, AutoLaplacian, NON_MANIFOLD_TOLERANCE};
 pub use options::{MatchOptions, Method, PointRecovery, Refine};
 pub use report::{
     CandidateSummary, Correspondence, Diagnostics, InitReport, PipelineSeconds, RefinedSummary,
