@@ -28,13 +28,18 @@ def pyfm_pipeline(tgt_path, src_path, basis=None, k=60):
         meshes.append(m)
     model = pyfm_functional.FunctionalMapping(meshes[0], meshes[1])
     model.preprocess(n_descr=50, descr_type="WKS", subsample_step=5, k_process=k, k_descr=k)
-    model.fit(K=(30, 30), w_descr=1e0, w_lap=1e-2, w_dcomm=1e-1, w_orient=0, verbose=False)
+    # L-BFGS run to its tightest stopping rule, so that its stopping point
+    # does not move nearest-neighbour near-ties (at pyFM's defaults, 92 % of
+    # the vertices agree and the maps are 0.009 sqrt(area) apart)
+    model.fit(
+        K=(30, 30), w_descr=1e0, w_lap=1e-2, w_dcomm=1e-1, w_orient=0,
+        factr=10, pgtol=1e-12, verbose=False,
+    )
     return model.get_p2p(n_jobs=1), model
 
 
 def test_pyfm_with_our_basis_gives_the_map_it_gets_with_scipys():
     tgt_p, src_p = FAUST / "tr_reg_017.off", FAUST / "tr_reg_003.off"
-    src, tgt = adjmap.read_mesh(src_p), adjmap.read_mesh(tgt_p)
     ours = {p: adjmap.read_mesh(p).basis(60) for p in (tgt_p, src_p)}
     p2p_scipy, m_scipy = pyfm_pipeline(tgt_p, src_p)
     p2p_ours, m_ours = pyfm_pipeline(tgt_p, src_p, basis=ours)
@@ -44,16 +49,11 @@ def test_pyfm_with_our_basis_gives_the_map_it_gets_with_scipys():
     np.testing.assert_allclose(mesh.eigenvalues, ours[tgt_p].evals, rtol=1e-7, atol=1e-9)
     overlap = np.abs(ours[tgt_p].evecs[:, :30].T @ (mesh.mass @ mesh.eigenvectors[:, :30]))
     np.testing.assert_allclose(overlap, np.eye(30), atol=1e-5)
-    # The same map up to pyFM's L-BFGS stopping point (its fit is iterative,
-    # so near-ties of the nearest-neighbour search move): measured 92 %
-    # identical vertices, the two maps 0.009 sqrt(area) apart on average,
-    # errors 0.284 / 0.288 (no orientation term: this fixture pair flips).
-    assert np.mean(p2p_scipy == p2p_ours) > 0.85
-    apart = adjmap.evaluate(p2p_ours, src, tgt, gt=p2p_scipy, samples=0)["mean_geodesic_error"]
-    assert apart < 0.02
-    e = [adjmap.evaluate(p, src, tgt, samples=0)["mean_geodesic_error"] for p in (p2p_scipy, p2p_ours)]
-    assert abs(e[0] - e[1]) < 0.02
-    np.testing.assert_allclose(np.abs(m_scipy.FM_12), np.abs(m_ours.FM_12), atol=0.05)
+    # The same map (the bases differ by column signs, which the fit and the
+    # nearest-neighbour search are equivariant to), and |FM_12| entrywise up
+    # to L-BFGS's tolerance (measured 2.7e-5).
+    assert np.array_equal(p2p_scipy, p2p_ours)
+    np.testing.assert_allclose(np.abs(m_scipy.FM_12), np.abs(m_ours.FM_12), atol=1e-3)
 
 
 def test_directions_match_pyfms():
