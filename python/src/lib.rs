@@ -642,22 +642,10 @@ fn _match<'py>(
     d.set_item("p2p_reverse", to_i64(&r.tgt_to_src).into_pyarray(py))?;
     d.set_item("C_xy", mat_to_numpy(py, r.c_xy.c.as_ref()))?;
     d.set_item("C_yx", mat_to_numpy(py, r.c_yx.c.as_ref()))?;
-    let diag = &r.diagnostics;
-    let o = &diag.orientation;
-    let diagnostics = serde_json::json!({
-        "adjoint_vs_inverse": diag.adjoint_vs_inverse,
-        "coverage": diag.coverage,
-        "surjectivity": diag.surjectivity,
-        "round_trip": diag.round_trip,
-        "orientation": {
-            "preserved_fraction": o.preserved,
-            "reversed_fraction": o.reversed,
-            "torn_fraction": o.torn,
-            "mean_signed_conformality": o.mean_conformality,
-            "patches": o.patches.len(),
-        },
-    });
-    d.set_item("diagnostics", diagnostics.to_string())?;
+    d.set_item(
+        "diagnostics",
+        serde_json::to_string(&r.diagnostics).map_err(err)?,
+    )?;
     d.set_item("init", serde_json::to_string(&r.init).map_err(err)?)?;
     let stages = PyDict::new(py);
     for (name, s) in &r.stage_seconds {
@@ -962,6 +950,9 @@ fn _highlight<'py>(
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // As the CLI: faer's high-level decompositions sequential, so results
+    // do not depend on `threads=` (the heavy kernels get an explicit Par).
+    faer::set_global_parallelism(Par::Seq);
     m.add("AdjmapError", m.py().get_type::<AdjmapError>())?;
     m.add_class::<Mesh>()?;
     m.add_class::<Basis>()?;

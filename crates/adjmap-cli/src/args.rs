@@ -16,13 +16,15 @@ pub struct Cli {
     /// Print one machine-readable JSON object on stdout instead of text.
     #[arg(long, global = true)]
     pub json: bool,
-    /// Worker threads (rayon) for nearest-neighbour searches and products; 1 = sequential.
-    #[arg(
-        long,
-        global = true,
-        default_value_t = 1,
-        allow_negative_numbers = true
-    )]
+    /// Worker threads (rayon) for the bases, nearest-neighbour searches and
+    /// products; 1 = sequential. Default: every core available to the
+    /// process (its CPU affinity / cgroup quota, so a Slurm or Kubernetes
+    /// allocation is respected). Results are identical for every value.
+    #[arg(long = "threads", global = true, allow_negative_numbers = true)]
+    pub threads_arg: Option<usize>,
+    /// The thread count in use (`--threads`, or the available cores), set
+    /// by `main` after clamping.
+    #[arg(skip)]
     pub threads: usize,
     /// Basis cache directory (default `$ADJMAP_CACHE`, else `~/.cache/adjmap`).
     #[arg(long, global = true)]

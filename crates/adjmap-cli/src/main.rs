@@ -35,12 +35,21 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let mut cli = args::Cli::parse();
-    let threads = limits::clamp_threads(cli.threads, cli.quiet)
+    let requested = cli
+        .threads_arg
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads = limits::clamp_threads(requested, cli.quiet)
         .and_then(|n| common::init_threads(n).map(|()| n));
     match threads {
         Ok(n) => cli.threads = n,
         Err(e) => return report(&e),
     }
+    // faer's high-level decompositions (`.qr()`, `.svd()`, `.llt()` on
+    // k × k matrices) default to the whole rayon pool, which makes their
+    // rounding depend on the thread count; the explicit `Par` of the heavy
+    // kernels is what `--threads` controls. Sequential here keeps every
+    // output byte identical for every `--threads` (tests/threads.rs).
+    faer::set_global_parallelism(faer::Par::Seq);
     let result = match &cli.command {
         args::Command::Match(a) => cmd::matching::run(&cli, a),
         args::Command::Batch(a) => cmd::batch::run(&cli, a),

@@ -105,7 +105,9 @@ pub struct PipelineSeconds {
 }
 
 /// Properties of the final maps, independent of how they were made.
-#[derive(Clone, Debug)]
+/// Serialises as `summary.json`'s `"diagnostics"` (the orientation report
+/// as its fractions and the patch count).
+#[derive(Clone, Debug, Serialize)]
 pub struct Diagnostics {
     /// `C_{X,Y}ᵀ` against `C_{Y,X}`: how far `T` is from area-preserving /
     /// conformal (paper Prop. 3.1, 3.2).
@@ -117,5 +119,22 @@ pub struct Diagnostics {
     /// Fraction of SRC vertices with `T'(T(i)) = i`.
     pub round_trip: f64,
     /// Local orientation check of `T` on geodesic patches of SRC.
+    #[serde(serialize_with = "orientation_summary")]
     pub orientation: OrientationReport,
+}
+
+/// The orientation report's summary: preserved / reversed / torn
+/// fractions, mean signed conformality, number of patches.
+fn orientation_summary<S: serde::Serializer>(
+    o: &OrientationReport,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeStruct;
+    let mut st = s.serialize_struct("Orientation", 5)?;
+    st.serialize_field("preserved_fraction", &o.preserved)?;
+    st.serialize_field("reversed_fraction", &o.reversed)?;
+    st.serialize_field("torn_fraction", &o.torn)?;
+    st.serialize_field("mean_signed_conformality", &o.mean_conformality)?;
+    st.serialize_field("patches", &o.patches.len())?;
+    st.end()
 }

@@ -77,13 +77,7 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
 /// when a ground truth is given.
 pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
     let clock = Instant::now();
-    let par = common::par(cli);
-    let mut stages = serde_json::Map::new();
-    let stage =
-        |stages: &mut serde_json::Map<String, serde_json::Value>, name: &str, t: Instant| {
-            stages.insert(name.into(), json!(t.elapsed().as_secs_f64()));
-        };
-
+    let mut stages = Stages::default();
     // Limits that do not depend on the input: usage errors before any work.
     check_k_options(&a.opts)?;
     if a.out.exists() && !a.out.is_dir() {
@@ -92,43 +86,17 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
             a.out.display()
         );
     }
-
-    let t = Instant::now();
     let pb = common::spinner(cli, "loading meshes");
-    let load = |p| common::load_shape(p, a.opts.laplacian, a.opts.cloud_smoothing, cli.quiet);
-    let src_shape = load(&a.src)?;
-    let tgt_shape = load(&a.tgt)?;
-    let (src, tgt) = (&src_shape.mesh, &tgt_shape.mesh);
-    let (n_src, n_tgt) = (src.n_vertices(), tgt.n_vertices());
-    let gt = common::ground_truth(&a.opts.gt, n_src, n_tgt)?;
-    let landmarks = match &a.opts.landmarks {
-        Some(p) => common::read_landmarks(p, n_src, n_tgt)?,
-        None => Vec::new(),
-    };
-    stage(&mut stages, "load", t);
-
-    let opts = match_options(&a.opts, &landmarks, par);
-    let k_basis = opts.basis_size();
-    // k against the meshes: refused (not silently cut) like `adjmap basis`.
-    for (path, n) in [(&a.src, n_src), (&a.tgt, n_tgt)] {
-        if k_basis > n {
-            anyhow::bail!(
-                "{}: {} needs {k_basis} eigenpairs but the mesh has only {n} vertices; lower {}",
-                path.display(),
-                k_option_text(a),
-                if opts.refine == Refine::Zoomout {
-                    "--k-final"
-                } else {
-                    "--k-init"
-                }
-            );
-        }
-    }
     let t = Instant::now();
+    let inp = load_inputs(cli, a)?;
+    stages.done("load", t);
+    let opts = match_options(&a.opts, &inp.landmarks, common::par(cli));
+    let k_basis = opts.basis_size();
+    check_basis_size(a, &inp, k_basis)?;
     pb.set_message(format!("eigenbases (k = {k_basis})"));
-    let (bx, rep_x) = common::basis(cli, &tgt_shape, &a.tgt, k_basis)?;
-    let (by, rep_y) = common::basis(cli, &src_shape, &a.src, k_basis)?;
-    stage(&mut stages, "basis", t);
+    let t = Instant::now();
+    let ((bx, rep_x), (by, rep_y)) = both_bases(cli, a, &inp, k_basis)?;
+    stages.done("basis", t);
 
     pb.set_message(format!(
         "{:?} fit{}, reverse map, diagnostics",
@@ -139,131 +107,219 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
             Refine::None => "",
         }
     ));
-    let r = adjmap_pipeline::match_shapes(src, &by, tgt, &bx, &opts)?;
+    let r = adjmap_pipeline::match_shapes(&inp.src.mesh, &by, &inp.tgt.mesh, &bx, &opts)?;
     for (name, secs) in &r.stage_seconds {
-        stages.insert((*name).into(), json!(secs));
+        stages.0.insert((*name).into(), json!(secs));
     }
     for w in &r.warnings {
         eprintln!("warning: {w}");
     }
-    let (t_yx, t_xy, c_xy, c_yx) = (&r.src_to_tgt, &r.tgt_to_src, &r.c_xy, &r.c_yx);
-    let (k_init, k_final) = (r.k_init, r.k_final);
-    let d = &r.diagnostics;
-    let (diag, coverage, surjectivity, round_trip, orient) = (
-        d.adjoint_vs_inverse,
-        d.coverage,
-        d.surjectivity,
-        d.round_trip,
-        &d.orientation,
-    );
 
-    let t = Instant::now();
     pb.set_message("writing outputs");
+    let t = Instant::now();
     // Every output is staged and renamed into place only at the end (see
     // `output::OutputSet`): a failure leaves nothing new behind.
     let mut set = output::OutputSet::new();
-    set.dir(&a.out)?;
-    output::write_maps(&mut set, &a.out, t_yx)?;
-    output::write_matrix(
-        &mut set,
-        &a.out.join("C_tgt_to_src.txt"),
-        &c_xy.c,
-        "C_{X,Y}: L2(TGT) -> L2(SRC), k_SRC x k_TGT, induced by T: SRC -> TGT",
-    )?;
-    output::write_matrix(
-        &mut set,
-        &a.out.join("C_src_to_tgt.txt"),
-        &c_yx.c,
-        "C_{Y,X}: L2(SRC) -> L2(TGT), k_TGT x k_SRC, induced by T': TGT -> SRC",
-    )?;
-    output::write_vertex_map_reverse(&mut set, &a.out, t_xy)?;
-    let mut pictures = Vec::new();
-    if !a.opts.no_pictures {
-        pb.set_message("pictures");
-        let up = match a.opts.up {
-            UpArg::Y => viz::render::UpAxis::Y,
-            UpArg::Z => viz::render::UpAxis::Z,
-        };
-        pictures =
-            output::write_correspondence_pictures(&mut set, &a.out, src, tgt, &t_yx.target, up)?;
-    }
-    stage(&mut stages, "write", t);
-
+    let pictures = write_outputs(&mut set, a, &inp, &r, &pb)?;
+    stages.done("write", t);
     let mut eval_json = serde_json::Value::Null;
-    if let Some(gt) = &gt {
-        let t = Instant::now();
+    if let Some(gt) = &inp.gt {
         pb.set_message("evaluating against the ground truth");
-        let input = EvalInput {
-            mesh_x: tgt,
-            mesh_y: src,
-            map: t_yx,
-            gt,
-            sym_gt: None,
-            back_map: Some(t_xy),
-        };
-        let r = adjmap_pipeline::evaluate(
-            &input,
-            tgt_shape.kind,
-            eval_params(a.opts.gt.samples, n_src, par),
-            Some(bx.mass.iter().sum()),
-        )?;
-        output::write_curve(&mut set, &a.out.join("accuracy.svg"), &r.curve, "adjmap")?;
-        eval_json = serde_json::to_value(&r)?;
-        stage(&mut stages, "eval", t);
+        let t = Instant::now();
+        let area = bx.mass.iter().sum();
+        eval_json = evaluate_map(&mut set, a, &inp, &r, gt, area, opts.par)?;
+        stages.done("eval", t);
     }
     pb.finish_and_clear();
     let seconds = clock.elapsed().as_secs_f64();
-    let summary = json!({
+    let mut summary = json!({
         "src": a.src.display().to_string(),
         "tgt": a.tgt.display().to_string(),
         "direction": "T: SRC -> TGT (map.map line i = T(i)); X = TGT, Y = SRC",
-        "n_src": n_src, "n_tgt": n_tgt,
+        "n_src": inp.src.mesh.n_vertices(), "n_tgt": inp.tgt.mesh.n_vertices(),
         "settings": {
             "method": value_name(a.opts.method),
             "refine": value_name(a.opts.refine),
             "recovery": value_name(a.opts.recovery),
-            "k_init": k_init, "k_final": k_final, "k_basis": k_basis,
-            "zoomout_samples": a.opts.zoomout_samples, "landmarks": landmarks.len(),
-            "laplacian": { "src": src_shape.laplacian_name(), "tgt": tgt_shape.laplacian_name() },
+            "k_init": r.k_init, "k_final": r.k_final, "k_basis": k_basis,
+            "zoomout_samples": a.opts.zoomout_samples, "landmarks": inp.landmarks.len(),
+            "laplacian": { "src": inp.src.laplacian_name(), "tgt": inp.tgt.laplacian_name() },
             "cloud_smoothing": value_name(a.opts.cloud_smoothing),
             "threads": cli.threads,
         },
-        "basis": {
-            "tgt": common::basis_json(&rep_x),
-            "src": common::basis_json(&rep_y),
-        },
+        "basis": { "tgt": common::basis_json(&rep_x), "src": common::basis_json(&rep_y) },
         "init": serde_json::to_value(&r.init)?,
-        "diagnostics": {
-            "adjoint_vs_inverse": diag,
-            "coverage": coverage,
-            "surjectivity": surjectivity,
-            "round_trip": round_trip,
-            "orientation": {
-                "preserved_fraction": orient.preserved,
-                "reversed_fraction": orient.reversed,
-                "torn_fraction": orient.torn,
-                "mean_signed_conformality": orient.mean_conformality,
-                "patches": orient.patches.len(),
-                "about": "local check of T: SRC -> TGT on geodesic patches of radius 0.05 sqrt(area(SRC)): fraction of patches whose fitted 2x2 Jacobian preserves (reverses) orientation, or whose image is torn apart",
-            },
-        },
+        "diagnostics": serde_json::to_value(&r.diagnostics)?,
         "evaluation": eval_json,
         "pictures": pictures,
-        "stage_seconds": stages,
+        "stage_seconds": stages.0,
         "seconds": seconds,
     });
+    summary["diagnostics"]["orientation"]["about"] = json!(ORIENTATION_ABOUT);
     output::write_json(&mut set, &a.out.join("summary.json"), &summary)?;
     set.commit()?;
-    let mut line = json!({ "coverage": coverage, "seconds": seconds, "out": a.out.display().to_string(),
-        "bijectivity": surjectivity, "round_trip": round_trip,
-        "area_preservation_gap": diag.area_preservation, "conformality_gap": diag.conformality,
-        "reversed_fraction": orient.reversed,
+    let d = &r.diagnostics;
+    let mut line = json!({ "coverage": d.coverage, "seconds": seconds, "out": a.out.display().to_string(),
+        "bijectivity": d.surjectivity, "round_trip": d.round_trip,
+        "area_preservation_gap": d.adjoint_vs_inverse.area_preservation,
+        "conformality_gap": d.adjoint_vs_inverse.conformality,
+        "reversed_fraction": d.orientation.reversed,
         "pictures": pictures });
     if !eval_json.is_null() {
         line["mean_geodesic_error"] = eval_json["mean_geodesic_error"].clone();
         line["auc"] = eval_json["auc"].clone();
     }
     Ok(line)
+}
+
+/// What `summary.json` says the orientation check is.
+const ORIENTATION_ABOUT: &str = "local check of T: SRC -> TGT on geodesic patches of radius 0.05 sqrt(area(SRC)): fraction of patches whose fitted 2x2 Jacobian preserves (reverses) orientation, or whose image is torn apart";
+
+/// Seconds per stage, for `summary.json`.
+#[derive(Default)]
+struct Stages(serde_json::Map<String, serde_json::Value>);
+
+impl Stages {
+    fn done(&mut self, name: &str, t: Instant) {
+        self.0.insert(name.into(), json!(t.elapsed().as_secs_f64()));
+    }
+}
+
+/// The inputs of one `adjmap match`, loaded and checked.
+struct Inputs {
+    src: common::LoadedShape,
+    tgt: common::LoadedShape,
+    gt: Option<fmap_core::eval::GroundTruth>,
+    /// `(src, tgt)` vertex pairs.
+    landmarks: Vec<(u32, u32)>,
+}
+
+fn load_inputs(cli: &Cli, a: &MatchArgs) -> Result<Inputs> {
+    let load = |p| common::load_shape(p, a.opts.laplacian, a.opts.cloud_smoothing, cli.quiet);
+    let src = load(&a.src)?;
+    let tgt = load(&a.tgt)?;
+    let (n_src, n_tgt) = (src.mesh.n_vertices(), tgt.mesh.n_vertices());
+    let gt = common::ground_truth(&a.opts.gt, n_src, n_tgt)?;
+    let landmarks = match &a.opts.landmarks {
+        Some(p) => common::read_landmarks(p, n_src, n_tgt)?,
+        None => Vec::new(),
+    };
+    Ok(Inputs {
+        src,
+        tgt,
+        gt,
+        landmarks,
+    })
+}
+
+/// k against the meshes: refused (not silently cut) like `adjmap basis`.
+fn check_basis_size(a: &MatchArgs, inp: &Inputs, k_basis: usize) -> Result<()> {
+    for (path, shape) in [(&a.src, &inp.src), (&a.tgt, &inp.tgt)] {
+        let n = shape.mesh.n_vertices();
+        if k_basis > n {
+            anyhow::bail!(
+                "{}: {} needs {k_basis} eigenpairs but the mesh has only {n} vertices; lower {}",
+                path.display(),
+                k_option_text(a),
+                if a.opts.refine == RefineArg::Zoomout {
+                    "--k-final"
+                } else {
+                    "--k-init"
+                }
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `(TGT's basis, SRC's basis)`, both at once when threads allow: each
+/// solve is sequential (bitwise deterministic), so the bases do not depend
+/// on it.
+fn both_bases(
+    cli: &Cli,
+    a: &MatchArgs,
+    inp: &Inputs,
+    k: usize,
+) -> Result<(
+    (spectral_basis::LbBasis, spectral_basis::ConvergenceReport),
+    (spectral_basis::LbBasis, spectral_basis::ConvergenceReport),
+)> {
+    let basis_tgt = || common::basis(cli, &inp.tgt, &a.tgt, k);
+    let basis_src = || common::basis(cli, &inp.src, &a.src, k);
+    let (rx, ry) = if cli.threads > 1 {
+        rayon::join(basis_tgt, basis_src)
+    } else {
+        let rx = basis_tgt()?;
+        (Ok(rx), basis_src())
+    };
+    Ok((rx?, ry?))
+}
+
+/// Stages the maps, both functional maps and the pictures into `set`;
+/// returns the pictures' file names.
+fn write_outputs(
+    set: &mut output::OutputSet,
+    a: &MatchArgs,
+    inp: &Inputs,
+    r: &adjmap_pipeline::Correspondence,
+    pb: &indicatif::ProgressBar,
+) -> Result<Vec<&'static str>> {
+    set.dir(&a.out)?;
+    output::write_maps(set, &a.out, &r.src_to_tgt)?;
+    output::write_matrix(
+        set,
+        &a.out.join("C_tgt_to_src.txt"),
+        &r.c_xy.c,
+        "C_{X,Y}: L2(TGT) -> L2(SRC), k_SRC x k_TGT, induced by T: SRC -> TGT",
+    )?;
+    output::write_matrix(
+        set,
+        &a.out.join("C_src_to_tgt.txt"),
+        &r.c_yx.c,
+        "C_{Y,X}: L2(SRC) -> L2(TGT), k_TGT x k_SRC, induced by T': TGT -> SRC",
+    )?;
+    output::write_vertex_map_reverse(set, &a.out, &r.tgt_to_src)?;
+    if a.opts.no_pictures {
+        return Ok(Vec::new());
+    }
+    pb.set_message("pictures");
+    let up = match a.opts.up {
+        UpArg::Y => viz::render::UpAxis::Y,
+        UpArg::Z => viz::render::UpAxis::Z,
+    };
+    let (src, tgt) = (&inp.src.mesh, &inp.tgt.mesh);
+    output::write_correspondence_pictures(set, &a.out, src, tgt, &r.src_to_tgt.target, up)
+}
+
+/// Evaluates `T : SRC → TGT` against `gt` (exact geodesics, or the k-NN
+/// graph of a TGT cloud with `tgt_area`), stages `accuracy.svg`, and
+/// returns the report as JSON.
+fn evaluate_map(
+    set: &mut output::OutputSet,
+    a: &MatchArgs,
+    inp: &Inputs,
+    r: &adjmap_pipeline::Correspondence,
+    gt: &fmap_core::eval::GroundTruth,
+    tgt_area: f64,
+    par: faer::Par,
+) -> Result<serde_json::Value> {
+    let input = EvalInput {
+        mesh_x: &inp.tgt.mesh,
+        mesh_y: &inp.src.mesh,
+        map: &r.src_to_tgt,
+        gt,
+        sym_gt: None,
+        back_map: Some(&r.tgt_to_src),
+    };
+    let n_src = inp.src.mesh.n_vertices();
+    let e = adjmap_pipeline::evaluate(
+        &input,
+        inp.tgt.kind,
+        eval_params(a.opts.gt.samples, n_src, par),
+        Some(tgt_area),
+    )?;
+    output::write_curve(set, &a.out.join("accuracy.svg"), &e.curve, "adjmap")?;
+    Ok(serde_json::to_value(&e)?)
 }
 
 /// The command-line spelling of a value (`paper-adjoint`, `basis-change`).
