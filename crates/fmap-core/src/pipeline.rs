@@ -621,6 +621,9 @@ pub fn match_shapes_with(
         zo = zo.with_samples(mesh_x, mesh_y, n)?;
     }
     zo.par = opts.par;
+    // ZoomOut holds the landmarks: each step's correspondences and the
+    // final map send them where the user said.
+    zo.landmarks = opts.descriptors.landmarks.clone();
     timings.sampling = clock.elapsed().as_secs_f64();
     let k_check = (2 * k).min(opts.k_final);
     let mut zo_check = zo.clone();

@@ -82,7 +82,9 @@ pub struct MatchOptions {
     /// Euclidean farthest-point samples per shape for ZoomOut (`None`: all
     /// vertices). Default `Some(1000)`.
     pub zoomout_samples: Option<usize>,
-    /// Landmark pairs `(src vertex, tgt vertex)`, 0-based.
+    /// Landmark pairs `(src vertex, tgt vertex)`, 0-based: wave-kernel-map
+    /// descriptors at each pair, held by ZoomOut at every step, and held
+    /// by both output maps (`T(src) = tgt`, `T'(tgt) = src`).
     pub landmarks: Vec<(u32, u32)>,
     /// Parallelism of the heavy stages (results are identical for every
     /// value).

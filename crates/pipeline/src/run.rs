@@ -161,6 +161,7 @@ pub fn match_shapes(
                 zo = zo.with_samples(tgt, src, n)?;
             }
             zo.par = par;
+            zo.landmarks = dopts.landmarks.clone();
             let z = zoomout_refine(&c12, bx, by, &zo)?;
             (z.map, Some(z.point_map))
         } else {
@@ -184,6 +185,8 @@ pub fn match_shapes(
         (_, Some(tm)) => tm,
         (_, None) => fmap_to_pointwise(&c, bx, by, Recovery::Spectral, par)?,
     };
+    let mut src_to_tgt = src_to_tgt;
+    hold_landmarks(&mut src_to_tgt, opts.landmarks.iter().copied());
     stages.push(("pointwise", t.elapsed().as_secs_f64()));
     let c_xy = c;
 
@@ -192,7 +195,8 @@ pub fn match_shapes(
     let t = Instant::now();
     let (ky, kx) = (c_xy.k_to(), c_xy.k_from());
     let c_adj = FunctionalMap::new(area_adjoint_lb(&c_xy)?.x);
-    let tgt_to_src = fmap_to_pointwise(&c_adj, by, bx, Recovery::Spectral, par)?;
+    let mut tgt_to_src = fmap_to_pointwise(&c_adj, by, bx, Recovery::Spectral, par)?;
+    hold_landmarks(&mut tgt_to_src, opts.landmarks.iter().map(|&(s, t)| (t, s)));
     let c_yx = pointwise_to_fmap(&tgt_to_src, by, ky, bx, kx, par)?;
     let adjoint_vs_inverse =
         adjoint_diagnostics(&c_xy, &c_yx, &bx.eigenvalues[..kx], &by.eigenvalues[..ky])?;
@@ -229,6 +233,15 @@ pub fn match_shapes(
         stage_seconds: stages,
         warnings,
     })
+}
+
+/// Sends each landmark's source vertex to its target vertex: `pairs`
+/// are `(from, to)` in the map's own direction. The maps honour the
+/// landmarks the user gave, whatever the refinement.
+fn hold_landmarks(map: &mut PointMap, pairs: impl Iterator<Item = (u32, u32)>) {
+    for (from, to) in pairs {
+        map.target[from as usize] = to;
+    }
 }
 
 /// Sizes and ranges [`match_shapes`] needs.

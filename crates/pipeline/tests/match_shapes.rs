@@ -134,3 +134,45 @@ fn bad_options_are_typed_errors_naming_the_problem() {
         other => panic!("{:?}", other.map(|_| ())),
     }
 }
+
+#[test]
+fn landmarks_are_held_by_both_maps_for_every_refinement() {
+    let (src, tgt) = (fixture("tr_reg_000"), fixture("tr_reg_003"));
+    // Deliberately "wrong" pairs (not the identity ground truth), so a map
+    // that merely follows the geometry would not reproduce them.
+    let lm = vec![(10u32, 400u32), (700, 20), (1200, 1300)];
+    for refine in [Refine::Zoomout, Refine::Icp, Refine::None] {
+        let mut o = MatchOptions::default();
+        o.k_init = 10;
+        o.k_final = 30;
+        o.zoomout_samples = Some(300);
+        o.refine = refine;
+        o.landmarks = lm.clone();
+        let k = o.basis_size();
+        let (bs, bt) = (basis(&src, k), basis(&tgt, k));
+        let r = match_shapes(&src, &bs, &tgt, &bt, &o).unwrap();
+        for &(s, t) in &lm {
+            assert_eq!(r.src_to_tgt.target[s as usize], t, "{refine:?}: T({s})");
+            assert_eq!(r.tgt_to_src.target[t as usize], s, "{refine:?}: T'({t})");
+        }
+    }
+}
+
+#[test]
+fn zoomout_holds_landmarks_at_every_step() {
+    // ZoomOut alone on an identity pair with one deliberately wrong
+    // landmark: the final map keeps it and stays the identity elsewhere.
+    let m = fixture("tr_reg_000");
+    let b = basis(&m, 30);
+    let c0 = FunctionalMap::new(faer::Mat::identity(10, 10));
+    let mut zo = fmap_core::refine::ZoomOutOptions::to_size(30, 1)
+        .with_samples(&m, &m, 300)
+        .unwrap();
+    zo.landmarks = vec![(5, 900)]; // (x, y): vertex 900 of Y is sent to 5 of X
+    let z = fmap_core::refine::zoomout_refine(&c0, &b, &b, &zo).unwrap();
+    assert_eq!(z.point_map.target[900], 5);
+    let same = (0..m.n_vertices())
+        .filter(|&i| z.point_map.target[i] == i as u32)
+        .count();
+    assert!(same as f64 > 0.95 * m.n_vertices() as f64, "{same}");
+}

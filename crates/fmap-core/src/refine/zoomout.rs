@@ -34,6 +34,17 @@ pub struct ZoomOutOptions {
     pub samples_y: Option<Vec<u32>>,
     /// Parallelism of the NN searches and products. Default `Par::Seq`.
     pub par: Par,
+    /// Landmark pairs `(x, y)` the map is held to: every step's
+    /// correspondences, and the final `T`, send `y` to `x`. With samples,
+    /// the landmarks of Y join the least-squares rows (each
+    /// [`Self::landmark_weight`] times). Default none.
+    pub landmarks: Vec<(u32, u32)>,
+    /// How many least-squares rows each landmark counts for (with samples).
+    /// Default 1, not tuned: 10 and 50 were tried with 5 landmarks on
+    /// TOSCA_nonIso_r gorilla_01 → man_01–04, woman_01–02 (the default
+    /// `adjmap match` pipeline): mean error 0.114 (1), 0.117 (10), 0.111
+    /// (50), against 0.121 without holding the landmarks.
+    pub landmark_weight: usize,
 }
 
 impl Default for ZoomOutOptions {
@@ -45,6 +56,8 @@ impl Default for ZoomOutOptions {
             samples_x: None,
             samples_y: None,
             par: Par::Seq,
+            landmarks: Vec::new(),
+            landmark_weight: 1,
         }
     }
 }
@@ -155,8 +168,12 @@ pub fn zoomout_refine(
             });
         }
     }
+    for &(x, y) in &opts.landmarks {
+        check_indices("ZoomOut landmark on X", &[x], basis_x.n_vertices())?;
+        check_indices("ZoomOut landmark on Y", &[y], basis_y.n_vertices())?;
+    }
     let (c, steps) = upsample(c0.c.clone(), basis_x, basis_y, opts)?;
-    let target = nn_rows(
+    let mut target = nn_rows(
         basis_x.truncated(kfx),
         basis_y.truncated(kfy),
         c.as_ref(),
@@ -164,6 +181,7 @@ pub fn zoomout_refine(
         None,
         opts.par,
     );
+    pin_landmarks(&mut target, None, &opts.landmarks);
     let point_map = PointMap {
         target,
         n_target: basis_x.n_vertices(),
@@ -195,13 +213,21 @@ pub(crate) fn upsample(
     let (kfx, kfy) = (opts.k_final_x, opts.k_final_y);
     let mut c = c0;
     let mut steps = 0;
+    // The least-squares rows of Y: the samples, then each landmark of Y
+    // `landmark_weight` times (its target is pinned below).
+    let samples_y: Option<Vec<u32>> = opts.samples_y.as_ref().map(|s| {
+        let mut v = s.clone();
+        for &(_, y) in &opts.landmarks {
+            v.extend(std::iter::repeat_n(y, opts.landmark_weight.max(1)));
+        }
+        v
+    });
     // Rows of the bases restricted to the samples (all columns we will need).
     let phi_x_s = opts
         .samples_x
         .as_ref()
         .map(|s| gather_rows(basis_x.truncated(kfx), s));
-    let phi_y_s = opts
-        .samples_y
+    let phi_y_s = samples_y
         .as_ref()
         .map(|s| gather_rows(basis_y.truncated(kfy), s));
     while c.ncols() < kfx || c.nrows() < kfy {
@@ -216,21 +242,23 @@ pub(crate) fn upsample(
         };
         let nn = nn_rows(px, py, c.as_ref(), None, None, opts.par);
         let (kx1, ky1) = ((kx + opts.step).min(kfx), (ky + opts.step).min(kfy));
-        c = match (&opts.samples_y, &phi_y_s) {
-            (Some(_), Some(pys)) => {
+        c = match (&samples_y, &phi_y_s) {
+            (Some(sy), Some(pys)) => {
                 // Targets as vertices of X.
-                let tx: Vec<u32> = match &opts.samples_x {
+                let mut tx: Vec<u32> = match &opts.samples_x {
                     Some(sx) => nn.iter().map(|&i| sx[i as usize]).collect(),
                     None => nn,
                 };
+                pin_landmarks(&mut tx, Some(sy), &opts.landmarks);
                 let b = gather_rows(basis_x.truncated(kx1), &tx);
                 lstsq(pys.as_ref().subcols(0, ky1), b.as_ref())?
             }
             _ => {
-                let target: Vec<u32> = match &opts.samples_x {
+                let mut target: Vec<u32> = match &opts.samples_x {
                     Some(sx) => nn.iter().map(|&i| sx[i as usize]).collect(),
                     None => nn,
                 };
+                pin_landmarks(&mut target, None, &opts.landmarks);
                 let t = PointMap {
                     target,
                     n_target: basis_x.n_vertices(),
@@ -241,4 +269,23 @@ pub(crate) fn upsample(
         steps += 1;
     }
     Ok((c, steps))
+}
+
+/// Holds the correspondences `targets` (vertices of X) to the landmarks
+/// `(x, y)`: `targets[i]` is the target of vertex `rows[i]` of Y (`rows =
+/// None`: of vertex `i`); every row that is a landmark's `y` gets its `x`.
+/// Cost `O(|rows| + #landmarks)` with a lookup table, nothing without
+/// landmarks.
+fn pin_landmarks(targets: &mut [u32], rows: Option<&[u32]>, landmarks: &[(u32, u32)]) {
+    if landmarks.is_empty() {
+        return;
+    }
+    let pinned: std::collections::HashMap<u32, u32> =
+        landmarks.iter().map(|&(x, y)| (y, x)).collect();
+    for (i, t) in targets.iter_mut().enumerate() {
+        let y = rows.map_or(i as u32, |r| r[i]);
+        if let Some(&x) = pinned.get(&y) {
+            *t = x;
+        }
+    }
 }
