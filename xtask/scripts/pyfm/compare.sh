@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Side-by-side of pyFM (pip `pyfmaps`) and adjmap on the same pairs, every map evaluated by
-# OUR evaluator (`adjmap eval --json`, exact geodesics), everything single-threaded.
+# OUR evaluator (`adjmap eval --json`, exact geodesics), both tools on THREADS threads (default 1).
 #
 #   usage: xtask/scripts/pyfm/compare.sh DATA_DIR N_PAIRS [OUT_DIR]
 #     DATA_DIR = FAUST_r dir (vtx_5k/, corres/, test_pairs_in_this_split.txt): first N_PAIRS
@@ -17,6 +17,8 @@
 #        PYFM_ICP_NIT   also an ICP refinement of pyFM's fit, written as <variant>_icp (default 0;
 #                       TOSCA default 10)
 #        PYFM_ALSO_SUBSAMPLE  also pyFM ZoomOut on N FPS samples, <variant>_zo_sub<N> (default 0)
+#        THREADS  threads for both tools (default 1: OMP/OPENBLAS/MKL/RAYON limits and
+#                 adjmap --threads 1; N: the same limits at N, adjmap --threads N)
 #        SKIP_PYFM=1 / SKIP_OURS=1  reuse maps already in OUT_DIR
 #   writes OUT_DIR/{ours/<method>/<pair>/, pyfm/<pair>/<variant>.txt, pyfm/pyfm_timings.json,
 #          eval/*.json, uptime.log, compare.json, compare.md}
@@ -36,7 +38,8 @@ samples="${SAMPLES:-1000}"
 methods="${OURS_METHODS:-adjoint standard}"
 [ -x "$adjmap" ] || { echo "compare.sh: $adjmap missing; run: cargo build --release -p adjmap-cli" >&2; exit 1; }
 if [ -z "${PYFM_PY:-}" ]; then PYFM_PY="$(bash "$here/setup.sh" | tail -n 1)"; fi
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 MKL_NUM_THREADS=1 RAYON_NUM_THREADS=1
+threads="${THREADS:-1}"
+export OMP_NUM_THREADS="$threads" OPENBLAS_NUM_THREADS="$threads" MKL_NUM_THREADS="$threads" RAYON_NUM_THREADS="$threads"
 mkdir -p "$out/ours" "$out/pyfm" "$out/eval"
 log_load() { echo "$(date -u +%FT%TZ) $1 $(uptime)" >>"$out/uptime.log"; }
 
@@ -67,7 +70,7 @@ else
 fi
 echo "compare.sh: $(wc -l <"$pairs") pairs ($kind) -> $out" >&2
 
-# ---- ours: adjmap match, one thread, no basis cache (each pair computes both bases, as pyFM does)
+# ---- ours: adjmap match, $threads thread(s), no basis cache (each pair computes both bases, as pyFM does)
 if [ "${SKIP_OURS:-0}" != 1 ]; then
   log_load ours-start
   for m in $methods; do
@@ -76,7 +79,7 @@ if [ "${SKIP_OURS:-0}" != 1 ]; then
       mkdir -p "$d"
       # time.txt: "wall user sys" seconds of the whole command (process CPU = user + sys)
       /usr/bin/time -f '%e %U %S' -o "$d/time.txt" \
-        "$adjmap" --threads 1 --no-cache -q --json match "$src" "$tgt" -o "$d" --method "$m" --no-pictures \
+        "$adjmap" --threads "$threads" --no-cache -q --json match "$src" "$tgt" -o "$d" --method "$m" --no-pictures \
         >"$d/match.json" 2>"$d/match.stderr" || { echo "adjmap match failed on $name ($m), see $d/match.stderr" >&2; continue; }
       echo "ours/$m $name wall/user/sys $(cat "$d/time.txt") s" >&2
     done <"$pairs"
@@ -129,5 +132,6 @@ done <"$pairs"
 log_load eval-end
 
 # ---- tables
-python3 "$here/summarize.py" --out "$out" --kind "$kind" --samples "$samples" --methods "$methods"
+COMPARE_COMMAND="THREADS=$threads PYFM_VARIANTS=${PYFM_VARIANTS:-pyfm,pyfm_orient} PYFM_ALSO_SUBSAMPLE=${PYFM_ALSO_SUBSAMPLE:-0} OURS_METHODS=$methods compare.sh $* (maps made at the start: $(head -n1 "$out/uptime.log" | cut -d' ' -f1))" \
+  python3 "$here/summarize.py" --out "$out" --kind "$kind" --samples "$samples" --methods "$methods"
 echo "compare.sh: wrote $out/compare.json and $out/compare.md" >&2

@@ -10,10 +10,28 @@ Cost: O(pairs x tools) small JSON reads.
 """
 
 import argparse
+import datetime
 import json
 import os
 import statistics
+import subprocess
 import sys
+
+
+def provenance():
+    """Where the numbers come from: date, commit, threads, the command."""
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True
+        ).stdout.strip()
+    except OSError:
+        commit = "unknown"
+    return {
+        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M:%S UTC"),
+        "commit": commit,
+        "threads": int(os.environ.get("THREADS", "1")),
+        "command": os.environ.get("COMPARE_COMMAND", ""),
+    }
 
 FLIP_RATIO = 0.5  # fmap_core::eval::symmetry::FLIP_RATIO
 FLIP_MIN_DIRECT_ERROR = 0.1  # fmap_core::eval::symmetry::FLIP_MIN_DIRECT_ERROR
@@ -169,6 +187,7 @@ def main(argv):
         "tools": summary,
         "uptime": uptime,
     }
+    result["provenance"] = provenance()
     with open(os.path.join(out, "compare.json"), "w") as f:
         json.dump(result, f, indent=1)
 
@@ -194,7 +213,7 @@ def main(argv):
             f"{'–' if s['flips'] is None else s['flips']} | {fmt(s['mean_tool_seconds'], 2)} | "
             f"{fmt(s['mean_wall_seconds'], 2)} | {fmt(s['mean_cpu_seconds'], 2)} |"
         )
-    lines += ["", "Mean seconds per stage (single thread):", ""]
+    lines += ["", "Mean seconds per stage (wall; CPU where recorded):", ""]
     for tool, s in summary.items():
         st = ", ".join(f"{k} {v:.2f}" for k, v in s["mean_stage_seconds"].items() if v is not None)
         lines.append(f"- **{tool}**: {st}")
