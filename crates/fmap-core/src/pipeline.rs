@@ -75,6 +75,9 @@ pub struct DescriptorOptions {
     /// Landmark pairs `(x, y)`: appends the wave kernel maps at each pair
     /// (same subsampling). Default none.
     pub landmarks: Vec<(u32, u32)>,
+    /// With more than one thread the two shapes' descriptors are computed
+    /// at once (each sequentially: the same values). Default `Par::Seq`.
+    pub par: Par,
 }
 
 impl Default for DescriptorOptions {
@@ -85,6 +88,7 @@ impl Default for DescriptorOptions {
             subsample: 5,
             normalization: DescriptorNormalization::OwnNorm,
             landmarks: Vec::new(),
+            par: Par::Seq,
         }
     }
 }
@@ -233,8 +237,13 @@ pub fn compute_descriptors(
         }
         out
     };
-    let mut dx = per_shape(basis_x, opts.landmarks.iter().map(|p| p.0).collect());
-    let mut dy = per_shape(basis_y, opts.landmarks.iter().map(|p| p.1).collect());
+    let lx: Vec<u32> = opts.landmarks.iter().map(|p| p.0).collect();
+    let ly: Vec<u32> = opts.landmarks.iter().map(|p| p.1).collect();
+    let (mut dx, mut dy) = if opts.par.degree() > 1 {
+        rayon::join(|| per_shape(basis_x, lx), || per_shape(basis_y, ly))
+    } else {
+        (per_shape(basis_x, lx), per_shape(basis_y, ly))
+    };
     match opts.normalization {
         DescriptorNormalization::OwnNorm => {
             normalize_columns_l2(&mut dx, &basis_x.mass)?;
@@ -572,7 +581,9 @@ pub fn match_shapes_with(
     let k = opts.k_init;
     let mut timings = PipelineTimings::default();
     let clock = Instant::now();
-    let (dx, dy) = compute_descriptors(basis_x, basis_y, &opts.descriptors)?;
+    let mut dopts = opts.descriptors.clone();
+    dopts.par = opts.par;
+    let (dx, dy) = compute_descriptors(basis_x, basis_y, &dopts)?;
     let mut problem =
         FmapProblem::from_descriptors(basis_x, k, dx.as_ref(), basis_y, k, dy.as_ref());
     if opts.estimate.w_dcomm > 0.0 {
@@ -590,23 +601,25 @@ pub fn match_shapes_with(
     let mut orient_x = Vec::new();
     let mut orient_y = Vec::new();
     if need_orient {
-        for j in 0..dx.ncols() {
-            orient_x.push(orientation_operator(
-                mesh_x,
-                basis_x,
-                k,
-                &col(&dx, j),
-                false,
-                false,
-            )?);
-            orient_y.push(orientation_operator(
-                mesh_y,
-                basis_y,
-                k,
-                &col(&dy, j),
-                false,
-                false,
-            )?);
+        // One operator pair per descriptor column; independent, so in
+        // parallel when `opts.par` allows (each is sequential: same values).
+        type OpPair = Result<(Mat<f64>, Mat<f64>), FmapError>;
+        let one = |j: usize| -> OpPair {
+            Ok((
+                orientation_operator(mesh_x, basis_x, k, &col(&dx, j), false, false)?,
+                orientation_operator(mesh_y, basis_y, k, &col(&dy, j), false, false)?,
+            ))
+        };
+        let ops: Vec<OpPair> = if opts.par.degree() > 1 {
+            use rayon::prelude::*;
+            (0..dx.ncols()).into_par_iter().map(one).collect()
+        } else {
+            (0..dx.ncols()).map(one).collect()
+        };
+        for op in ops {
+            let (ox, oy) = op?;
+            orient_x.push(ox);
+            orient_y.push(oy);
         }
     }
     let pres: Vec<(Mat<f64>, Mat<f64>)> = orient_x
@@ -617,10 +630,10 @@ pub fn match_shapes_with(
     timings.descriptors = clock.elapsed().as_secs_f64();
     let clock = Instant::now();
     let mut zo = ZoomOutOptions::to_size(opts.k_final, opts.zoomout_step);
+    zo.par = opts.par;
     if let Some(n) = opts.zoomout_samples {
         zo = zo.with_samples(mesh_x, mesh_y, n)?;
     }
-    zo.par = opts.par;
     // ZoomOut holds the landmarks: each step's correspondences and the
     // final map send them where the user said.
     zo.landmarks = opts.descriptors.landmarks.clone();
@@ -634,7 +647,10 @@ pub fn match_shapes_with(
     } else {
         &[false]
     };
-    let mut candidates = Vec::new();
+    // The fits (in order), then their checks, which are independent: in
+    // parallel when `opts.par` allows (each check is sequential inside, so
+    // the candidates do not depend on the thread count).
+    let mut fitted: Vec<(bool, usize, FunctionalMap)> = Vec::new();
     for &reversing in reversals {
         let mut p = problem.clone();
         let mut r = reverse.clone();
@@ -664,20 +680,34 @@ pub fn match_shapes_with(
                     got: init.c.nrows().max(init.c.ncols()),
                 });
             }
-            let clock = Instant::now();
-            let (checked, _) =
-                crate::refine::zoomout::upsample(init.c.clone(), basis_x, basis_y, &zo_check)?;
-            timings.check += clock.elapsed().as_secs_f64();
-            candidates.push(Candidate {
-                reversing,
-                fit_index,
-                init,
-                orientation_score: orientation_score(checked.as_ref(), &pres),
-                checked: FunctionalMap::new(checked),
-                check_distortion: None,
-                refined: None,
-            });
+            fitted.push((reversing, fit_index, init));
         }
+    }
+    let clock = Instant::now();
+    let check = |init: &FunctionalMap| -> Result<Mat<f64>, FmapError> {
+        let mut zo = zo_check.clone();
+        zo.par = Par::Seq;
+        Ok(crate::refine::zoomout::upsample(init.c.clone(), basis_x, basis_y, &zo)?.0)
+    };
+    let checked: Vec<Result<Mat<f64>, FmapError>> = if opts.par.degree() > 1 {
+        use rayon::prelude::*;
+        fitted.par_iter().map(|f| check(&f.2)).collect()
+    } else {
+        fitted.iter().map(|f| check(&f.2)).collect()
+    };
+    timings.check += clock.elapsed().as_secs_f64();
+    let mut candidates = Vec::with_capacity(fitted.len());
+    for ((reversing, fit_index, init), checked) in fitted.into_iter().zip(checked) {
+        let checked = checked?;
+        candidates.push(Candidate {
+            reversing,
+            fit_index,
+            init,
+            orientation_score: orientation_score(checked.as_ref(), &pres),
+            checked: FunctionalMap::new(checked),
+            check_distortion: None,
+            refined: None,
+        });
     }
     candidates.sort_by(|a, b| a.orientation_score.total_cmp(&b.orientation_score));
     let clock = Instant::now();

@@ -157,10 +157,10 @@ pub fn match_shapes(
         let t = Instant::now();
         let out = if zoom {
             let mut zo = ZoomOutOptions::to_size(k_final, 1);
+            zo.par = par;
             if let Some(n) = opts.zoomout_samples {
                 zo = zo.with_samples(tgt, src, n)?;
             }
-            zo.par = par;
             zo.landmarks = dopts.landmarks.clone();
             let z = zoomout_refine(&c12, bx, by, &zo)?;
             (z.map, Some(z.point_map))

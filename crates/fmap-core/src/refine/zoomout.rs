@@ -78,7 +78,8 @@ impl ZoomOutOptions {
     /// farthest-point samples seeded at [`canonical_seed`], so they do not
     /// depend on vertex order, rotation or scale. A mesh with at most that
     /// many vertices keeps `None` (all vertices). The one sampler of every
-    /// ZoomOut caller (library pipeline, `adjmap match`).
+    /// ZoomOut caller (library pipeline, `adjmap match`). With
+    /// `self.par` above one thread the two shapes are sampled at once.
     ///
     /// # Errors
     /// Those of [`fps`] (an empty mesh).
@@ -99,8 +100,17 @@ impl ZoomOutOptions {
                 Ok(None)
             }
         };
-        self.samples_x = pick(mesh_x, self.k_final_x)?;
-        self.samples_y = pick(mesh_y, self.k_final_y)?;
+        // Both at once with more than one thread (each FPS is sequential).
+        let (sx, sy) = if self.par.degree() > 1 {
+            rayon::join(
+                || pick(mesh_x, self.k_final_x),
+                || pick(mesh_y, self.k_final_y),
+            )
+        } else {
+            (pick(mesh_x, self.k_final_x), pick(mesh_y, self.k_final_y))
+        };
+        self.samples_x = sx?;
+        self.samples_y = sy?;
         Ok(self)
     }
 }
