@@ -73,38 +73,11 @@ pub fn kappa(
     Ok((0..f.nrows()).map(|i| f[(i, 0)]).collect())
 }
 
-/// Multiplication operator by a per-vertex function `f` in the first `k`
-/// basis functions: `M_f = Φ_kᵀ A diag(f) Φ_k` (`k × k`, symmetric).
-///
-/// # Errors
-/// `f.len() != n`, `k > basis.k()`, NaN in `f`.
-///
-/// # Performance
-/// O(n·k²).
-pub fn multiplication_operator(
-    basis: &LbBasis,
-    f: &[f64],
-    k: usize,
-) -> Result<Mat<f64>, AdjointError> {
-    check::dim("function length (n vertices)", basis.n_vertices(), f.len())?;
-    if k > basis.k() {
-        return Err(AdjointError::DimensionMismatch {
-            what: "k (basis size)",
-            expected: basis.k(),
-            got: k,
-        });
-    }
-    check::finite_slice(f, "f")?;
-    let phi = basis.truncated(k);
-    let af = Mat::<f64>::from_fn(phi.nrows(), k, |i, j| basis.mass[i] * f[i] * phi[(i, j)]);
-    Ok(phi.transpose() * &af)
-}
-
 /// The area-corrected adjoint `X^A_{X,Y} ∘ M_κ = C_{Y,X}ᵀ M_κ`
 /// (`k_Y × k_X`), which reproduces `C_{X,Y}` (Proposition 3.2).
 ///
 /// `c_yx` is the inverse-direction map `C_{Y,X}` (`k_X × k_Y`), `m_kappa` is
-/// `M_κ` (`k_X × k_X`) from [`multiplication_operator`] with [`kappa`].
+/// `M_κ` (`k_X × k_X`) from [`crate::multiplication_operator`] with [`kappa`].
 ///
 /// # Errors
 /// `m_kappa` not `k_X × k_X`, NaN.

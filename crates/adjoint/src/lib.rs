@@ -63,11 +63,13 @@ pub mod inner_product;
 pub mod pseudo_inverse;
 
 pub use adjoint_map::{adjoint_psd, adjoint_spd, area_adjoint_lb, conformal_adjoint_lb, Adjoint};
-pub use area_correction::{
-    area_corrected_adjoint, kappa, kappa_coefficients, multiplication_operator,
-};
+pub use area_correction::{area_corrected_adjoint, kappa, kappa_coefficients};
 pub use basis_adjoint::{area_adjoint, conformal_adjoint};
 pub use diagnostics::{adjoint_diagnostics, AdjointDiagnostics};
 pub use error::AdjointError;
 pub use inner_product::{area_gram, conformal_gram, InnerProduct};
 pub use pseudo_inverse::{diag_pseudo_inverse, psd_pseudo_inverse, PINV_REL_TOL};
+
+/// `M_f = Φ_kᵀ A diag(f) Φ_k`: fmap-core's one implementation (`M_κ` of
+/// Prop. 3.2 is `multiplication_operator(basis, &kappa(..)?, k)`).
+pub use fmap_core::operators::multiplication_operator;

@@ -9,19 +9,45 @@ use mesh_io::mesh::{cross, dot, norm, sub};
 use mesh_io::TriMesh;
 use spectral_basis::LbBasis;
 
-/// Multiplication operator `D_f = Φ_kᵀ A diag(f) Φ_k` (`k × k`, symmetric):
-/// the reduced version of `g ↦ f·g`.
+/// Multiplication operator by a per-vertex function `f` in the first `k`
+/// basis functions: `D_f = Φ_kᵀ A diag(f) Φ_k` (`k × k`, symmetric), the
+/// reduced version of `g ↦ f·g`. The workspace's one implementation (the
+/// descriptor-commutativity terms of the fits; `adjoint` re-exports it for
+/// `M_κ`, Prop. 3.2).
 ///
-/// # Panics
-/// If `f.len() != basis.n_vertices()` or `k > basis.k()`.
+/// # Errors
+/// [`FmapError::SizeMismatch`] when `f.len() != n` or `k > basis.k()`,
+/// [`FmapError::NonFinite`] for NaN / infinite values of `f`.
 ///
 /// # Performance
 /// `O(n·k²)`.
-pub fn multiplication_operator(basis: &LbBasis, k: usize, f: &[f64]) -> Mat<f64> {
-    assert_eq!(f.len(), basis.n_vertices(), "descriptor length != n");
+pub fn multiplication_operator(
+    basis: &LbBasis,
+    f: &[f64],
+    k: usize,
+) -> Result<Mat<f64>, FmapError> {
+    if f.len() != basis.n_vertices() {
+        return Err(FmapError::SizeMismatch {
+            what: "function length (n vertices)",
+            expected: basis.n_vertices(),
+            got: f.len(),
+        });
+    }
+    if k > basis.k() {
+        return Err(FmapError::SizeMismatch {
+            what: "k (basis size)",
+            expected: basis.k(),
+            got: k,
+        });
+    }
+    if !f.iter().all(|x| x.is_finite()) {
+        return Err(FmapError::NonFinite {
+            what: "multiplication operator function",
+        });
+    }
     let phi = basis.truncated(k);
     let weighted = Mat::<f64>::from_fn(phi.nrows(), k, |i, j| basis.mass[i] * f[i] * phi[(i, j)]);
-    phi.transpose() * weighted
+    Ok(phi.transpose() * weighted)
 }
 
 /// Per-face unit normals and areas; errors on zero-area faces.

@@ -587,7 +587,7 @@ pub fn match_shapes_with(
     let mut problem =
         FmapProblem::from_descriptors(basis_x, k, dx.as_ref(), basis_y, k, dy.as_ref());
     if opts.estimate.w_dcomm > 0.0 {
-        problem.add_multiplication_ops(basis_x, dx.as_ref(), basis_y, dy.as_ref());
+        problem.add_multiplication_ops(basis_x, dx.as_ref(), basis_y, dy.as_ref())?;
     }
     let mut reverse =
         FmapProblem::from_descriptors(basis_y, k, dy.as_ref(), basis_x, k, dx.as_ref());

@@ -16,7 +16,8 @@ fn problem(x: &TriMesh, y: &TriMesh, k: usize, with_ops: bool) -> FmapProblem {
     let (dx, dy) = (test_descriptors(&bx, ax, 6), test_descriptors(&by, ay, 6));
     let mut p = FmapProblem::from_descriptors(&bx, k, dx.as_ref(), &by, k, dy.as_ref());
     if with_ops {
-        p.add_multiplication_ops(&bx, dx.as_ref(), &by, dy.as_ref());
+        p.add_multiplication_ops(&bx, dx.as_ref(), &by, dy.as_ref())
+            .unwrap();
     }
     p
 }
@@ -221,5 +222,52 @@ fn bad_inputs_give_typed_errors() {
     assert!(matches!(
         estimate_fmap(&p, &o),
         Err(FmapError::NotPositiveDefinite { .. })
+    ));
+}
+
+#[test]
+fn multiplication_operator_closed_forms_and_typed_errors() {
+    use fmap_core::operators::multiplication_operator;
+    let mesh = mesh_gen::icosphere(2);
+    let w = dec_operators::cotan_laplacian(&mesh).to_dense();
+    let b = spectral_basis::dense::eigs_dense(&w, &dec_operators::lumped_mass(&mesh), 12);
+    let n = mesh.n_vertices();
+    // D_1 = Φᵀ A Φ = I (the basis is A-orthonormal)
+    let d1 = multiplication_operator(&b, &vec![1.0; n], 12).unwrap();
+    let d3 = multiplication_operator(&b, &vec![3.0; n], 12).unwrap();
+    for i in 0..12 {
+        for j in 0..12 {
+            let e = if i == j { 1.0 } else { 0.0 };
+            assert!(
+                (d1[(i, j)] - e).abs() < 1e-10,
+                "D_1[{i},{j}] = {}",
+                d1[(i, j)]
+            );
+            assert!((d3[(i, j)] - 3.0 * e).abs() < 1e-9);
+        }
+    }
+    // symmetric for any f
+    let f: Vec<f64> = mesh.positions.iter().map(|p| p[0] * p[1] + p[2]).collect();
+    let df = multiplication_operator(&b, &f, 10).unwrap();
+    assert_eq!((df.nrows(), df.ncols()), (10, 10));
+    for i in 0..10 {
+        for j in 0..10 {
+            assert!((df[(i, j)] - df[(j, i)]).abs() < 1e-12);
+        }
+    }
+    // typed errors, no panics
+    assert!(matches!(
+        multiplication_operator(&b, &f[..n - 1], 10),
+        Err(fmap_core::FmapError::SizeMismatch { .. })
+    ));
+    assert!(matches!(
+        multiplication_operator(&b, &f, 13),
+        Err(fmap_core::FmapError::SizeMismatch { .. })
+    ));
+    let mut bad = f.clone();
+    bad[3] = f64::NAN;
+    assert!(matches!(
+        multiplication_operator(&b, &bad, 10),
+        Err(fmap_core::FmapError::NonFinite { .. })
     ));
 }

@@ -215,23 +215,31 @@ impl FmapProblem {
     /// Adds the multiplication operators `(D_f, D_g)` of each descriptor
     /// column pair as commutativity terms ([`crate::operators::multiplication_operator`]).
     ///
-    /// # Panics
-    /// If sizes do not match the bases or the descriptor counts differ.
+    /// # Errors
+    /// [`FmapError::SizeMismatch`] when the descriptor counts differ or a
+    /// descriptor does not fit its basis; [`FmapError::NonFinite`].
     pub fn add_multiplication_ops(
         &mut self,
         basis_x: &LbBasis,
         descr_x: MatRef<'_, f64>,
         basis_y: &LbBasis,
         descr_y: MatRef<'_, f64>,
-    ) {
-        assert_eq!(descr_x.ncols(), descr_y.ncols());
+    ) -> Result<(), FmapError> {
+        if descr_x.ncols() != descr_y.ncols() {
+            return Err(FmapError::SizeMismatch {
+                what: "descriptor columns of Y (vs X)",
+                expected: descr_x.ncols(),
+                got: descr_y.ncols(),
+            });
+        }
         let col = |m: MatRef<'_, f64>, j: usize| -> Vec<f64> { m.col(j).iter().copied().collect() };
         for j in 0..descr_x.ncols() {
             self.comm_ops.push((
-                multiplication_operator(basis_x, self.k_x(), &col(descr_x, j)),
-                multiplication_operator(basis_y, self.k_y(), &col(descr_y, j)),
+                multiplication_operator(basis_x, &col(descr_x, j), self.k_x())?,
+                multiplication_operator(basis_y, &col(descr_y, j), self.k_y())?,
             ));
         }
+        Ok(())
     }
 
     /// `k_X`.
