@@ -825,7 +825,7 @@ fn adjoint_of<'py>(
             )))
         }
     };
-    Ok(mat_to_numpy(py, a.x.as_ref()))
+    Ok(mat_to_numpy(py, a.matrix.as_ref()))
 }
 
 /// The paper's §7: the pointwise map `T : Y → X` (`(n_Y,)`, indices of X)

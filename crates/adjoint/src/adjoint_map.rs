@@ -30,8 +30,9 @@ use fmap_core::FunctionalMap;
 /// area-preserving / conformal, paper §3.3).
 #[derive(Clone, Debug)]
 pub struct Adjoint {
-    /// The `k_X × k_Y` matrix `X` (columns: basis of Y, rows: basis of X).
-    pub x: Mat<f64>,
+    /// The `k_X × k_Y` matrix of the operator (the paper's `X`; columns:
+    /// basis of Y, rows: basis of X).
+    pub matrix: Mat<f64>,
     /// The inner product `X` is adjoint with respect to.
     pub inner_product: InnerProduct,
 }
@@ -39,12 +40,12 @@ pub struct Adjoint {
 impl Adjoint {
     /// `k_Y`: dimension of the space `X` reads from (columns).
     pub fn k_from(&self) -> usize {
-        self.x.ncols()
+        self.matrix.ncols()
     }
 
     /// `k_X`: dimension of the space `X` writes to (rows).
     pub fn k_to(&self) -> usize {
-        self.x.nrows()
+        self.matrix.nrows()
     }
 
     /// Applies `X` to coefficient vectors on Y (`k_Y × m` in, `k_X × m` out).
@@ -53,13 +54,13 @@ impl Adjoint {
     /// If `g.nrows() != self.k_from()` (caller bug).
     pub fn apply(&self, g: MatRef<'_, f64>) -> Mat<f64> {
         assert_eq!(g.nrows(), self.k_from(), "coefficient size mismatch");
-        &self.x * g
+        &self.matrix * g
     }
 
     /// The adjoint viewed as a functional map `L²(Y) → L²(X)`
     /// (a `k_X × k_Y` [`FunctionalMap`], i.e. `C_{Y,X}`-shaped).
     pub fn to_functional_map(&self) -> FunctionalMap {
-        FunctionalMap::new(self.x.clone())
+        FunctionalMap::new(self.matrix.clone())
     }
 }
 
@@ -102,7 +103,7 @@ pub fn adjoint_spd(
     let rhs = c.transpose() * h_y;
     let x = llt.solve(&rhs);
     Ok(Adjoint {
-        x,
+        matrix: x,
         inner_product: kind,
     })
 }
@@ -133,7 +134,7 @@ pub fn adjoint_psd(
     let hp = psd_pseudo_inverse(h_x, rel_tol)?;
     let x = &hp * (c.transpose() * h_y);
     Ok(Adjoint {
-        x,
+        matrix: x,
         inner_product: kind,
     })
 }
@@ -149,7 +150,7 @@ pub fn adjoint_psd(
 pub fn area_adjoint_lb(c: &FunctionalMap) -> Result<Adjoint, AdjointError> {
     check::finite(c.c.as_ref(), "C")?;
     Ok(Adjoint {
-        x: c.c.transpose().to_owned(),
+        matrix: c.c.transpose().to_owned(),
         inner_product: InnerProduct::Area,
     })
 }
@@ -183,7 +184,7 @@ pub fn conformal_adjoint_lb(
         inv_x[i] * c.c[(j, i)] * lambda_y[j]
     });
     Ok(Adjoint {
-        x,
+        matrix: x,
         inner_product: InnerProduct::Conformal,
     })
 }

@@ -97,7 +97,7 @@ pub fn area_corrected_adjoint(
     check::finite(c_yx.c.as_ref(), "C_{Y,X}")?;
     check::finite(m_kappa, "M_kappa")?;
     Ok(Adjoint {
-        x: c_yx.c.transpose() * m_kappa,
+        matrix: c_yx.c.transpose() * m_kappa,
         inner_product: InnerProduct::Area,
     })
 }

@@ -52,12 +52,12 @@ pub fn adjoint_diagnostics(
     for j in 0..k2 {
         for i in 0..k1 {
             let v = c21.c[(i, j)];
-            na += (v - xa.x[(i, j)]).powi(2);
+            na += (v - xa.matrix[(i, j)]).powi(2);
             da += v * v;
             let nonconst =
                 lambda_1[i].abs() > PINV_REL_TOL * max1 && lambda_2[j].abs() > PINV_REL_TOL * max2;
             if nonconst {
-                nc += (v - xc.x[(i, j)]).powi(2);
+                nc += (v - xc.matrix[(i, j)]).powi(2);
                 dc += v * v;
             }
         }

@@ -35,7 +35,7 @@ fn area(c: &Mat<f64>, x: &Basis, y: &Basis) -> Mat<f64> {
         &y.s.basis.mass,
     )
     .unwrap()
-    .x
+    .matrix
 }
 
 fn conformal(c: &Mat<f64>, x: &Basis, y: &Basis) -> Mat<f64> {
@@ -48,7 +48,7 @@ fn conformal(c: &Mat<f64>, x: &Basis, y: &Basis) -> Mat<f64> {
         PINV_REL_TOL,
     )
     .unwrap()
-    .x
+    .matrix
 }
 
 /// H⁺H for the conformal Gram of `x`: the projector onto its range.

@@ -52,7 +52,7 @@ proptest! {
         prop_assert!(d.area_preservation < 1e-8, "{d:?}");
         prop_assert!(d.conformality < 1e-8, "{d:?}");
         let xa = area_adjoint_lb(&c.c_xy).unwrap();
-        prop_assert!(rel(&xa.x, &c.c_yx.c) < 1e-8);
+        prop_assert!(rel(&xa.matrix, &c.c_yx.c) < 1e-8);
     }
 
     #[test]
@@ -65,7 +65,7 @@ proptest! {
         // X^A = s² C_{Y,X} exactly (areas scale by s²)
         let xa = area_adjoint_lb(&c.c_xy).unwrap();
         let scaled = &c.c_yx.c * faer::Scale(s * s);
-        prop_assert!(rel(&xa.x, &scaled) < 1e-8);
+        prop_assert!(rel(&xa.matrix, &scaled) < 1e-8);
     }
 
     #[test]

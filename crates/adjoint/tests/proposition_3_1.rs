@@ -34,7 +34,7 @@ proptest! {
         let a_pull: Vec<f64> = (0..n).map(|x| shy.basis.mass[inv_t[x] as usize]).collect();
         let da = phix.transpose() * Mat::<f64>::from_fn(n, n, |i, j| a_pull[i] * phix[(i, j)]);
         let xa = area_adjoint_lb(&FunctionalMap::new(c_xy.clone())).unwrap();
-        prop_assert!(rel(&xa.x, &(&da * &c_yx)) < 1e-8);
+        prop_assert!(rel(&xa.matrix, &(&da * &c_yx)) < 1e-8);
 
         // D^C from the pulled-back cotangent matrix
         let p = pullback_matrix(t, n);
@@ -45,7 +45,7 @@ proptest! {
         let xc = conformal_adjoint_lb(&FunctionalMap::new(c_xy.clone()),
                                       &shx.lambda(n), &shy.lambda(n), PINV_REL_TOL).unwrap();
         let want = &dc * &c_yx;
-        prop_assert!(rel(&xc.x, &want) < 1e-7, "{}", rel(&xc.x, &want));
+        prop_assert!(rel(&xc.matrix, &want) < 1e-7, "{}", rel(&xc.matrix, &want));
         // and the stretched map is neither area-preserving nor conformal:
         // D^A ≠ I, D^C ≠ I on H¹₀
         prop_assert!(rel(&da, &identity(n)) > 1e-3);

@@ -28,10 +28,10 @@ proptest! {
         }
         let mk = multiplication_operator(&sx.basis, &kap, n).unwrap();
         let corrected = area_corrected_adjoint(&c_yx, mk.as_ref()).unwrap();
-        prop_assert!(rel(&corrected.x, &c_xy.c) < 1e-8, "{}", rel(&corrected.x, &c_xy.c));
+        prop_assert!(rel(&corrected.matrix, &c_xy.c) < 1e-8, "{}", rel(&corrected.matrix, &c_xy.c));
         // without the correction the plain adjoint is off (map is not area-preserving)
         let plain = area_adjoint_lb(&c_yx).unwrap();
-        prop_assert!(rel(&plain.x, &c_xy.c) > 1e-3);
+        prop_assert!(rel(&plain.matrix, &c_xy.c) > 1e-3);
     }
 }
 

@@ -38,9 +38,9 @@ proptest! {
         let x = |i: usize, j: usize, conformal: bool| -> Mat<f64> {
             let c_ji = FunctionalMap::new(pullback(&t(i, j), &shapes[j].basis, n, &shapes[i].basis, n));
             if conformal {
-                conformal_adjoint_lb(&c_ji, &shapes[j].lambda(n), &shapes[i].lambda(n), PINV_REL_TOL).unwrap().x
+                conformal_adjoint_lb(&c_ji, &shapes[j].lambda(n), &shapes[i].lambda(n), PINV_REL_TOL).unwrap().matrix
             } else {
-                area_adjoint_lb(&c_ji).unwrap().x
+                area_adjoint_lb(&c_ji).unwrap().matrix
             }
         };
         let eye = identity(n);

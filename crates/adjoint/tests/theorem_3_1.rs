@@ -41,7 +41,7 @@ proptest! {
         let xa = area_adjoint_lb(&FunctionalMap::new(c.clone())).unwrap();
         let xg = area_adjoint(c.as_ref(), sx.basis.truncated(kx), &sx.basis.mass,
                               sy.basis.truncated(ky), &sy.basis.mass).unwrap();
-        prop_assert!(rel(&xg.x, &xa.x) < 1e-9);
+        prop_assert!(rel(&xg.matrix, &xa.matrix) < 1e-9);
         prop_assert_eq!((xa.k_to(), xa.k_from()), (kx, ky));
         // (In the orthonormal basis the identity is ⟨Cᵀg, f⟩ = ⟨g, Cf⟩, the
         // same number twice; the informative checks are eq. 8 = eq. 10 above
@@ -56,11 +56,11 @@ proptest! {
         let xb = area_adjoint(cb.as_ref(), bx.as_ref(), &sx.basis.mass, by.as_ref(), &sy.basis.mass).unwrap();
         let hx = area_gram(bx.as_ref(), &sx.basis.mass).unwrap();
         let hy = area_gram(by.as_ref(), &sy.basis.mass).unwrap();
-        let gap = identity_gap(&xb.x, &cb, &hx, &hy, seed + 5);
+        let gap = identity_gap(&xb.matrix, &cb, &hx, &hy, seed + 5);
         prop_assert!(gap < 1e-10, "gap {gap}");
         // basis independence: R_X X_B R_Y⁻¹ = Cᵀ
-        let back = &rx * &xb.x * inv(&ry);
-        prop_assert!(rel(&back, &xa.x) < 1e-9);
+        let back = &rx * &xb.matrix * inv(&ry);
+        prop_assert!(rel(&back, &xa.matrix) < 1e-9);
     }
 
     #[test]
@@ -76,11 +76,11 @@ proptest! {
         let xl = conformal_adjoint_lb(&cm, &sx.lambda(kx), &sy.lambda(ky), PINV_REL_TOL).unwrap();
         let xg = conformal_adjoint(c.as_ref(), sx.basis.truncated(kx), &sx.w,
                                    sy.basis.truncated(ky), &sy.w, PINV_REL_TOL).unwrap();
-        prop_assert!(rel(&xg.x, &xl.x) < 1e-8, "{}", rel(&xg.x, &xl.x));
+        prop_assert!(rel(&xg.matrix, &xl.matrix) < 1e-8, "{}", rel(&xg.matrix, &xl.matrix));
         prop_assert_eq!(xl.inner_product, InnerProduct::Conformal);
         let hx = conformal_gram(sx.basis.truncated(kx), &sx.w).unwrap();
         let hy = conformal_gram(sy.basis.truncated(ky), &sy.w).unwrap();
-        let gap = identity_gap(&xl.x, &c, &hx, &hy, seed);
+        let gap = identity_gap(&xl.matrix, &c, &hx, &hy, seed);
         prop_assert!(gap < 1e-9, "gap {gap}");
 
         // non-orthonormal basis
@@ -92,12 +92,12 @@ proptest! {
         let xb = conformal_adjoint(cb.as_ref(), bx.as_ref(), &sx.w, by.as_ref(), &sy.w, PINV_REL_TOL).unwrap();
         let hxb = conformal_gram(bx.as_ref(), &sx.w).unwrap();
         let hyb = conformal_gram(by.as_ref(), &sy.w).unwrap();
-        let gap = identity_gap(&xb.x, &cb, &hxb, &hyb, seed + 2);
+        let gap = identity_gap(&xb.matrix, &cb, &hxb, &hyb, seed + 2);
         prop_assert!(gap < 1e-8, "gap {gap}");
         // same operator on H¹₀: compare the conformal images (X g) in the LB
         // basis modulo constants (row 0 is the constant).
-        let back = &rx * &xb.x * inv(&ry);
-        let (b0, l0) = (back.subrows(1, kx - 1).to_owned(), xl.x.subrows(1, kx - 1).to_owned());
+        let back = &rx * &xb.matrix * inv(&ry);
+        let (b0, l0) = (back.subrows(1, kx - 1).to_owned(), xl.matrix.subrows(1, kx - 1).to_owned());
         prop_assert!(rel(&b0, &l0) < 1e-8, "{}", rel(&b0, &l0));
     }
 }

@@ -93,7 +93,7 @@ pub fn adjoint_table(
                 }
             }
             .map_err(|e| ConsistencyError::Adjoint(e.to_string()))?;
-            row.push(x.x);
+            row.push(x.matrix);
         }
         table.push(row);
     }

@@ -105,9 +105,10 @@ pub fn face_gradients(mesh: &TriMesh, f: &[f64]) -> Result<Vec<[f64; 3]>, FmapEr
 /// `⟨n × ∇f, ∇g⟩ = ⟨∇f × ∇g, n⟩` over the faces at `v`.
 ///
 /// An orientation-preserving map commutes with it (`C O_f^X ≈ O_g^Y C`); an
-/// orientation-reversing one anti-commutes — pass `reversing = true` on the
-/// target shape to get `−O`. If `normalize`, `∇f` is normalised to unit
-/// length per face (faces with `∇f = 0` contribute nothing).
+/// orientation-reversing one anti-commutes — pass [`OrientationSign::Reversing`]
+/// on the target shape to get `−O`. With [`GradientScaling::Unit`], `∇f`
+/// is normalised to unit length per face (faces with `∇f = 0` contribute
+/// nothing).
 ///
 /// Face orientation must be consistent (outward normals) on both shapes.
 ///
@@ -121,18 +122,38 @@ pub fn orientation_operator(
     basis: &LbBasis,
     k: usize,
     f: &[f64],
-    normalize: bool,
-    reversing: bool,
+    scaling: GradientScaling,
+    sign: OrientationSign,
 ) -> Result<Mat<f64>, FmapError> {
     let phi = basis.truncated(k);
     let frames = face_frames(mesh)?;
     let grads = face_gradients(mesh, f)?;
-    let wphi = orientation_apply(mesh, &frames, &grads, phi, normalize);
+    let wphi = orientation_apply(mesh, &frames, &grads, phi, scaling == GradientScaling::Unit);
     let mut op = phi.transpose() * wphi;
-    if reversing {
+    if sign == OrientationSign::Reversing {
         op = -op;
     }
     Ok(op)
+}
+
+/// How `∇f` enters [`orientation_operator`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum GradientScaling {
+    /// As computed (pyFM's default; the pipeline's).
+    #[default]
+    AsIs,
+    /// Normalised to unit length per face.
+    Unit,
+}
+
+/// Which operator [`orientation_operator`] returns.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum OrientationSign {
+    /// `O_f`, commuting with orientation-preserving maps.
+    #[default]
+    Preserving,
+    /// `−O_f`, commuting with orientation-reversing maps.
+    Reversing,
 }
 
 fn orientation_apply(

@@ -21,7 +21,7 @@
 use crate::convert::nn_rows;
 use crate::error::FmapError;
 use crate::estimate::{EstimateOptions, FmapProblem, FmapSolver};
-use crate::operators::orientation_operator;
+use crate::operators::{orientation_operator, GradientScaling, OrientationSign};
 use crate::refine::{zoomout_refine, ZoomOutOptions};
 use crate::types::{FunctionalMap, PointMap};
 use faer::{Mat, MatRef, Par};
@@ -604,10 +604,13 @@ pub fn match_shapes_with(
         // One operator pair per descriptor column; independent, so in
         // parallel when `opts.par` allows (each is sequential: same values).
         type OpPair = Result<(Mat<f64>, Mat<f64>), FmapError>;
+        // The reversing candidates negate one side below (`sign`).
+        const AS_IS: GradientScaling = GradientScaling::AsIs;
+        const PRESERVING: OrientationSign = OrientationSign::Preserving;
         let one = |j: usize| -> OpPair {
             Ok((
-                orientation_operator(mesh_x, basis_x, k, &col(&dx, j), false, false)?,
-                orientation_operator(mesh_y, basis_y, k, &col(&dy, j), false, false)?,
+                orientation_operator(mesh_x, basis_x, k, &col(&dx, j), AS_IS, PRESERVING)?,
+                orientation_operator(mesh_y, basis_y, k, &col(&dy, j), AS_IS, PRESERVING)?,
             ))
         };
         let ops: Vec<OpPair> = if opts.par.degree() > 1 {

@@ -194,7 +194,7 @@ pub fn match_shapes(
     // (in LB bases its transpose), then C_{Y,X} = pull-back of T'.
     let t = Instant::now();
     let (ky, kx) = (c_xy.k_to(), c_xy.k_from());
-    let c_adj = FunctionalMap::new(area_adjoint_lb(&c_xy)?.x);
+    let c_adj = FunctionalMap::new(area_adjoint_lb(&c_xy)?.matrix);
     let mut tgt_to_src = fmap_to_pointwise(&c_adj, by, bx, Recovery::Spectral, par)?;
     hold_landmarks(&mut tgt_to_src, opts.landmarks.iter().map(|&(s, t)| (t, s)));
     let c_yx = pointwise_to_fmap(&tgt_to_src, by, ky, bx, kx, par)?;
