@@ -70,6 +70,10 @@ pub enum FmapError {
         /// What is wrong.
         reason: &'static str,
     },
+    /// A geodesic computation failed (the `geodesic` crate's error, with
+    /// its message).
+    #[error(transparent)]
+    Geodesic(#[from] geodesic::GeodesicError),
     /// A dense factorisation (SVD) failed to converge.
     #[error("dense decomposition failed in {what}")]
     Decomposition {

@@ -21,7 +21,8 @@
 //! - [`refine`]: spectral ICP, ZoomOut, shape differences.
 //! - [`pipeline`]: descriptors → fit → ZoomOut → pointwise map with a
 //!   symmetry-flip check.
-//! - [`geodesic`], [`eval`]: distances and map evaluation.
+//! - [`eval`]: map evaluation, on the distances of the `geodesic` crate
+//!   (re-exported as [`geodesic`]).
 //!
 //! Not in scope: file IO (`mesh-io`), eigenbases and descriptors themselves
 //! (`spectral-basis`), adjoint-based and coupled solves (`adjoint`,
@@ -53,7 +54,9 @@ pub mod convert;
 pub mod error;
 pub mod estimate;
 pub mod eval;
-pub mod geodesic;
+/// The `geodesic` crate (distances, farthest-point sampling), re-exported
+/// so that `fmap_core::geodesic::…` paths keep working.
+pub use geodesic;
 pub mod map_distortion;
 pub mod map_orientation;
 pub mod nn_search;

@@ -32,6 +32,9 @@ pub enum PipelineError {
     /// The orientation check of the final map.
     #[error("orientation check of the final map")]
     Orientation(#[source] fmap_core::FmapError),
+    /// Geodesics (the evaluation's k-NN graph).
+    #[error(transparent)]
+    Geodesic(#[from] fmap_core::geodesic::GeodesicError),
     /// Operators of a point cloud (its area for the evaluation).
     #[error(transparent)]
     Operators(#[from] dec_operators::DecError),

@@ -42,7 +42,7 @@ pub fn map_quality(
     gt: &GroundTruth,
     par: Par,
 ) -> Result<MapQuality, PointwiseError> {
-    let solver = ExactGeodesic::new(mesh_m)?;
+    let solver = ExactGeodesic::new(mesh_m).map_err(fmap_core::FmapError::from)?;
     let errors = geodesic_errors(&solver, mesh_m.surface_area(), map, gt, par)?;
     let mean_error = errors.iter().sum::<f64>() / errors.len().max(1) as f64;
     Ok(MapQuality {

@@ -1,8 +1,8 @@
 //! Geodesic distance rows (exact, or heat-method for quick fixture runs)
 //! shared by every method and pair that lands on the same target shape.
 
+use fmap_core::geodesic::GeodesicError;
 use fmap_core::geodesic::{DistanceSolver, ExactGeodesic, HeatSolver};
-use fmap_core::FmapError;
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex};
 
@@ -19,13 +19,13 @@ pub enum Geodesics {
 
 /// The entries `targets` of a distance row (typed error for an index past
 /// the row).
-fn pick_targets(row: &[f64], targets: &[u32]) -> Result<Vec<f64>, FmapError> {
+fn pick_targets(row: &[f64], targets: &[u32]) -> Result<Vec<f64>, GeodesicError> {
     targets
         .iter()
         .map(|&t| {
             row.get(t as usize)
                 .copied()
-                .ok_or(FmapError::IndexOutOfRange {
+                .ok_or(GeodesicError::IndexOutOfRange {
                     what: "geodesic target",
                     index: t as usize,
                     bound: row.len(),
@@ -54,7 +54,7 @@ impl CachedGeodesic {
         }
     }
 
-    fn row(&self, s: u32) -> Result<Arc<Vec<f64>>, FmapError> {
+    fn row(&self, s: u32) -> Result<Arc<Vec<f64>>, GeodesicError> {
         if let Some(r) = self.rows.lock().expect("cache lock").get(&s) {
             return Ok(r.clone());
         }
@@ -69,7 +69,7 @@ impl DistanceSolver for CachedGeodesic {
         self.n
     }
 
-    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
         match sources {
             [s] => Ok(self.row(*s)?.as_ref().clone()),
             _ => self.inner.distances_from(sources),
@@ -80,7 +80,7 @@ impl DistanceSolver for CachedGeodesic {
         &self,
         sources: &[u32],
         targets: &[u32],
-    ) -> Result<Vec<f64>, FmapError> {
+    ) -> Result<Vec<f64>, GeodesicError> {
         match sources {
             [s] => pick_targets(&self.row(*s)?, targets),
             _ => self.inner.distances_to_targets(sources, targets),
@@ -199,7 +199,7 @@ impl RowTable {
         kind: Geodesics,
         sources: &[u32],
         cache_dir: Option<&std::path::Path>,
-    ) -> Result<(Self, RowStats), FmapError> {
+    ) -> Result<(Self, RowStats), GeodesicError> {
         use rayon::prelude::*;
         let n = mesh.n_vertices();
         let path = cache_dir.map(|d| d.join(format!("{:016x}.georows", rows_key(mesh, kind))));
@@ -208,7 +208,7 @@ impl RowTable {
         want.sort_unstable();
         want.dedup();
         if let Some(&s) = want.iter().find(|&&s| s as usize >= n) {
-            return Err(FmapError::IndexOutOfRange {
+            return Err(GeodesicError::IndexOutOfRange {
                 what: "geodesic source",
                 index: s as usize,
                 bound: n,
@@ -243,11 +243,11 @@ impl RowTable {
         Ok((Self { n, rows }, stats))
     }
 
-    fn row(&self, s: u32) -> Result<&[f64], FmapError> {
+    fn row(&self, s: u32) -> Result<&[f64], GeodesicError> {
         self.rows
             .get(&s)
             .map(Vec::as_slice)
-            .ok_or(FmapError::IndexOutOfRange {
+            .ok_or(GeodesicError::IndexOutOfRange {
                 what: "geodesic source without a precomputed row",
                 index: s as usize,
                 bound: self.n,
@@ -261,10 +261,10 @@ impl DistanceSolver for RowTable {
     }
 
     /// Single-source rows only (the evaluator's queries).
-    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
         match sources {
             [s] => Ok(self.row(*s)?.to_vec()),
-            _ => Err(FmapError::Empty {
+            _ => Err(GeodesicError::Empty {
                 what: "RowTable answers single-source queries only",
             }),
         }
@@ -274,9 +274,9 @@ impl DistanceSolver for RowTable {
         &self,
         sources: &[u32],
         targets: &[u32],
-    ) -> Result<Vec<f64>, FmapError> {
+    ) -> Result<Vec<f64>, GeodesicError> {
         let [s] = sources else {
-            return Err(FmapError::Empty {
+            return Err(GeodesicError::Empty {
                 what: "RowTable answers single-source queries only",
             });
         };

@@ -32,7 +32,7 @@
 
 use super::radix_heap::RadixHeap;
 use super::topology::{check_sources, Topology, NONE};
-use crate::error::FmapError;
+use crate::error::GeodesicError;
 use mesh_io::TriMesh;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -68,7 +68,7 @@ pub struct ExactInfo {
 ///
 /// # Example
 /// ```
-/// use fmap_core::geodesic::ExactGeodesic;
+/// use geodesic::ExactGeodesic;
 /// let mesh = mesh_gen::grid(4, 4, 1.0, 1.0); // flat unit square
 /// let solver = ExactGeodesic::new(&mesh).unwrap();
 /// let d = solver.distances(&[0]).unwrap();
@@ -85,8 +85,8 @@ impl ExactGeodesic {
     ///
     /// # Errors
     /// Empty mesh, out-of-range or repeated face corners, NaN positions,
-    /// zero-length edges ([`FmapError`]).
-    pub fn new(mesh: &TriMesh) -> Result<Self, FmapError> {
+    /// zero-length edges ([`GeodesicError`]).
+    pub fn new(mesh: &TriMesh) -> Result<Self, GeodesicError> {
         Ok(Self {
             topo: Topology::new(mesh)?,
         })
@@ -102,7 +102,7 @@ impl ExactGeodesic {
     ///
     /// # Errors
     /// Empty `sources` or an index `≥ n`.
-    pub fn distances(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+    pub fn distances(&self, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
         self.distances_with_info(sources).map(|(d, _)| d)
     }
 
@@ -110,7 +110,10 @@ impl ExactGeodesic {
     ///
     /// # Errors
     /// As [`ExactGeodesic::distances`].
-    pub fn distances_with_info(&self, sources: &[u32]) -> Result<(Vec<f64>, ExactInfo), FmapError> {
+    pub fn distances_with_info(
+        &self,
+        sources: &[u32],
+    ) -> Result<(Vec<f64>, ExactInfo), GeodesicError> {
         check_sources(sources, self.topo.n_vertices)?;
         let mut run = Run::new(&self.topo, sources, false);
         run.propagate(&mut Stop::Never);
@@ -123,7 +126,10 @@ impl ExactGeodesic {
     /// but pseudo-sources emit windows over their whole one-ring instead of
     /// only their shadow cone (slower, simpler, same result).
     #[doc(hidden)]
-    pub fn distances_full_fan(&self, sources: &[u32]) -> Result<(Vec<f64>, ExactInfo), FmapError> {
+    pub fn distances_full_fan(
+        &self,
+        sources: &[u32],
+    ) -> Result<(Vec<f64>, ExactInfo), GeodesicError> {
         check_sources(sources, self.topo.n_vertices)?;
         let mut run = Run::new(&self.topo, sources, true);
         run.propagate(&mut Stop::Never);
@@ -137,10 +143,14 @@ impl ExactGeodesic {
     ///
     /// # Errors
     /// As [`ExactGeodesic::distances`], or a NaN `radius`.
-    pub fn distances_within(&self, sources: &[u32], radius: f64) -> Result<Vec<f64>, FmapError> {
+    pub fn distances_within(
+        &self,
+        sources: &[u32],
+        radius: f64,
+    ) -> Result<Vec<f64>, GeodesicError> {
         check_sources(sources, self.topo.n_vertices)?;
         if radius.is_nan() {
-            return Err(FmapError::NonFinite { what: "radius" });
+            return Err(GeodesicError::NonFinite { what: "radius" });
         }
         let mut run = Run::new(&self.topo, sources, false);
         run.propagate(&mut Stop::Radius(radius));
@@ -154,7 +164,11 @@ impl ExactGeodesic {
     ///
     /// # Errors
     /// As [`ExactGeodesic::distances`], or a target `≥ n`.
-    pub fn distances_to(&self, sources: &[u32], targets: &[u32]) -> Result<Vec<f64>, FmapError> {
+    pub fn distances_to(
+        &self,
+        sources: &[u32],
+        targets: &[u32],
+    ) -> Result<Vec<f64>, GeodesicError> {
         self.distances_to_within(sources, targets, f64::INFINITY)
             .map(|d| d.into_iter().map(|d| d.unwrap_or(f64::INFINITY)).collect())
     }
@@ -171,16 +185,16 @@ impl ExactGeodesic {
         sources: &[u32],
         targets: &[u32],
         radius: f64,
-    ) -> Result<Vec<Option<f64>>, FmapError> {
+    ) -> Result<Vec<Option<f64>>, GeodesicError> {
         check_sources(sources, self.topo.n_vertices)?;
         if radius.is_nan() {
-            return Err(FmapError::NonFinite { what: "radius" });
+            return Err(GeodesicError::NonFinite { what: "radius" });
         }
         if let Some(&t) = targets
             .iter()
             .find(|&&t| t as usize >= self.topo.n_vertices)
         {
-            return Err(FmapError::IndexOutOfRange {
+            return Err(GeodesicError::IndexOutOfRange {
                 what: "geodesic target",
                 index: t as usize,
                 bound: self.topo.n_vertices,
@@ -207,7 +221,10 @@ impl ExactGeodesic {
 ///
 /// # Errors
 /// As [`ExactGeodesic::new`] and [`ExactGeodesic::distances`].
-pub fn exact_geodesic_distances(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+pub fn exact_geodesic_distances(
+    mesh: &TriMesh,
+    sources: &[u32],
+) -> Result<Vec<f64>, GeodesicError> {
     ExactGeodesic::new(mesh)?.distances(sources)
 }
 

@@ -7,7 +7,7 @@
 //! `(ℓ_h, 0)` and the opposite vertex at `opp2d[h] = (x, y)` with `y ≥ 0`, so
 //! face `f` lies in the upper half-plane of its own half-edges' frames.
 
-use crate::error::FmapError;
+use crate::error::GeodesicError;
 use mesh_io::mesh::{norm, sub};
 use mesh_io::TriMesh;
 use std::collections::HashMap;
@@ -58,24 +58,24 @@ impl Topology {
     /// Builds the connectivity. Cost O(n_faces) expected (one hash map).
     ///
     /// # Errors
-    /// [`FmapError::Empty`] without faces, [`FmapError::IndexOutOfRange`]
-    /// for a bad face index, [`FmapError::NonFinite`] for NaN positions and
-    /// [`FmapError::DegenerateMesh`] for repeated corners or zero-length edges.
-    pub fn new(mesh: &TriMesh) -> Result<Self, FmapError> {
+    /// [`GeodesicError::Empty`] without faces, [`GeodesicError::IndexOutOfRange`]
+    /// for a bad face index, [`GeodesicError::NonFinite`] for NaN positions and
+    /// [`GeodesicError::DegenerateMesh`] for repeated corners or zero-length edges.
+    pub fn new(mesh: &TriMesh) -> Result<Self, GeodesicError> {
         let n = mesh.n_vertices();
         let nf = mesh.n_faces();
         if nf == 0 || n == 0 {
-            return Err(FmapError::Empty { what: "mesh faces" });
+            return Err(GeodesicError::Empty { what: "mesh faces" });
         }
         if mesh.positions.iter().flatten().any(|x| !x.is_finite()) {
-            return Err(FmapError::NonFinite {
+            return Err(GeodesicError::NonFinite {
                 what: "mesh positions",
             });
         }
         for f in &mesh.faces {
             for &v in f {
                 if v as usize >= n {
-                    return Err(FmapError::IndexOutOfRange {
+                    return Err(GeodesicError::IndexOutOfRange {
                         what: "face corner",
                         index: v as usize,
                         bound: n,
@@ -83,7 +83,7 @@ impl Topology {
                 }
             }
             if f[0] == f[1] || f[1] == f[2] || f[0] == f[2] {
-                return Err(FmapError::DegenerateMesh {
+                return Err(GeodesicError::DegenerateMesh {
                     reason: "face with a repeated vertex",
                 });
             }
@@ -102,7 +102,7 @@ impl Topology {
                 norm(sub(p[0], p[2])),
             ];
             if l.iter().any(|&x| x <= 0.0 || !x.is_finite()) {
-                return Err(FmapError::DegenerateMesh {
+                return Err(GeodesicError::DegenerateMesh {
                     reason: "zero-length edge",
                 });
             }
@@ -312,14 +312,14 @@ impl Topology {
 }
 
 /// Checks a source list: non-empty, every index `< n`.
-pub(crate) fn check_sources(sources: &[u32], n: usize) -> Result<(), FmapError> {
+pub(crate) fn check_sources(sources: &[u32], n: usize) -> Result<(), GeodesicError> {
     if sources.is_empty() {
-        return Err(FmapError::Empty {
+        return Err(GeodesicError::Empty {
             what: "geodesic sources",
         });
     }
     if let Some(&s) = sources.iter().find(|&&s| s as usize >= n) {
-        return Err(FmapError::IndexOutOfRange {
+        return Err(GeodesicError::IndexOutOfRange {
             what: "geodesic source",
             index: s as usize,
             bound: n,

@@ -1,7 +1,7 @@
 //! Farthest-point sampling.
 
 use super::{EdgeGraph, ExactGeodesic, HeatSolver};
-use crate::error::FmapError;
+use crate::error::GeodesicError;
 use mesh_io::TriMesh;
 
 /// Distance used by [`fps`].
@@ -25,7 +25,7 @@ pub enum Metric {
 /// (vertices of components without a sample count as infinitely far).
 ///
 /// # Errors
-/// `seed_vertex ≥ n`, `n_samples > n` ([`FmapError::SizeMismatch`]) or a
+/// `seed_vertex ≥ n`, `n_samples > n` ([`GeodesicError::SizeMismatch`]) or a
 /// mesh the chosen solver rejects.
 ///
 /// # Performance
@@ -36,17 +36,17 @@ pub fn fps(
     n_samples: usize,
     seed_vertex: u32,
     metric: Metric,
-) -> Result<Vec<u32>, FmapError> {
+) -> Result<Vec<u32>, GeodesicError> {
     let n = mesh.n_vertices();
     if seed_vertex as usize >= n {
-        return Err(FmapError::IndexOutOfRange {
+        return Err(GeodesicError::IndexOutOfRange {
             what: "fps seed vertex",
             index: seed_vertex as usize,
             bound: n,
         });
     }
     if n_samples > n {
-        return Err(FmapError::SizeMismatch {
+        return Err(GeodesicError::SizeMismatch {
             what: "fps samples (at most n vertices)",
             expected: n,
             got: n_samples,
@@ -55,7 +55,7 @@ pub fn fps(
     if n_samples == 0 {
         return Ok(Vec::new());
     }
-    let row: Box<dyn Fn(u32, f64) -> Result<Vec<f64>, FmapError>> = match metric {
+    let row: Box<dyn Fn(u32, f64) -> Result<Vec<f64>, GeodesicError>> = match metric {
         Metric::Euclidean => {
             let pos = mesh.positions.clone();
             Box::new(move |s, _| {

@@ -14,7 +14,7 @@
 //! sparse triangular solve pairs plus O(n_faces).
 
 use super::topology::check_sources;
-use crate::error::FmapError;
+use crate::error::GeodesicError;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::Llt;
 use faer::sparse::{SparseColMat, Triplet};
@@ -70,9 +70,9 @@ impl HeatSolver {
     ///
     /// # Errors
     /// Empty mesh, NaN positions, zero-area faces
-    /// ([`FmapError::DegenerateMesh`]) or a failed factorisation
-    /// ([`FmapError::NotPositiveDefinite`]).
-    pub fn new(mesh: &TriMesh) -> Result<Self, FmapError> {
+    /// ([`GeodesicError::DegenerateMesh`]) or a failed factorisation
+    /// ([`GeodesicError::NotPositiveDefinite`]).
+    pub fn new(mesh: &TriMesh) -> Result<Self, GeodesicError> {
         let mut sum = 0.0;
         let mut cnt = 0usize;
         for f in &mesh.faces {
@@ -84,7 +84,7 @@ impl HeatSolver {
             }
         }
         if cnt == 0 {
-            return Err(FmapError::Empty { what: "mesh faces" });
+            return Err(GeodesicError::Empty { what: "mesh faces" });
         }
         let h = sum / cnt as f64;
         Self::with_time(mesh, h * h)
@@ -95,16 +95,16 @@ impl HeatSolver {
     ///
     /// # Errors
     /// As [`HeatSolver::new`], or `t` not finite and positive.
-    pub fn with_time(mesh: &TriMesh, t: f64) -> Result<Self, FmapError> {
+    pub fn with_time(mesh: &TriMesh, t: f64) -> Result<Self, GeodesicError> {
         let n = mesh.n_vertices();
         if mesh.n_faces() == 0 || n == 0 {
-            return Err(FmapError::Empty { what: "mesh faces" });
+            return Err(GeodesicError::Empty { what: "mesh faces" });
         }
         if !(t.is_finite() && t > 0.0) {
-            return Err(FmapError::NonFinite { what: "heat time" });
+            return Err(GeodesicError::NonFinite { what: "heat time" });
         }
         if mesh.positions.iter().flatten().any(|x| !x.is_finite()) {
-            return Err(FmapError::NonFinite {
+            return Err(GeodesicError::NonFinite {
                 what: "mesh positions",
             });
         }
@@ -113,7 +113,7 @@ impl HeatSolver {
         let mut trip = Vec::with_capacity(12 * mesh.n_faces());
         for f in &mesh.faces {
             if f.iter().any(|&v| v as usize >= n) {
-                return Err(FmapError::IndexOutOfRange {
+                return Err(GeodesicError::IndexOutOfRange {
                     what: "face corner",
                     index: f.iter().map(|&v| v as usize).max().unwrap_or(0),
                     bound: n,
@@ -123,7 +123,7 @@ impl HeatSolver {
             let nrm = cross(sub(p[1], p[0]), sub(p[2], p[0]));
             let twice_area = norm(nrm);
             if twice_area.is_nan() || twice_area <= 0.0 {
-                return Err(FmapError::DegenerateMesh {
+                return Err(GeodesicError::DegenerateMesh {
                     reason: "zero-area face (heat method)",
                 });
             }
@@ -158,36 +158,36 @@ impl HeatSolver {
         let trace_w: f64 = trip.iter().filter(|t| t.row == t.col).map(|t| t.val).sum();
         let trace_a: f64 = mass.iter().sum();
         let eps = 1e-10 * trace_w.abs() / trace_a;
-        let assemble = |scale_w: f64,
-                        scale_a: f64|
-         -> Result<SparseColMat<usize, f64>, FmapError> {
-            let mut tr: Vec<Triplet<usize, usize, f64>> = trip
-                .iter()
-                .map(|e| Triplet::new(e.row, e.col, scale_w * e.val))
-                .collect();
-            tr.extend(
-                mass.iter()
-                    .enumerate()
-                    .map(|(i, &m)| Triplet::new(i, i, scale_a * m)),
-            );
-            SparseColMat::try_new_from_triplets(n, n, &tr).map_err(|_| FmapError::DegenerateMesh {
-                reason: "sparse assembly failed",
-            })
-        };
+        let assemble =
+            |scale_w: f64, scale_a: f64| -> Result<SparseColMat<usize, f64>, GeodesicError> {
+                let mut tr: Vec<Triplet<usize, usize, f64>> = trip
+                    .iter()
+                    .map(|e| Triplet::new(e.row, e.col, scale_w * e.val))
+                    .collect();
+                tr.extend(
+                    mass.iter()
+                        .enumerate()
+                        .map(|(i, &m)| Triplet::new(i, i, scale_a * m)),
+                );
+                SparseColMat::try_new_from_triplets(n, n, &tr).map_err(|_| {
+                    GeodesicError::DegenerateMesh {
+                        reason: "sparse assembly failed",
+                    }
+                })
+            };
         let heat_mat = assemble(t, 1.0)?;
         let poisson_mat = assemble(1.0, eps)?;
         let heat =
             heat_mat
                 .sp_cholesky(Side::Lower)
-                .map_err(|_| FmapError::NotPositiveDefinite {
+                .map_err(|_| GeodesicError::NotPositiveDefinite {
                     what: "heat method A + tW",
                 })?;
-        let poisson =
-            poisson_mat
-                .sp_cholesky(Side::Lower)
-                .map_err(|_| FmapError::NotPositiveDefinite {
-                    what: "heat method W + εA",
-                })?;
+        let poisson = poisson_mat.sp_cholesky(Side::Lower).map_err(|_| {
+            GeodesicError::NotPositiveDefinite {
+                what: "heat method W + εA",
+            }
+        })?;
         Ok(Self {
             n,
             t,
@@ -212,7 +212,7 @@ impl HeatSolver {
     ///
     /// # Errors
     /// Empty `sources` or an index `≥ n`.
-    pub fn distance(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+    pub fn distance(&self, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
         check_sources(sources, self.n)?;
         let mut u = Mat::<f64>::zeros(self.n, 1);
         for &s in sources {
@@ -262,6 +262,6 @@ impl HeatSolver {
 ///
 /// # Errors
 /// As [`HeatSolver::new`] and [`HeatSolver::distance`].
-pub fn heat_geodesic_distances(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+pub fn heat_geodesic_distances(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
     HeatSolver::new(mesh)?.distance(sources)
 }

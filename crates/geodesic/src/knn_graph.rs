@@ -13,7 +13,7 @@
 
 use super::dijkstra::dijkstra_within;
 use super::topology::check_sources;
-use crate::error::FmapError;
+use crate::error::GeodesicError;
 
 /// Default neighbours per point of [`KnnGraph`]: 8 (before
 /// symmetrisation; each point then has 8–~14 edges). Fewer leaves a dense
@@ -38,32 +38,33 @@ impl KnnGraph {
     /// Deterministic (ties by index).
     ///
     /// # Errors
-    /// [`FmapError::Empty`] for fewer than 2 points, [`FmapError::NonFinite`]
-    /// for NaN/infinite coordinates, [`FmapError::SizeMismatch`] for
+    /// [`GeodesicError::Empty`] for fewer than 2 points, [`GeodesicError::NonFinite`]
+    /// for NaN/infinite coordinates, [`GeodesicError::SizeMismatch`] for
     /// `k = 0`.
-    pub fn new(points: &[[f64; 3]], k: usize) -> Result<Self, FmapError> {
+    pub fn new(points: &[[f64; 3]], k: usize) -> Result<Self, GeodesicError> {
         let n = points.len();
         if n < 2 {
-            return Err(FmapError::Empty {
+            return Err(GeodesicError::Empty {
                 what: "point cloud (at least 2 points)",
             });
         }
         if points.iter().flatten().any(|x| !x.is_finite()) {
-            return Err(FmapError::NonFinite {
+            return Err(GeodesicError::NonFinite {
                 what: "point cloud positions",
             });
         }
         if k == 0 {
-            return Err(FmapError::SizeMismatch {
+            return Err(GeodesicError::SizeMismatch {
                 what: "k-NN graph neighbours (at least 1)",
                 expected: 1,
                 got: 0,
             });
         }
-        let lists =
-            dec_operators::nearest_neighbors(points, k).map_err(|_| FmapError::DegenerateMesh {
+        let lists = dec_operators::nearest_neighbors(points, k).map_err(|_| {
+            GeodesicError::DegenerateMesh {
                 reason: "point cloud k-d tree cannot be built",
-            })?;
+            }
+        })?;
         let mut adj: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
         for (i, found) in lists.iter().enumerate() {
             for &(d2, j) in found {
@@ -94,7 +95,7 @@ impl KnnGraph {
     ///
     /// # Errors
     /// Empty `sources` or an index `≥ n`.
-    pub fn distances(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+    pub fn distances(&self, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
         check_sources(sources, self.n_vertices())?;
         Ok(dijkstra_within(
             self.n_vertices(),
@@ -135,7 +136,7 @@ mod tests {
     fn errors_are_typed() {
         assert!(matches!(
             KnnGraph::new(&[[0.0; 3]], 3),
-            Err(FmapError::Empty { .. })
+            Err(GeodesicError::Empty { .. })
         ));
         assert!(KnnGraph::new(&[[0.0; 3], [f64::NAN, 0.0, 0.0]], 1).is_err());
         let g = KnnGraph::new(&[[0.0; 3], [1.0, 0.0, 0.0]], 1).unwrap();

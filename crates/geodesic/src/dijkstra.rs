@@ -2,7 +2,7 @@
 //! geodesic distance, exact only along edge-aligned paths.
 
 use super::topology::{check_sources, Topology};
-use crate::error::FmapError;
+use crate::error::GeodesicError;
 use mesh_io::TriMesh;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -34,8 +34,8 @@ impl EdgeGraph {
     /// Builds the graph.
     ///
     /// # Errors
-    /// As [`crate::geodesic::ExactGeodesic::new`] (same mesh validation).
-    pub fn new(mesh: &TriMesh) -> Result<Self, FmapError> {
+    /// As [`crate::ExactGeodesic::new`] (same mesh validation).
+    pub fn new(mesh: &TriMesh) -> Result<Self, GeodesicError> {
         Ok(Self {
             topo: Topology::new(mesh)?,
         })
@@ -51,7 +51,7 @@ impl EdgeGraph {
     ///
     /// # Errors
     /// Empty `sources` or an index `≥ n`.
-    pub fn distances(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+    pub fn distances(&self, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
         self.distances_within(sources, f64::INFINITY)
     }
 
@@ -60,7 +60,11 @@ impl EdgeGraph {
     ///
     /// # Errors
     /// Empty `sources` or an index `≥ n`.
-    pub fn distances_within(&self, sources: &[u32], radius: f64) -> Result<Vec<f64>, FmapError> {
+    pub fn distances_within(
+        &self,
+        sources: &[u32],
+        radius: f64,
+    ) -> Result<Vec<f64>, GeodesicError> {
         check_sources(sources, self.topo.n_vertices)?;
         Ok(dijkstra_within(
             self.topo.n_vertices,
@@ -109,6 +113,6 @@ pub(super) fn dijkstra_within<'a>(
 ///
 /// # Errors
 /// As [`EdgeGraph::new`] and [`EdgeGraph::distances`].
-pub fn dijkstra_distances(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+pub fn dijkstra_distances(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
     EdgeGraph::new(mesh)?.distances(sources)
 }

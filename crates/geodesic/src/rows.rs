@@ -1,7 +1,7 @@
 //! Many distance rows at once, in parallel over sources.
 
 use super::{EdgeGraph, ExactGeodesic, HeatSolver};
-use crate::error::FmapError;
+use crate::error::GeodesicError;
 use faer::{Mat, Par};
 use rayon::prelude::*;
 
@@ -13,7 +13,7 @@ pub trait DistanceSolver: Sync {
     ///
     /// # Errors
     /// Empty `sources` or an index `≥ n`.
-    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError>;
+    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, GeodesicError>;
     /// Distance from the nearest of `sources` to each of `targets` (one entry
     /// per target). The default computes a full row; [`ExactGeodesic`] stops
     /// as soon as all targets are settled.
@@ -24,10 +24,10 @@ pub trait DistanceSolver: Sync {
         &self,
         sources: &[u32],
         targets: &[u32],
-    ) -> Result<Vec<f64>, FmapError> {
+    ) -> Result<Vec<f64>, GeodesicError> {
         let n = self.n_vertices();
         if let Some(&t) = targets.iter().find(|&&t| t as usize >= n) {
-            return Err(FmapError::IndexOutOfRange {
+            return Err(GeodesicError::IndexOutOfRange {
                 what: "geodesic target",
                 index: t as usize,
                 bound: n,
@@ -50,7 +50,7 @@ pub trait DistanceSolver: Sync {
         sources: &[u32],
         targets: &[u32],
         radius: f64,
-    ) -> Result<Vec<Option<f64>>, FmapError> {
+    ) -> Result<Vec<Option<f64>>, GeodesicError> {
         let _ = radius;
         Ok(self
             .distances_to_targets(sources, targets)?
@@ -64,14 +64,14 @@ impl DistanceSolver for ExactGeodesic {
     fn n_vertices(&self) -> usize {
         ExactGeodesic::n_vertices(self)
     }
-    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
         self.distances(sources)
     }
     fn distances_to_targets(
         &self,
         sources: &[u32],
         targets: &[u32],
-    ) -> Result<Vec<f64>, FmapError> {
+    ) -> Result<Vec<f64>, GeodesicError> {
         self.distances_to(sources, targets)
     }
     fn distances_to_targets_within(
@@ -79,7 +79,7 @@ impl DistanceSolver for ExactGeodesic {
         sources: &[u32],
         targets: &[u32],
         radius: f64,
-    ) -> Result<Vec<Option<f64>>, FmapError> {
+    ) -> Result<Vec<Option<f64>>, GeodesicError> {
         self.distances_to_within(sources, targets, radius)
     }
 }
@@ -88,7 +88,7 @@ impl DistanceSolver for HeatSolver {
     fn n_vertices(&self) -> usize {
         HeatSolver::n_vertices(self)
     }
-    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
         self.distance(sources)
     }
 }
@@ -97,7 +97,7 @@ impl DistanceSolver for super::KnnGraph {
     fn n_vertices(&self) -> usize {
         super::KnnGraph::n_vertices(self)
     }
-    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
         self.distances(sources)
     }
 }
@@ -106,18 +106,15 @@ impl DistanceSolver for EdgeGraph {
     fn n_vertices(&self) -> usize {
         EdgeGraph::n_vertices(self)
     }
-    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, FmapError> {
+    fn distances_from(&self, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
         self.distances(sources)
     }
 }
 
 /// Runs `f(i)` for `i in 0..count` sequentially or on a rayon pool of the
-/// requested size, keeping the output order.
-pub(crate) fn map_par<T: Send>(
-    count: usize,
-    par: Par,
-    f: impl Fn(usize) -> T + Sync + Send,
-) -> Vec<T> {
+/// requested size, keeping the output order (the same results for every
+/// `par` when `f` is deterministic).
+pub fn map_par<T: Send>(count: usize, par: Par, f: impl Fn(usize) -> T + Sync + Send) -> Vec<T> {
     match par {
         Par::Seq => (0..count).map(f).collect(),
         Par::Rayon(nt) => {
@@ -148,9 +145,9 @@ pub fn distance_rows<S: DistanceSolver + ?Sized>(
     solver: &S,
     sources: &[u32],
     par: Par,
-) -> Result<Vec<Vec<f64>>, FmapError> {
+) -> Result<Vec<Vec<f64>>, GeodesicError> {
     if sources.is_empty() {
-        return Err(FmapError::Empty {
+        return Err(GeodesicError::Empty {
             what: "geodesic sources",
         });
     }
@@ -170,7 +167,7 @@ pub fn distance_matrix<S: DistanceSolver + ?Sized>(
     solver: &S,
     sources: &[u32],
     par: Par,
-) -> Result<Mat<f64>, FmapError> {
+) -> Result<Mat<f64>, GeodesicError> {
     let rows = distance_rows(solver, sources, par)?;
     let n = solver.n_vertices();
     Ok(Mat::from_fn(rows.len(), n, |i, j| rows[i][j]))

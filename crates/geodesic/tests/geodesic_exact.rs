@@ -1,6 +1,6 @@
 //! Exact geodesics: closed forms on planar meshes and the unit sphere.
 
-use fmap_core::geodesic::{dijkstra_distances, ExactGeodesic};
+use geodesic::{dijkstra_distances, ExactGeodesic};
 use mesh_io::TriMesh;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -1,4 +1,7 @@
-//! Geodesic distances on triangle meshes (exact, heat method, Dijkstra), graph distances on point clouds, and farthest-point sampling.
+//! `geodesic`: geodesic distances on triangle meshes (exact, heat method,
+//! Dijkstra), graph distances on point clouds, and farthest-point sampling.
+//! The layer between `dec-operators` and `fmap-core` (which re-exports it as
+//! `fmap_core::geodesic` and evaluates maps with it).
 //!
 //! Every solver takes a multi-source list `sources: &[u32]` and returns the
 //! distance from the *nearest* source to every vertex (`Vec<f64>`, `n`
@@ -14,17 +17,32 @@
 //! [`distance_rows`] computes many rows in parallel over sources (never an
 //! `n × n` matrix unless asked via [`distance_matrix`]); [`fps`] is
 //! farthest-point sampling in any of these metrics or Euclidean distance.
+//!
+//! # Example
+//! ```
+//! use geodesic::{fps, ExactGeodesic, HeatSolver, Metric};
+//! let mesh = mesh_gen::grid(10, 10, 1.0, 1.0); // flat unit square, 11 × 11 vertices
+//! // corner (0, 0) to the opposite corner (1, 1): the straight line, √2
+//! let d = ExactGeodesic::new(&mesh).unwrap().distances(&[0]).unwrap();
+//! assert!((d[120] - 2f64.sqrt()).abs() < 1e-12);
+//! let h = HeatSolver::new(&mesh).unwrap().distance(&[0]).unwrap();
+//! assert!((h[120] - 2f64.sqrt()).abs() < 0.1); // O(h) approximation
+//! let s = fps(&mesh, 4, 0, Metric::Euclidean).unwrap();
+//! assert_eq!(s.len(), 4);
+//! ```
 
 mod dijkstra;
+mod error;
 mod exact;
 mod fps;
 mod heat;
 mod knn_graph;
 mod radix_heap;
-pub(crate) mod rows;
+pub mod rows;
 mod topology;
 
 pub use dijkstra::{dijkstra_distances, EdgeGraph};
+pub use error::GeodesicError;
 pub use exact::{exact_geodesic_distances, ExactGeodesic, ExactInfo};
 pub use fps::{canonical_seed, fps, Metric};
 pub use heat::{heat_geodesic_distances, HeatSolver};

@@ -1,7 +1,7 @@
 //! Parallel distance rows and farthest-point sampling.
 
 use faer::Par;
-use fmap_core::geodesic::{distance_matrix, distance_rows, fps, EdgeGraph, ExactGeodesic, Metric};
+use geodesic::{distance_matrix, distance_rows, fps, EdgeGraph, ExactGeodesic, Metric};
 
 #[test]
 fn parallel_rows_equal_sequential_rows() {

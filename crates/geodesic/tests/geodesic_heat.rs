@@ -1,6 +1,6 @@
 //! Heat method and Dijkstra measured against exact geodesics.
 
-use fmap_core::geodesic::{dijkstra_distances, ExactGeodesic, HeatSolver};
+use geodesic::{dijkstra_distances, ExactGeodesic, HeatSolver};
 
 /// Mean and max of |approx − exact| / exact over vertices with exact > 0.1·max.
 fn rel_errors(approx: &[f64], exact: &[f64]) -> (f64, f64) {
