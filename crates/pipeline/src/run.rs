@@ -44,10 +44,11 @@ pub const REVERSED_WARNING: f64 = 0.2;
 ///
 /// # Cost
 /// The pipeline methods: six `k_init` fits (three weightings × both
-/// orientations; `O(k_init⁶)` dense solves for `Adjoint`), ZoomOut on the
-/// samples, one full-resolution nearest-neighbour search each way
-/// (`O((n_SRC + n_TGT) log n · k_final)`), the orientation check
-/// (`O(n_SRC)`). Deterministic: the same maps for every `par`.
+/// orientations; `O(k_init⁶)` dense solves for `Adjoint`), their checks
+/// and ZoomOut on the samples, one full-resolution nearest-neighbour search
+/// each way (blocked brute force in `k_final` dimensions, `O(n_SRC · n_TGT
+/// · k_final)`), the orientation check (`O(n_SRC)`). Deterministic: the
+/// same maps for every `par`.
 pub fn match_shapes(
     src: &TriMesh,
     basis_src: &LbBasis,
