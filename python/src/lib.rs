@@ -336,20 +336,17 @@ fn laplacian_kind(mesh: &TriMesh, s: &str) -> PyResult<(Laplacian, &'static str,
         "robust" => Ok((Laplacian::Robust, "robust", None)),
         "auto" => {
             let r = mesh_io::validate(mesh);
-            Ok(match adjmap_pipeline::auto_laplacian(mesh, &r) {
-                A::Robust => (Laplacian::Robust, "robust", None),
-                A::CotanWithDefects => (
-                    Laplacian::Cotan,
-                    "cotan",
-                    Some(format!(
-                        "{} non-manifold edges, {} non-manifold vertices; continuing with the cotangent Laplacian (below {} % of the edges)",
-                        r.non_manifold_edges,
-                        r.non_manifold_vertices,
-                        adjmap_pipeline::NON_MANIFOLD_TOLERANCE * 100.0
-                    )),
-                ),
-                _ => (Laplacian::Cotan, "cotan", None),
-            })
+            let a = adjmap_pipeline::auto_laplacian(mesh, &r);
+            let name = if a == A::Robust { "robust" } else { "cotan" };
+            let warning = (a == A::CotanWithDefects).then(|| {
+                format!(
+                    "{} non-manifold edges, {} non-manifold vertices; continuing with the cotangent Laplacian (below {} % of the edges)",
+                    r.non_manifold_edges,
+                    r.non_manifold_vertices,
+                    adjmap_pipeline::NON_MANIFOLD_TOLERANCE * 100.0
+                )
+            });
+            Ok((a.laplacian(), name, warning))
         }
         _ => Err(bad(format!(
             "laplacian = {s:?}: expected \"auto\", \"cotan\" or \"robust\""
@@ -555,26 +552,15 @@ fn surface(m: &TriMesh) -> PyResult<(TriMesh, ShapeKind)> {
     Ok((s, ShapeKind::PointCloud))
 }
 
-/// `adjmap_pipeline::match_shapes`. Returns a dict of arrays and JSON
-/// strings; `adjmap.match` wraps it.
-#[pyfunction]
-#[pyo3(signature = (src, tgt, basis_src, basis_tgt, method, refine, recovery, k_init, k_final, zoomout_samples, landmarks, threads))]
-#[allow(clippy::too_many_arguments)]
-fn _match<'py>(
-    py: Python<'py>,
-    src: &Mesh,
-    tgt: &Mesh,
-    basis_src: &Basis,
-    basis_tgt: &Basis,
+/// The library options for `match`'s strings (`adjmap match`'s option
+/// values) and sizes.
+fn match_options(
     method: &str,
     refine: &str,
     recovery: &str,
     k_init: usize,
     k_final: usize,
-    zoomout_samples: Option<usize>,
-    landmarks: Option<PyReadonlyArray2<'py, i64>>,
-    threads: Option<usize>,
-) -> PyResult<Bound<'py, PyDict>> {
+) -> PyResult<MatchOptions> {
     let mut o = MatchOptions::default();
     o.method = match method {
         "adjoint" => Method::Adjoint,
@@ -608,6 +594,37 @@ fn _match<'py>(
     };
     o.k_init = k_init;
     o.k_final = k_final;
+    Ok(o)
+}
+
+/// Eigenpairs `match` needs per shape for these options
+/// (`adjmap_pipeline::MatchOptions::basis_size`).
+#[pyfunction]
+fn _basis_size(method: &str, refine: &str, k_init: usize, k_final: usize) -> PyResult<usize> {
+    Ok(match_options(method, refine, "nn", k_init, k_final)?.basis_size())
+}
+
+/// `adjmap_pipeline::match_shapes`. Returns a dict of arrays and JSON
+/// strings; `adjmap.match` wraps it.
+#[pyfunction]
+#[pyo3(signature = (src, tgt, basis_src, basis_tgt, method, refine, recovery, k_init, k_final, zoomout_samples, landmarks, threads))]
+#[allow(clippy::too_many_arguments)]
+fn _match<'py>(
+    py: Python<'py>,
+    src: &Mesh,
+    tgt: &Mesh,
+    basis_src: &Basis,
+    basis_tgt: &Basis,
+    method: &str,
+    refine: &str,
+    recovery: &str,
+    k_init: usize,
+    k_final: usize,
+    zoomout_samples: Option<usize>,
+    landmarks: Option<PyReadonlyArray2<'py, i64>>,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut o = match_options(method, refine, recovery, k_init, k_final)?;
     o.zoomout_samples = zoomout_samples;
     if let Some(l) = landmarks {
         let l = l.as_array();
@@ -958,6 +975,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Basis>()?;
     m.add_function(wrap_pyfunction!(read_mesh, m)?)?;
     m.add_function(wrap_pyfunction!(_match, m)?)?;
+    m.add_function(wrap_pyfunction!(_basis_size, m)?)?;
     m.add_function(wrap_pyfunction!(_evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(wks, m)?)?;
     m.add_function(wrap_pyfunction!(hks, m)?)?;

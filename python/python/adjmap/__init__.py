@@ -207,16 +207,6 @@ class MatchResult:
     k_final: int = 0
 
 
-def _basis_size(method: str, refine: str, k_init: int, k_final: int) -> int:
-    if refine == "zoomout":
-        k = k_final
-    elif method in ("adjoint", "standard"):
-        k = 2 * k_init
-    else:
-        k = k_init
-    return max(k, k_init)
-
-
 def match(
     src: Mesh,
     tgt: Mesh,
@@ -246,7 +236,7 @@ def match(
     """
     if not isinstance(src, Mesh) or not isinstance(tgt, Mesh):
         raise TypeError("src and tgt must be adjmap.Mesh")
-    k = _basis_size(method, refine, int(k_init), int(k_final))
+    k = _core._basis_size(method, refine, int(k_init), int(k_final))
     if basis_src is None:
         basis_src = src.basis(k, cache=cache, threads=threads)
     if basis_tgt is None:

@@ -16,6 +16,7 @@ use crate::types::{FunctionalMap, PointMap};
 use faer::Par;
 use mesh_io::TriMesh;
 use spectral_basis::LbBasis;
+use std::collections::HashMap;
 
 /// Options of [`zoomout_refine`].
 #[derive(Clone, Debug, PartialEq)]
@@ -191,7 +192,7 @@ pub fn zoomout_refine(
         None,
         opts.par,
     );
-    pin_landmarks(&mut target, None, &opts.landmarks);
+    pin_landmarks(&mut target, None, &landmark_targets(&opts.landmarks));
     let point_map = PointMap {
         target,
         n_target: basis_x.n_vertices(),
@@ -223,6 +224,7 @@ pub(crate) fn upsample(
     let (kfx, kfy) = (opts.k_final_x, opts.k_final_y);
     let mut c = c0;
     let mut steps = 0;
+    let pinned = landmark_targets(&opts.landmarks);
     // The least-squares rows of Y: the samples, then each landmark of Y
     // `landmark_weight` times (its target is pinned below).
     let samples_y: Option<Vec<u32>> = opts.samples_y.as_ref().map(|s| {
@@ -259,7 +261,7 @@ pub(crate) fn upsample(
                     Some(sx) => nn.iter().map(|&i| sx[i as usize]).collect(),
                     None => nn,
                 };
-                pin_landmarks(&mut tx, Some(sy), &opts.landmarks);
+                pin_landmarks(&mut tx, Some(sy), &pinned);
                 let b = gather_rows(basis_x.truncated(kx1), &tx);
                 lstsq(pys.as_ref().subcols(0, ky1), b.as_ref())?
             }
@@ -268,7 +270,7 @@ pub(crate) fn upsample(
                     Some(sx) => nn.iter().map(|&i| sx[i as usize]).collect(),
                     None => nn,
                 };
-                pin_landmarks(&mut target, None, &opts.landmarks);
+                pin_landmarks(&mut target, None, &pinned);
                 let t = PointMap {
                     target,
                     n_target: basis_x.n_vertices(),
@@ -281,17 +283,19 @@ pub(crate) fn upsample(
     Ok((c, steps))
 }
 
-/// Holds the correspondences `targets` (vertices of X) to the landmarks
-/// `(x, y)`: `targets[i]` is the target of vertex `rows[i]` of Y (`rows =
-/// None`: of vertex `i`); every row that is a landmark's `y` gets its `x`.
-/// Cost `O(|rows| + #landmarks)` with a lookup table, nothing without
-/// landmarks.
-fn pin_landmarks(targets: &mut [u32], rows: Option<&[u32]>, landmarks: &[(u32, u32)]) {
-    if landmarks.is_empty() {
+/// The landmarks `(x, y)` as a lookup `y ↦ x`, built once per ZoomOut run.
+fn landmark_targets(landmarks: &[(u32, u32)]) -> HashMap<u32, u32> {
+    landmarks.iter().map(|&(x, y)| (y, x)).collect()
+}
+
+/// Holds the correspondences `targets` (vertices of X) to the landmarks:
+/// `targets[i]` is the target of vertex `rows[i]` of Y (`rows = None`: of
+/// vertex `i`); every row that is a landmark's `y` gets its `x` (`pinned`,
+/// from [`landmark_targets`]). Cost `O(|rows|)`, nothing without landmarks.
+fn pin_landmarks(targets: &mut [u32], rows: Option<&[u32]>, pinned: &HashMap<u32, u32>) {
+    if pinned.is_empty() {
         return;
     }
-    let pinned: std::collections::HashMap<u32, u32> =
-        landmarks.iter().map(|&(x, y)| (y, x)).collect();
     for (i, t) in targets.iter_mut().enumerate() {
         let y = rows.map_or(i as u32, |r| r[i]);
         if let Some(&x) = pinned.get(&y) {
