@@ -17,7 +17,7 @@
 //! `(α, β, γ) = (0.01, 5000, 1.13)` used literally (`Params::paper()`)
 //! whatever `--weights` says, so every report shows what the paper's method
 //! does next to what the project's defaults add. Only the
-//! map `source → target` is evaluated (`C₁₂` in the paper), with exact
+//! map `source → target` is evaluated (`C_{X,Y}`, the paper's `C_{M,N}`), with exact
 //! geodesics on the target at farthest-point samples of the ground truth
 //! (the paper's code evaluates on samples too; `--samples 0` evaluates every
 //! ground-truth vertex). The samples are chosen among the ground-truth
@@ -26,9 +26,8 @@
 //! after all maps) and kept in `--cache DIR/geodesic-rows`, keyed by the mesh
 //! content, so a rerun computes none.
 //!
-//! Direction: shape 1 / X = target, shape 2 / Y = source, so that
-//! `C₁₂ = C_{X,Y}` (`k × k`) is induced by the pointwise map `T : source →
-//! target` that is evaluated.
+//! Direction: X = target, Y = source, so that `C_{X,Y}` (`k × k`) is
+//! induced by the pointwise map `T : source → target` that is evaluated.
 
 use crate::protocol::dataset::{self, Dataset, Layout};
 use crate::protocol::geodesic_cache::{Geodesics, RowTable};
@@ -44,9 +43,7 @@ use coupled_solve::{Method, Params};
 use faer::Par;
 use fmap_core::convert::{fmap_to_pointwise, Recovery};
 use fmap_core::eval::{evaluate_with, EvalInput, EvalParams, GroundTruth};
-use fmap_core::pipeline::{
-    compute_descriptors, match_shapes, DescriptorKind, DescriptorOptions, PipelineOptions,
-};
+use fmap_core::pipeline::{match_shapes, DescriptorKind, DescriptorOptions, PipelineOptions};
 use fmap_core::refine::{icp_refine, IcpOptions};
 use fmap_core::PointMap;
 use mesh_io::TriMesh;
@@ -308,7 +305,7 @@ fn run_pair(
             .entry(name.into())
             .or_default() += s
     };
-    // Descriptors: X = target (shape 1), Y = source (shape 2).
+    // Descriptors: X = target, Y = source.
     let t0 = Instant::now();
     let mut dopts = DescriptorOptions::default();
     dopts.kind = DescriptorKind::Wks { n: args.wks };
@@ -317,9 +314,7 @@ fn run_pair(
     if ds.layout == Layout::Identity {
         dopts.landmarks = args.landmarks.iter().map(|&l| (l, l)).collect();
     }
-    let (dx, dy) = compute_descriptors(&tgt.basis, &src.basis, &dopts)?;
-    let f = tgt.basis.project(dx.as_ref(), k);
-    let g = src.basis.project(dy.as_ref(), k);
+    let (f, g) = coupled_solve::pair_descriptors(&tgt.basis, &src.basis, k, &dopts)?;
     add("descriptors", t0.elapsed().as_secs_f64());
 
     let mut out = Vec::new();
@@ -352,7 +347,7 @@ fn run_pair(
             _ => {
                 let p = params_for(name, args)?;
                 let t = Instant::now();
-                let (c12, _c21, rep) = coupled_solve::estimate_pair(
+                let (c_xy, _c_yx, rep) = coupled_solve::estimate_pair(
                     f.as_ref(),
                     g.as_ref(),
                     &tgt.basis.eigenvalues[..k],
@@ -369,12 +364,12 @@ fn run_pair(
                 });
                 let t = Instant::now();
                 let pm =
-                    fmap_to_pointwise(&c12, &tgt.basis, &src.basis, Recovery::Spectral, Par::Seq)?;
+                    fmap_to_pointwise(&c_xy, &tgt.basis, &src.basis, Recovery::Spectral, Par::Seq)?;
                 let nn = t.elapsed().as_secs_f64();
                 add("pointwise", nn);
                 out.push(((name.clone(), "none".into()), pm, fit + nn, solver));
                 let t = Instant::now();
-                let icp = icp_refine(&c12, &tgt.basis, &src.basis, &IcpOptions::default())?;
+                let icp = icp_refine(&c_xy, &tgt.basis, &src.basis, &IcpOptions::default())?;
                 let ti = t.elapsed().as_secs_f64();
                 add("icp", ti);
                 out.push((

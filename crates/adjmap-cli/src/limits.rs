@@ -42,9 +42,9 @@ pub const MAX_K_INIT: usize = 80;
 /// fits solve `2·k_init²` unknowns with a dense Cholesky factorisation
 /// (cost `(2k²)³/3`, memory `(2k²)²` doubles): 5 s and 270 MB at 40, 16 s
 /// and 600 MB at 50, 170 s and 3.8 GB at 80 (the library's own limit,
-/// `coupled_solve::joint::MAX_JOINT_UNKNOWNS` = 12 800 unknowns).
+/// `coupled_solve::MAX_DENSE_UNKNOWNS` = 12 800 unknowns).
 pub const MAX_K_INIT_ADJOINT: usize = 40;
-const _: () = assert!(2 * MAX_K_INIT * MAX_K_INIT <= coupled_solve::joint::MAX_JOINT_UNKNOWNS);
+const _: () = assert!(2 * MAX_K_INIT * MAX_K_INIT <= coupled_solve::MAX_DENSE_UNKNOWNS);
 
 /// Largest `--k-final` and `basis -k`: eigenpairs of the Laplace–Beltrami
 /// basis (dense ZoomOut steps and the eigensolver grow like k²–k³).

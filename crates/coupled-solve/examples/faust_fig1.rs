@@ -11,13 +11,13 @@
 //! ```
 //! Prints one JSON object (per-method means over pairs) on stdout.
 
-use coupled_solve::{estimate_pair, Method, Params, Weighting};
-use faer::{Mat, Par};
+use coupled_solve::{estimate_pair, pair_descriptors, Method, Params, Weighting};
+use faer::Par;
 use fmap_core::convert::{fmap_to_pointwise, Recovery};
 use fmap_core::eval::{evaluate_with, EvalInput, EvalParams, EvalSampling, GroundTruth};
 use fmap_core::geodesic::{ExactGeodesic, Metric};
+use fmap_core::pipeline::{DescriptorKind, DescriptorOptions};
 use fmap_core::refine::{icp_refine, IcpOptions};
-use spectral_basis::descriptors::{wave_kernel_maps, wks, wks_energies, WksOptions};
 use spectral_basis::{compute_basis, BasisOptions, LbBasis};
 use std::time::Instant;
 
@@ -29,8 +29,6 @@ struct Shape {
     mesh: mesh_io::TriMesh,
     basis: LbBasis,
     geo: ExactGeodesic,
-    /// descriptor coefficients (k × d)
-    f: Mat<f64>,
 }
 
 fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
@@ -41,23 +39,18 @@ fn arg<T: std::str::FromStr>(args: &[String], name: &str, default: T) -> T {
         .unwrap_or(default)
 }
 
-fn descriptors(basis: &LbBasis, k: usize, landmarks: bool) -> Mat<f64> {
-    let opts = WksOptions::default();
-    let mut d = wks(basis, 20, &opts);
+/// The protocol's descriptors: 20 WKS on the whole basis (+ the wave
+/// kernel maps of landmarks 500, 1500, 2500), each column of unit `L²(A)`
+/// norm, projected on the first `k` functions.
+fn descriptor_options(basis_k: usize, landmarks: bool) -> DescriptorOptions {
+    let mut d = DescriptorOptions::default();
+    d.kind = DescriptorKind::Wks { n: 20 };
+    d.k_descr = basis_k;
+    d.subsample = 1;
     if landmarks {
-        let (energies, sigma) = wks_energies(basis, 20, &opts);
-        let lm = wave_kernel_maps(basis, &[500, 1500, 2500], &energies, sigma);
-        let n = d.nrows();
-        let (a, b) = (d.ncols(), lm.ncols());
-        d = Mat::from_fn(
-            n,
-            a + b,
-            |i, j| if j < a { d[(i, j)] } else { lm[(i, j - a)] },
-        );
+        d.landmarks = vec![(500, 500), (1500, 1500), (2500, 2500)];
     }
-    // A-weighted unit L² norm per descriptor (pyFM-style), then project
-    fmap_core::pipeline::normalize_columns_l2(&mut d, &basis.mass).expect("n x m descriptors");
-    basis.project(d.as_ref(), k)
+    d
 }
 
 fn main() {
@@ -75,14 +68,8 @@ fn main() {
         .map(|s| {
             let mesh = mesh_io::read_mesh(format!("{dir}/tr_reg_{s}.off")).expect("read mesh");
             let (basis, _) = compute_basis(&mesh, 100, &BasisOptions::default()).expect("basis");
-            let f = descriptors(&basis, k, landmarks);
             let geo = ExactGeodesic::new(&mesh).expect("geodesic");
-            Shape {
-                mesh,
-                basis,
-                geo,
-                f,
-            }
+            Shape { mesh, basis, geo }
         })
         .collect();
     eprintln!("bases + descriptors: {:.1} s", t0.elapsed().as_secs_f64());
@@ -127,14 +114,16 @@ fn main() {
         let (s1, s2) = (&shapes[i], &shapes[j]);
         let l1 = &s1.basis.eigenvalues[..k];
         let l2 = &s2.basis.eigenvalues[..k];
+        let dopts = descriptor_options(s1.basis.k(), landmarks);
+        let (f1, f2) = pair_descriptors(&s1.basis, &s2.basis, k, &dopts).expect("descriptors");
         for (mi, &m) in ms.iter().enumerate() {
             let mut p = base;
             p.method = m;
             p.ergb16_diagonality = !nodiag;
-            let (c12, _c21, rep) =
-                estimate_pair(s1.f.as_ref(), s2.f.as_ref(), l1, l2, &p).expect("estimate");
-            // T : 2 → 1 from C12 : L²(1) → L²(2); errors measured on shape 1
-            let t = fmap_to_pointwise(&c12, &s1.basis, &s2.basis, Recovery::Spectral, Par::Seq)
+            let (c_xy, _c_yx, rep) =
+                estimate_pair(f1.as_ref(), f2.as_ref(), l1, l2, &p).expect("estimate");
+            // T : Y → X from C_XY : L²(X) → L²(Y) (X = shape i); errors measured on X
+            let t = fmap_to_pointwise(&c_xy, &s1.basis, &s2.basis, Recovery::Spectral, Par::Seq)
                 .unwrap();
             let input = EvalInput {
                 mesh_x: &s1.mesh,
@@ -146,7 +135,7 @@ fn main() {
             };
             let r0 = evaluate_with(&input, &s1.geo, &eval).unwrap();
             let r1 = if icp {
-                let ir = icp_refine(&c12, &s1.basis, &s2.basis, &IcpOptions::default()).unwrap();
+                let ir = icp_refine(&c_xy, &s1.basis, &s2.basis, &IcpOptions::default()).unwrap();
                 let input = EvalInput {
                     map: &ir.point_map,
                     ..input

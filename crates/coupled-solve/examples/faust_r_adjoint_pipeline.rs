@@ -87,7 +87,7 @@ fn main() {
         for (s, setting) in settings.iter().enumerate() {
             let t0 = Instant::now();
             let res = match setting {
-                None => match_shapes(&mx, &bx, &my, &by, &opts),
+                None => match_shapes(&mx, &bx, &my, &by, &opts).map_err(Into::into),
                 Some(fits) => match_shapes_adjoint(&mx, &bx, &my, &by, &opts, fits),
             }
             .expect("match");

@@ -3,6 +3,8 @@
 //! Ovsjanikov §5 (no public code exists). See `docs/ERGB16.md`.
 //!
 //! # Problem (square `k × k` maps)
+//! The formulas of this module write the shapes as 1 = X and 2 = Y (the
+//! workspace's grammar): `C₁₂ = C_{X,Y}`, `C₂₁ = C_{Y,X}`, `Δ₁ = Δ_X`.
 //! ```text
 //! min  ‖C₁₂F − G‖² + ‖C₂₁G − F‖²
 //!    + α (‖Δ₂C₁₂ − C₁₂Δ₁‖² + ‖Δ₁C₂₁ − C₂₁Δ₂‖²)      (diagonality, optional)
@@ -109,8 +111,8 @@
 //! Orthogonal polar factors of the standard (uncoupled) solutions.
 
 use crate::params::{Effective, Ergb16Solver, Params};
+use crate::pipeline::solve_one_direction;
 use crate::problem::{commutator_weights, PairData};
-use crate::standard::solve_one_direction;
 use crate::CoupledError;
 use faer::linalg::matmul::matmul;
 use faer::linalg::solvers::Solve;
@@ -119,10 +121,10 @@ use faer::{Accum, Mat, MatRef, Par};
 /// Result of [`solve_ergb16`].
 #[derive(Clone, Debug)]
 pub struct Ergb16Output {
-    /// `C₁₂` (`k × k`, orthogonal).
-    pub c12: Mat<f64>,
-    /// `C₂₁` (`k × k`, orthogonal).
-    pub c21: Mat<f64>,
+    /// `C_{X,Y}` (`C₁₂` of the module docs; `k × k`, orthogonal).
+    pub c_xy: Mat<f64>,
+    /// `C_{Y,X}` (`C₂₁`; `k × k`, orthogonal).
+    pub c_yx: Mat<f64>,
     /// Iterations of the solver used: MM sweeps for
     /// [`Ergb16Solver::Majorization`]; for the Riemannian solvers the MM
     /// warm-up and check sweeps plus their own iterations (accepted steps of
@@ -212,11 +214,11 @@ pub fn ergb16_energy(
     data: &PairData<'_>,
     eff: &Effective,
     alpha: f64,
-    c12: MatRef<'_, f64>,
-    c21: MatRef<'_, f64>,
+    c_xy: MatRef<'_, f64>,
+    c_yx: MatRef<'_, f64>,
 ) -> f64 {
-    let d = commutator_weights(&eff.lambda_1, &eff.lambda_2);
-    energy_with(data, &d, alpha, eff.weights.mu, c12, c21)
+    let d = commutator_weights(&eff.lambda_x, &eff.lambda_y);
+    energy_with(data, &d, alpha, eff.weights.mu, c_xy, c_yx)
 }
 
 /// `a b` without threading (`k × k` products are far too small for it: on
@@ -234,19 +236,19 @@ fn energy_with(
     d: &Mat<f64>,
     alpha: f64,
     mu: f64,
-    c12: MatRef<'_, f64>,
-    c21: MatRef<'_, f64>,
+    c_xy: MatRef<'_, f64>,
+    c_yx: MatRef<'_, f64>,
 ) -> f64 {
-    let k = c12.nrows();
+    let k = c_xy.nrows();
     let mut diag = 0.0;
     for i in 0..k {
         for j in 0..k {
-            diag += d[(i, j)] * (c12[(i, j)].powi(2) + c21[(j, i)].powi(2));
+            diag += d[(i, j)] * (c_xy[(i, j)].powi(2) + c_yx[(j, i)].powi(2));
         }
     }
-    let inv = mul(c12, c21) - Mat::<f64>::identity(k, k);
-    (mul(c12, data.f) - data.g).norm_l2().powi(2)
-        + (mul(c21, data.g) - data.f).norm_l2().powi(2)
+    let inv = mul(c_xy, c_yx) - Mat::<f64>::identity(k, k);
+    (mul(c_xy, data.f) - data.g).norm_l2().powi(2)
+        + (mul(c_yx, data.g) - data.f).norm_l2().powi(2)
         + alpha * diag
         + mu * inv.norm_l2().powi(2)
 }
@@ -268,8 +270,8 @@ struct Problem<'a> {
 
 /// An iterate with its energy and gradients.
 struct Point {
-    c12: Mat<f64>,
-    c21: Mat<f64>,
+    c_xy: Mat<f64>,
+    c_yx: Mat<f64>,
     energy: f64,
     /// Euclidean gradients.
     g12: Mat<f64>,
@@ -297,7 +299,7 @@ impl<'a> Problem<'a> {
         let (f, g) = (data.f, data.g);
         Self {
             data,
-            k: data.k1(),
+            k: data.k_x(),
             alpha,
             mu,
             d12: commutator_weights(l1, l2), // k2 × k1
@@ -307,35 +309,35 @@ impl<'a> Problem<'a> {
         }
     }
 
-    fn energy(&self, c12: MatRef<'_, f64>, c21: MatRef<'_, f64>) -> f64 {
-        energy_with(&self.data, &self.d12, self.alpha, self.mu, c12, c21)
+    fn energy(&self, c_xy: MatRef<'_, f64>, c_yx: MatRef<'_, f64>) -> f64 {
+        energy_with(&self.data, &self.d12, self.alpha, self.mu, c_xy, c_yx)
     }
 
     /// Euclidean gradients `(∇₁₂E, ∇₂₁E)`:
     /// `∇₁₂E = 2(C₁₂F − G)Fᵀ + 2α D₁₂∘C₁₂ + 2μ (C₁₂C₂₁ − I)C₂₁ᵀ`,
     /// `∇₂₁E = 2(C₂₁G − F)Gᵀ + 2α D₂₁∘C₂₁ + 2μ C₁₂ᵀ(C₁₂C₂₁ − I)`.
-    fn gradient(&self, c12: &Mat<f64>, c21: &Mat<f64>) -> (Mat<f64>, Mat<f64>) {
+    fn gradient(&self, c_xy: &Mat<f64>, c_yx: &Mat<f64>) -> (Mat<f64>, Mat<f64>) {
         let (k, alpha, mu) = (self.k, self.alpha, self.mu);
         let (f, g) = (self.data.f, self.data.g);
-        let r = mul(c12.as_ref(), c21.as_ref()) - Mat::<f64>::identity(k, k);
-        let g12 = faer::Scale(2.0) * mul((mul(c12.as_ref(), f) - g).as_ref(), f.transpose())
-            + Mat::from_fn(k, k, |i, j| 2.0 * alpha * self.d12[(i, j)] * c12[(i, j)])
-            + faer::Scale(2.0 * mu) * mul(r.as_ref(), c21.transpose());
-        let g21 = faer::Scale(2.0) * mul((mul(c21.as_ref(), g) - f).as_ref(), g.transpose())
-            + Mat::from_fn(k, k, |i, j| 2.0 * alpha * self.d21[(i, j)] * c21[(i, j)])
-            + faer::Scale(2.0 * mu) * mul(c12.transpose(), r.as_ref());
+        let r = mul(c_xy.as_ref(), c_yx.as_ref()) - Mat::<f64>::identity(k, k);
+        let g12 = faer::Scale(2.0) * mul((mul(c_xy.as_ref(), f) - g).as_ref(), f.transpose())
+            + Mat::from_fn(k, k, |i, j| 2.0 * alpha * self.d12[(i, j)] * c_xy[(i, j)])
+            + faer::Scale(2.0 * mu) * mul(r.as_ref(), c_yx.transpose());
+        let g21 = faer::Scale(2.0) * mul((mul(c_yx.as_ref(), g) - f).as_ref(), g.transpose())
+            + Mat::from_fn(k, k, |i, j| 2.0 * alpha * self.d21[(i, j)] * c_yx[(i, j)])
+            + faer::Scale(2.0 * mu) * mul(c_xy.transpose(), r.as_ref());
         (g12, g21)
     }
 
-    /// The iterate `(c12, c21)` with energy `energy` (already computed).
-    fn point_with(&self, c12: Mat<f64>, c21: Mat<f64>, energy: f64) -> Point {
-        let (g12, g21) = self.gradient(&c12, &c21);
+    /// The iterate `(c_xy, c_yx)` with energy `energy` (already computed).
+    fn point_with(&self, c_xy: Mat<f64>, c_yx: Mat<f64>, energy: f64) -> Point {
+        let (g12, g21) = self.gradient(&c_xy, &c_yx);
         let w = |c: &Mat<f64>, g: &Mat<f64>| {
             let a = mul(c.transpose(), g.as_ref());
             let at = a.transpose().to_owned();
             a - at
         };
-        let (w12, w21) = (w(&c12, &g12), w(&c21, &g21));
+        let (w12, w21) = (w(&c_xy, &g12), w(&c_yx, &g21));
         let w_norm2 = w12.norm_l2().powi(2) + w21.norm_l2().powi(2);
         let grad_norm = (g12.norm_l2().powi(2) + g21.norm_l2().powi(2)).sqrt();
         // ‖skew(Cᵀ∇)‖ = ½‖W‖
@@ -345,8 +347,8 @@ impl<'a> Problem<'a> {
             0.0
         };
         Point {
-            c12,
-            c21,
+            c_xy,
+            c_yx,
             energy,
             g12,
             g21,
@@ -358,17 +360,17 @@ impl<'a> Problem<'a> {
         }
     }
 
-    fn point(&self, c12: Mat<f64>, c21: Mat<f64>) -> Point {
-        let e = self.energy(c12.as_ref(), c21.as_ref());
-        self.point_with(c12, c21, e)
+    fn point(&self, c_xy: Mat<f64>, c_yx: Mat<f64>) -> Point {
+        let e = self.energy(c_xy.as_ref(), c_yx.as_ref());
+        self.point_with(c_xy, c_yx, e)
     }
 
     /// `(C₁₂ R(Ω₁₂), C₂₁ R(Ω₂₁))` with the Cayley retraction `R`, its
     /// orthogonality restored by the polar factor if it drifted above
     /// `1e-12`, and its energy.
     fn retract(&self, x: &Point, omega: &Skew2) -> Result<(Mat<f64>, Mat<f64>, f64), CoupledError> {
-        let mut y12 = mul(x.c12.as_ref(), cayley(&omega.a).as_ref());
-        let mut y21 = mul(x.c21.as_ref(), cayley(&omega.b).as_ref());
+        let mut y12 = mul(x.c_xy.as_ref(), cayley(&omega.a).as_ref());
+        let mut y21 = mul(x.c_yx.as_ref(), cayley(&omega.b).as_ref());
         if orthogonality_error(&y12).max(orthogonality_error(&y21)) > 1e-12 {
             y12 = procrustes(y12.as_ref())?;
             y21 = procrustes(y21.as_ref())?;
@@ -423,8 +425,8 @@ impl Skew2 {
 /// `R = C₁₂C₂₁ − I`, `dR = Δ₁₂C₂₁ + C₁₂Δ₂₁`.
 struct Hessian<'p> {
     pb: &'p Problem<'p>,
-    c12: &'p Mat<f64>,
-    c21: &'p Mat<f64>,
+    c_xy: &'p Mat<f64>,
+    c_yx: &'p Mat<f64>,
     s12: Mat<f64>,
     s21: Mat<f64>,
     r: Mat<f64>,
@@ -442,10 +444,10 @@ struct Hessian<'p> {
 impl<'p> Hessian<'p> {
     fn new(pb: &'p Problem<'p>, x: &'p Point) -> Self {
         let k = pb.k;
-        let (c12, c21) = (x.c12.as_ref(), x.c21.as_ref());
-        let s12 = sym(&mul(c12.transpose(), x.g12.as_ref()));
-        let s21 = sym(&mul(c21.transpose(), x.g21.as_ref()));
-        let r = mul(c12, c21) - Mat::<f64>::identity(k, k);
+        let (c_xy, c_yx) = (x.c_xy.as_ref(), x.c_yx.as_ref());
+        let s12 = sym(&mul(c_xy.transpose(), x.g12.as_ref()));
+        let s21 = sym(&mul(c_yx.transpose(), x.g21.as_ref()));
+        let r = mul(c_xy, c_yx) - Mat::<f64>::identity(k, k);
         // Preconditioner basis (module docs): factor 2 in the eigenbasis V of
         // the data terms' P (≈ GGᵀ), factor 1 in the frame W = C₂₁V, so that
         // the basis pair (W E_{ij} Wᵀ, V E_{ij} Vᵀ) has the same `dR` and the
@@ -455,20 +457,20 @@ impl<'p> Hessian<'p> {
         let gf = mul(pb.data.g, pb.data.f.transpose());
         let p1 = mul(
             mul(
-                c21.transpose(),
-                sym(&mul(c12.transpose(), gf.as_ref())).as_ref(),
+                c_yx.transpose(),
+                sym(&mul(c_xy.transpose(), gf.as_ref())).as_ref(),
             )
             .as_ref(),
-            c21,
+            c_yx,
         );
-        let p2 = sym(&mul(c21.transpose(), gf.transpose()));
+        let p2 = sym(&mul(c_yx.transpose(), gf.transpose()));
         let avg = faer::Scale(0.5) * (&p1 + &p2);
         let v = match spectral_basis::sym_eig(avg.as_ref(), faer::Par::Seq) {
             Some((_, u)) if u.is_all_finite() => u,
             _ => Mat::identity(k, k),
         };
-        let w = mul(c21, v.as_ref());
-        let ut = mul(c12, w.as_ref()); // C₁₂W
+        let w = mul(c_yx, v.as_ref());
+        let ut = mul(c_xy, w.as_ref()); // C₁₂W
         let congr =
             |b: &Mat<f64>, m: MatRef<'_, f64>| mul(mul(b.transpose(), m).as_ref(), b.as_ref());
         let a1 = congr(&w, pb.ff.as_ref());
@@ -547,8 +549,8 @@ impl<'p> Hessian<'p> {
         }
         Self {
             pb,
-            c12: &x.c12,
-            c21: &x.c21,
+            c_xy: &x.c_xy,
+            c_yx: &x.c_yx,
             s12,
             s21,
             r,
@@ -562,25 +564,25 @@ impl<'p> Hessian<'p> {
 
     fn apply(&self, om: &Skew2) -> Skew2 {
         let (pb, k) = (self.pb, self.pb.k);
-        let (c12, c21) = (self.c12.as_ref(), self.c21.as_ref());
-        let d12 = mul(c12, om.a.as_ref());
-        let d21 = mul(c21, om.b.as_ref());
-        let dr = mul(d12.as_ref(), c21) + mul(c12, d21.as_ref());
+        let (c_xy, c_yx) = (self.c_xy.as_ref(), self.c_yx.as_ref());
+        let d12 = mul(c_xy, om.a.as_ref());
+        let d21 = mul(c_yx, om.b.as_ref());
+        let dr = mul(d12.as_ref(), c_yx) + mul(c_xy, d21.as_ref());
         let h12 = faer::Scale(2.0) * mul(d12.as_ref(), pb.ff.as_ref())
             + Mat::from_fn(k, k, |i, j| 2.0 * pb.alpha * pb.d12[(i, j)] * d12[(i, j)])
             + faer::Scale(2.0 * pb.mu)
-                * (mul(dr.as_ref(), c21.transpose()) + mul(self.r.as_ref(), d21.transpose()));
+                * (mul(dr.as_ref(), c_yx.transpose()) + mul(self.r.as_ref(), d21.transpose()));
         let h21 = faer::Scale(2.0) * mul(d21.as_ref(), pb.gg.as_ref())
             + Mat::from_fn(k, k, |i, j| 2.0 * pb.alpha * pb.d21[(i, j)] * d21[(i, j)])
             + faer::Scale(2.0 * pb.mu)
-                * (mul(d12.transpose(), self.r.as_ref()) + mul(c12.transpose(), dr.as_ref()));
+                * (mul(d12.transpose(), self.r.as_ref()) + mul(c_xy.transpose(), dr.as_ref()));
         let part = |c: MatRef<'_, f64>, h: &Mat<f64>, s: &Mat<f64>, o: &Mat<f64>| {
             skew(&mul(c.transpose(), h.as_ref()))
                 - faer::Scale(0.5) * (mul(s.as_ref(), o.as_ref()) + mul(o.as_ref(), s.as_ref()))
         };
         Skew2 {
-            a: part(c12, &h12, &self.s12, &om.a),
-            b: part(c21, &h21, &self.s21, &om.b),
+            a: part(c_xy, &h12, &self.s12, &om.a),
+            b: part(c_yx, &h21, &self.s21, &om.b),
         }
     }
 
@@ -646,7 +648,7 @@ pub fn solve_ergb16(
     eff: &Effective,
     params: &Params,
 ) -> Result<Ergb16Output, CoupledError> {
-    let (k1, k2) = (data.k1(), data.k2());
+    let (k1, k2) = (data.k_x(), data.k_y());
     if k1 != k2 {
         return Err(CoupledError::NotSquare {
             method: "ERGB16",
@@ -660,7 +662,7 @@ pub fn solve_ergb16(
     } else {
         0.0
     };
-    let (l1, l2) = (&eff.lambda_1, &eff.lambda_2);
+    let (l1, l2) = (&eff.lambda_x, &eff.lambda_y);
     let pb = Problem::new(*data, alpha, eff.weights.mu, l1, l2);
 
     // Initialisation: the polar factor of the one-directional least squares
@@ -683,9 +685,9 @@ pub fn solve_ergb16(
             _ => Ok(Mat::identity(k, k)),
         }
     };
-    let c12 = init(data.f, data.g, l1, l2)?;
-    let c21 = init(data.g, data.f, l2, l1)?;
-    let start = pb.point(c12, c21);
+    let c_xy = init(data.f, data.g, l1, l2)?;
+    let c_yx = init(data.g, data.f, l2, l1)?;
+    let start = pb.point(c_xy, c_yx);
     let (x, iterations, hessian_products) = match params.ergb16_solver {
         Ergb16Solver::Majorization => {
             let (x, it) = majorization(&pb, start, params)?;
@@ -697,8 +699,8 @@ pub fn solve_ergb16(
     };
     Ok(Ergb16Output {
         converged: x.relative_gradient <= params.ergb16_grad_tol,
-        c12: x.c12,
-        c21: x.c21,
+        c_xy: x.c_xy,
+        c_yx: x.c_yx,
         iterations,
         hessian_products,
         energy: x.energy,
@@ -728,20 +730,20 @@ impl MmData {
 /// One alternating Procrustes–MM sweep from `x` (module docs).
 fn mm_sweep(pb: &Problem<'_>, mm: &MmData, x: &Point) -> Result<Point, CoupledError> {
     let (k, alpha, mu) = (pb.k, pb.alpha, pb.mu);
-    let (c12, c21) = (&x.c12, &x.c21);
+    let (c_xy, c_yx) = (&x.c_xy, &x.c_yx);
     let m12 = &mm.gf
-        + faer::Scale(mu) * c21.transpose()
+        + faer::Scale(mu) * c_yx.transpose()
         + Mat::from_fn(k, k, |i, j| {
-            alpha * (mm.dmax - pb.d12[(i, j)]) * c12[(i, j)]
+            alpha * (mm.dmax - pb.d12[(i, j)]) * c_xy[(i, j)]
         });
-    let c12 = procrustes(m12.as_ref())?;
+    let c_xy = procrustes(m12.as_ref())?;
     let m21 = &mm.fg
-        + faer::Scale(mu) * c12.transpose()
+        + faer::Scale(mu) * c_xy.transpose()
         + Mat::from_fn(k, k, |i, j| {
-            alpha * (mm.dmax - pb.d21[(i, j)]) * c21[(i, j)]
+            alpha * (mm.dmax - pb.d21[(i, j)]) * c_yx[(i, j)]
         });
-    let c21 = procrustes(m21.as_ref())?;
-    Ok(pb.point(c12, c21))
+    let c_yx = procrustes(m21.as_ref())?;
+    Ok(pb.point(c_xy, c_yx))
 }
 
 /// Alternating Procrustes–MM sweeps from `x` (module docs).
@@ -819,7 +821,7 @@ fn with_mm_safeguards(
         }
         let y = mm_sweep(pb, &mm, &x)?;
         it += 1;
-        let component = |p: &Point| (det_sign(&p.c12), det_sign(&p.c21));
+        let component = |p: &Point| (det_sign(&p.c_xy), det_sign(&p.c_yx));
         if component(&y) != component(&x) && y.energy < x.energy {
             x = y;
             continue;
@@ -879,10 +881,10 @@ fn cayley_bb(
         it += 1;
         let y = pb.point_with(y12, y21, e);
         // Barzilai–Borwein step for the next iteration (S = step, Y = change of CW).
-        let s12 = &y.c12 - &x.c12;
-        let s21 = &y.c21 - &x.c21;
-        let v12 = mul(y.c12.as_ref(), y.w12.as_ref()) - mul(x.c12.as_ref(), x.w12.as_ref());
-        let v21 = mul(y.c21.as_ref(), y.w21.as_ref()) - mul(x.c21.as_ref(), x.w21.as_ref());
+        let s12 = &y.c_xy - &x.c_xy;
+        let s21 = &y.c_yx - &x.c_yx;
+        let v12 = mul(y.c_xy.as_ref(), y.w12.as_ref()) - mul(x.c_xy.as_ref(), x.w12.as_ref());
+        let v21 = mul(y.c_yx.as_ref(), y.w21.as_ref()) - mul(x.c_yx.as_ref(), x.w21.as_ref());
         let ss = s12.norm_l2().powi(2) + s21.norm_l2().powi(2);
         let vv = v12.norm_l2().powi(2) + v21.norm_l2().powi(2);
         let sv = (inner(&s12, &v12) + inner(&s21, &v21)).abs();
@@ -1054,9 +1056,9 @@ mod tests {
 
     /// A point of O(k) × O(k) (the polar factors of two test matrices).
     fn test_point(pb: &Problem<'_>, k: usize) -> Point {
-        let c12 = procrustes(test_matrix(k, 3).as_ref()).unwrap();
-        let c21 = procrustes(test_matrix(k, 4).as_ref()).unwrap();
-        pb.point(c12, c21)
+        let c_xy = procrustes(test_matrix(k, 3).as_ref()).unwrap();
+        let c_yx = procrustes(test_matrix(k, 4).as_ref()).unwrap();
+        pb.point(c_xy, c_yx)
     }
 
     /// A pair of test skew matrices (seeds `a`, `b`).
@@ -1121,13 +1123,13 @@ mod tests {
         let k = 7;
         let (f, g, l) = test_data(k);
         let pb = test_problem(&f, &g, &l);
-        let (c12, c21) = (test_matrix(k, 3), test_matrix(k, 4));
+        let (c_xy, c_yx) = (test_matrix(k, 3), test_matrix(k, 4));
         let (d12, d21) = (test_matrix(k, 5), test_matrix(k, 6));
-        let (g12, g21) = pb.gradient(&c12, &c21);
+        let (g12, g21) = pb.gradient(&c_xy, &c_yx);
         let h = 1e-6;
         let e = |s: f64| {
-            let a = &c12 + faer::Scale(s) * &d12;
-            let b = &c21 + faer::Scale(s) * &d21;
+            let a = &c_xy + faer::Scale(s) * &d12;
+            let b = &c_yx + faer::Scale(s) * &d21;
             pb.energy(a.as_ref(), b.as_ref())
         };
         let fd = (e(h) - e(-h)) / (2.0 * h);

@@ -63,4 +63,23 @@ pub enum CoupledError {
     /// An SVD failed to converge.
     #[error("SVD did not converge")]
     Svd,
+    /// A problem too large for the requested backend.
+    #[error("{what}: {got} exceeds the limit {limit}")]
+    TooLarge {
+        /// Which size.
+        what: &'static str,
+        /// The limit.
+        limit: usize,
+        /// The size found.
+        got: usize,
+    },
+    /// The backend cannot solve this kind of problem.
+    #[error("unsupported: {what}")]
+    Unsupported {
+        /// Why.
+        what: &'static str,
+    },
+    /// An error of fmap-core (problem validation, the matching pipeline).
+    #[error(transparent)]
+    Fmap(#[from] fmap_core::FmapError),
 }

@@ -1,32 +1,55 @@
 //! `coupled-solve`: bidirectional functional-map estimation with adjoint
 //! regularisation (Huang & Ovsjanikov, SGP 2017, §5), the Coupled
 //! Functional Maps baseline \[ERGB16\] and the standard one-directional
-//! pipeline, behind one entry point [`estimate_pair`].
+//! estimate.
 //!
 //! # Direction convention
-//! Shape 1 has descriptor coefficients `F` (`k₁ × d`) and eigenvalues `λ₁`,
-//! shape 2 has `G` (`k₂ × d`), `λ₂`. `C₁₂ = C_{1,2} : L²(1) → L²(2)` is
-//! `k₂ × k₁` (induced by a pointwise map `2 → 1`, `C₁₂F ≈ G`); `C₂₁` is
-//! `k₁ × k₂`. (Paper: shape 1 = M, shape 2 = N, `C₁₂ = C_{M,N}`.)
+//! X carries descriptor coefficients `F` (`k_X × d`) and eigenvalues `λ_X`,
+//! Y carries `G` (`k_Y × d`), `λ_Y`. `C_{X,Y} : L²(X) → L²(Y)` is
+//! `k_Y × k_X` (induced by a pointwise map `T : Y → X`, `C_{X,Y}F ≈ G`);
+//! `C_{Y,X}` is `k_X × k_Y`. (Paper: X = M, Y = N, `C_{X,Y} = C_{M,N}`.)
 //!
-//! # Energies
-//! All three methods minimise `E₁(C₁₂) + E₂(C₂₁)` plus a coupling:
+//! # One problem, two backends
+//! The paper's §5 is one problem type, [`CoupledProblem`]: two
+//! one-directional fmap-core energies `E_f(C_{X,Y})`, `E_r(C_{Y,X})` plus
+//! the adjoint coupling `½β‖C_{X,Y} − C_{Y,X}ᵀ‖² +
+//! ½γ‖Λ_Y C_{X,Y} − C_{Y,X}ᵀΛ_X‖²` ([`Coupling`]). It is built either from
+//! raw descriptors ([`CoupledProblem::from_pair`], the paper's protocols) or
+//! from fmap-core problems with operator terms ([`CoupledProblem::new`], the
+//! matching pipeline's fit), and solved by [`solve_coupled`] with a
+//! [`Backend`]: the Kronecker-preconditioned CG ([`pcg`], structured problems,
+//! any `k`) or the dense Cholesky ([`dense`], any problem, `k ≲ 80`; the CG's
+//! test oracle).
+//!
+//! Entry points:
+//! - [`estimate_pair`] (and [`estimate_from_bases`]): the three methods on
+//!   raw descriptors, with the weights of [`Params`];
+//! - [`solve_adjoint_fit`] / [`match_shapes_adjoint`]: the coupled fit on
+//!   fmap-core problems and fmap-core's matching pipeline started from it
+//!   (what `adjmap match` runs by default).
+//!
+//! # Energies of [`estimate_pair`]
+//! All three methods minimise `E₁(C_{X,Y}) + E₂(C_{Y,X})` plus a coupling:
 //!
 //! | method | coupling | solver |
 //! |---|---|---|
-//! | [`Method::Standard`] | none | exact, rowwise Cholesky |
-//! | [`Method::Adjoint`] | `β‖C₁₂ − C₂₁ᵀ‖² + γ‖Δ₂C₁₂ − C₂₁ᵀΔ₁‖²` | exact (PCG to `tol`) |
-//! | [`Method::Ergb16`] | `μ‖C₁₂C₂₁ − I‖²`, `CᵀC = I` | Riemannian trust region on O(k) × O(k) to `ergb16_grad_tol` (or Wen–Yin, Procrustes–MM) |
+//! | [`Method::Standard`] | none | exact, fmap-core's row-wise Cholesky |
+//! | [`Method::Adjoint`] | `β‖C_{X,Y} − C_{Y,X}ᵀ‖² + γ‖Δ_Y C_{X,Y} − C_{Y,X}ᵀΔ_X‖²` | exact (CG backend to `tol`) |
+//! | [`Method::Ergb16`] | `μ‖C_{X,Y}C_{Y,X} − I‖²`, `CᵀC = I` | Riemannian trust region on O(k) × O(k) to `ergb16_grad_tol` (or Wen–Yin, Procrustes–MM) |
 //!
-//! with `E₁ = ‖C₁₂F − G‖² + α‖Δ₂C₁₂ − C₁₂Δ₁‖²`,
-//! `E₂ = ‖C₂₁G − F‖² + α‖Δ₁C₂₁ − C₂₁Δ₂‖²`.
+//! with `E₁ = ‖C_{X,Y}F − G‖² + α‖Δ_Y C_{X,Y} − C_{X,Y}Δ_X‖²`,
+//! `E₂ = ‖C_{Y,X}G − F‖² + α‖Δ_X C_{Y,X} − C_{Y,X}Δ_Y‖²`
+//! (`E₁ + E₂ + E₃ = 2E` of [`CoupledProblem::from_pair`]).
 //!
 //! # Weights
-//! [`Weighting::ScaleFree`] (default) divides each spectrum by its largest
-//! used eigenvalue (an area normalisation by Weyl's law) and multiplies all
-//! weights by the descriptor scale `(‖F‖²/k₁ + ‖G‖²/k₂)/2`.
-//! [`Params::paper`] is `(α, β, γ) = (0.01, 5000, 1.13)` raw;
-//! [`Params::authors_code`] is `β = 500, γ = 4.54e-7` raw.
+//! Presets of [`Params`]: the default ([`Weighting::DescriptorScaled`])
+//! divides each spectrum by its largest used eigenvalue (an area
+//! normalisation by Weyl's law) and multiplies all weights by the descriptor
+//! scale `(‖F‖²/k_X + ‖G‖²/k_Y)/2`; [`Params::paper`] is
+//! `(α, β, γ) = (0.01, 5000, 1.13)` raw; [`Params::authors_code`] is
+//! `β = 500, γ = 4.54e-7` raw. The pipeline's fit takes fmap-core's
+//! normalisation ([`fmap_core::estimate::WeightPreset`]) and the coupling
+//! settings of [`joint::default_fits`].
 //!
 //! # Scope
 //! Estimation of reduced-basis maps from given spectral descriptors. Not for:
@@ -37,19 +60,19 @@
 //! ```
 //! use coupled_solve::{estimate_pair, Method, Params};
 //! use faer::Mat;
-//! // 6 basis functions, 10 descriptors; shape 2 = shape 1 with basis signs flipped.
+//! // 6 basis functions, 10 descriptors; Y = X with basis signs flipped.
 //! let k = 6;
 //! let f = Mat::from_fn(k, 10, |i, c| ((i * 7 + c * 3) % 11) as f64 - 5.0);
 //! let sign = |i: usize| if i % 2 == 0 { 1.0 } else { -1.0 };
 //! let g = Mat::from_fn(k, 10, |i, c| sign(i) * f[(i, c)]);
 //! let lambda: Vec<f64> = (0..k).map(|i| i as f64).collect();
-//! let (c12, c21, report) =
+//! let (c_xy, c_yx, report) =
 //!     estimate_pair(f.as_ref(), g.as_ref(), &lambda, &lambda, &Params::default()).unwrap();
 //! assert!(report.relative_residual <= 1e-10);
 //! // the exact map diag(±1) is recovered in both directions
 //! for i in 0..k {
-//!     assert!((c12.c[(i, i)] - sign(i)).abs() < 1e-6);
-//!     assert!((c21.c[(i, i)] - sign(i)).abs() < 1e-6);
+//!     assert!((c_xy.c[(i, i)] - sign(i)).abs() < 1e-6);
+//!     assert!((c_yx.c[(i, i)] - sign(i)).abs() < 1e-6);
 //! }
 //! assert_eq!(report.method, Method::Adjoint);
 //! ```
@@ -59,18 +82,17 @@
 // would obscure the formulas.
 #![allow(clippy::needless_range_loop)]
 
-pub mod coupled;
-pub mod dense_reference;
+pub mod dense;
 pub mod ergb16;
 pub mod error;
 pub mod joint;
 pub mod params;
+pub mod pcg;
 pub mod pipeline;
 pub mod problem;
-pub mod standard;
+pub mod solve;
 
-pub use coupled::{adjoint_energy, solve_adjoint_coupled, AdjointSystem, SolveInfo};
-pub use dense_reference::solve_adjoint_dense;
+pub use dense::{DenseSystem, MAX_DENSE_UNKNOWNS};
 pub use ergb16::{ergb16_energy, solve_ergb16, Ergb16Output};
 pub use error::CoupledError;
 pub use joint::{
@@ -78,6 +100,9 @@ pub use joint::{
     AdjointFitOptions,
 };
 pub use params::{Effective, Ergb16Solver, Method, Params, Weighting, Weights};
-pub use pipeline::{estimate_pair, PairReport};
-pub use problem::PairData;
-pub use standard::solve_one_direction;
+pub use pcg::PcgSystem;
+pub use pipeline::{
+    adjoint_energy, estimate_from_bases, estimate_pair, pair_descriptors, PairReport,
+};
+pub use problem::{CoupledProblem, Coupling, PairData};
+pub use solve::{solve_coupled, Backend, CoupledSolution, SolveOptions};

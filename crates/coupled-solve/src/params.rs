@@ -11,8 +11,8 @@ use serde::Serialize;
 pub enum Method {
     /// Two independent one-directional solves (OBCS*12), no coupling.
     Standard,
-    /// Coupled Functional Maps (Eynard et al. 3DV 2016): orthogonal `C₁₂`,
-    /// `C₂₁` with `μ‖C₁₂C₂₁ − I‖²` coupling (non-convex, iterative).
+    /// Coupled Functional Maps (Eynard et al. 3DV 2016): orthogonal `C_{X,Y}`,
+    /// `C_{Y,X}` with `μ‖C_{X,Y}C_{Y,X} − I‖²` coupling (non-convex, iterative).
     Ergb16,
     /// Adjoint regularisation (paper §5): convex quadratic, solved exactly.
     Adjoint,
@@ -40,25 +40,28 @@ pub enum Ergb16Solver {
 pub enum Weighting {
     /// Use the weights literally on the raw `F`, `G`, `λ` (paper parity).
     Raw,
-    /// Scale-free: eigenvalues of each shape are divided by that shape's
+    /// Scale-free in the descriptors' own units (not fmap-core's
+    /// `WeightPreset::ScaleFree`, which normalises each descriptor column and
+    /// multiplies eigenvalues by the area): eigenvalues of each shape are
+    /// divided by that shape's
     /// largest used eigenvalue `λ_{k−1}` (by Weyl's law `λ_i ≈ 4πi/area`, so
     /// this is an area normalisation, `λ̂ ≈ λ·area/(4π(k−1))`, making both
     /// spectra ≈ `[0, 1]`), and every weight is multiplied by the descriptor
-    /// scale `s = (‖F‖²/k₁ + ‖G‖²/k₂)/2` ([`PairData::descriptor_scale`]).
+    /// scale `s = (‖F‖²/k_X + ‖G‖²/k_Y)/2` ([`PairData::descriptor_scale`]).
     /// The result is invariant to rescaling the shapes and the descriptors.
-    ScaleFree,
+    DescriptorScaled,
 }
 
 /// Weights of the energy (see crate docs for the exact terms).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Weights {
-    /// `α`: commutativity `‖Δ₂C₁₂ − C₁₂Δ₁‖² + ‖Δ₁C₂₁ − C₂₁Δ₂‖²` (all methods).
+    /// `α`: commutativity `‖Δ_Y C_{X,Y} − C_{X,Y}Δ_X‖² + ‖Δ_X C_{Y,X} − C_{Y,X}Δ_Y‖²` (all methods).
     pub alpha: f64,
-    /// `β`: area-adjoint coupling `‖C₁₂ − C₂₁ᵀ‖²` (Adjoint).
+    /// `β`: area-adjoint coupling `‖C_{X,Y} − C_{Y,X}ᵀ‖²` (Adjoint).
     pub beta: f64,
-    /// `γ`: conformal-adjoint coupling `‖Δ₂C₁₂ − C₂₁ᵀΔ₁‖²` (Adjoint).
+    /// `γ`: conformal-adjoint coupling `‖Δ_Y C_{X,Y} − C_{Y,X}ᵀΔ_X‖²` (Adjoint).
     pub gamma: f64,
-    /// `μ`: ERGB16 invertibility coupling `‖C₁₂C₂₁ − I‖²` (Ergb16).
+    /// `μ`: ERGB16 invertibility coupling `‖C_{X,Y}C_{Y,X} − I‖²` (Ergb16).
     pub mu: f64,
 }
 
@@ -83,7 +86,7 @@ pub struct Params {
     /// were not re-tuned (α = 1e-3 is the earlier choice on real FAUST pairs
     /// that include test pairs).
     pub weights: Weights,
-    /// Weight normalisation. Default [`Weighting::ScaleFree`].
+    /// Weight normalisation. Default [`Weighting::DescriptorScaled`].
     pub weighting: Weighting,
     /// Guaranteed relative optimality residual `‖∇E‖/‖∇E(0)‖` of the convex
     /// solves (Standard, Adjoint). Default `1e-10`.
@@ -115,7 +118,7 @@ pub struct Params {
     pub ergb16_max_iter: usize,
     /// ERGB16 stationarity tolerance: stop, with `converged = true`, once the
     /// relative Riemannian gradient
-    /// `‖(skew(C₁₂ᵀ∇₁₂E), skew(C₂₁ᵀ∇₂₁E))‖ / ‖(∇₁₂E, ∇₂₁E)‖` is at most
+    /// `‖(skew(C_{X,Y}ᵀ∇_{X,Y}E), skew(C_{Y,X}ᵀ∇_{Y,X}E))‖ / ‖(∇_{X,Y}E, ∇_{Y,X}E)‖` is at most
     /// this. Default `1e-8`: on the FAUST_r pairs of `docs/ERGB16.md` (with
     /// diagonality) the map at 1e-8 is within 5e-5 (relative Frobenius) of
     /// the one at 1e-10 with the same nearest-neighbour pointwise map, while
@@ -138,7 +141,7 @@ impl Default for Params {
                 gamma: 10.0,
                 mu: 1.0,
             },
-            weighting: Weighting::ScaleFree,
+            weighting: Weighting::DescriptorScaled,
             tol: 1e-10,
             accept_tol: 1e-6,
             max_iter: 20_000,
@@ -212,10 +215,10 @@ impl Params {
         match self.weighting {
             Weighting::Raw => Ok(Effective {
                 weights: w,
-                lambda_1: data.lambda_1.to_vec(),
-                lambda_2: data.lambda_2.to_vec(),
+                lambda_x: data.lambda_x.to_vec(),
+                lambda_y: data.lambda_y.to_vec(),
             }),
-            Weighting::ScaleFree => {
+            Weighting::DescriptorScaled => {
                 let s = data.descriptor_scale();
                 let norm = |l: &[f64]| {
                     let top = l.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -229,8 +232,8 @@ impl Params {
                         gamma: w.gamma * s,
                         mu: w.mu * s,
                     },
-                    lambda_1: norm(data.lambda_1),
-                    lambda_2: norm(data.lambda_2),
+                    lambda_x: norm(data.lambda_x),
+                    lambda_y: norm(data.lambda_y),
                 })
             }
         }
@@ -242,8 +245,8 @@ impl Params {
 pub struct Effective {
     /// Weights multiplying the raw-descriptor energy terms.
     pub weights: Weights,
-    /// Diagonal of `Δ₁` as used (`k₁`).
-    pub lambda_1: Vec<f64>,
-    /// Diagonal of `Δ₂` as used (`k₂`).
-    pub lambda_2: Vec<f64>,
+    /// Diagonal of `Δ_X` as used (`k_X`).
+    pub lambda_x: Vec<f64>,
+    /// Diagonal of `Δ_Y` as used (`k_Y`).
+    pub lambda_y: Vec<f64>,
 }

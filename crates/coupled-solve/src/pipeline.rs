@@ -1,14 +1,18 @@
-//! One entry point for the three estimators.
+//! One entry point for the three estimators on raw descriptors
+//! ([`estimate_pair`]) and the glue from two bases to it
+//! ([`estimate_from_bases`], [`pair_descriptors`]), shared by `adjmap match
+//! --method adjoint|ergb16`, the xtask protocols and the examples.
 
-use crate::coupled::solve_adjoint_coupled;
 use crate::ergb16::solve_ergb16;
 use crate::params::{Effective, Method, Params};
-use crate::problem::PairData;
-use crate::standard::solve_one_direction;
+use crate::problem::{raw_options, raw_problem, CoupledProblem, Coupling, PairData};
+use crate::solve::{solve_coupled, Backend, SolveOptions};
 use crate::CoupledError;
-use faer::MatRef;
+use faer::{Mat, MatRef};
+use fmap_core::pipeline::{compute_descriptors, DescriptorOptions};
 use fmap_core::FunctionalMap;
 use serde::Serialize;
+use spectral_basis::LbBasis;
 use std::time::Instant;
 
 /// What [`estimate_pair`] did.
@@ -40,12 +44,92 @@ pub struct PairReport {
     pub effective: Effective,
 }
 
-/// Estimates `C₁₂` (`k₂ × k₁`, `L²(1) → L²(2)`, induced by a pointwise map
-/// `2 → 1`) and `C₂₁` (`k₁ × k₂`) from descriptor coefficients
-/// `F` (`k₁ × d`) on shape 1 and `G` (`k₂ × d`) on shape 2, and the
-/// Laplace–Beltrami eigenvalues `λ₁` (`k₁`), `λ₂` (`k₂`), with the method in
-/// `params.method`. All methods share `E₁ + E₂` (descriptors + `α`
+/// Spectral descriptor coefficients of a shape pair for the raw estimators:
+/// fmap-core's [`compute_descriptors`]
+/// with `opts` (per-vertex descriptors of X and Y), projected on the first
+/// `k` basis functions: `(F, G)` with `F = Φ_Xᵀ A_X D_X` (`k × d`) and `G`
+/// likewise on Y.
+///
+/// # Errors
+/// fmap-core's descriptor errors (as [`CoupledError::Fmap`]);
+/// [`CoupledError::DimensionMismatch`] if a basis has fewer than `k`
+/// functions.
+///
+/// # Performance
+/// As `compute_descriptors` plus `O(n·k·d)` per shape.
+pub fn pair_descriptors(
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
+    k: usize,
+    opts: &DescriptorOptions,
+) -> Result<(Mat<f64>, Mat<f64>), CoupledError> {
+    for b in [basis_x, basis_y] {
+        if b.k() < k {
+            return Err(CoupledError::DimensionMismatch {
+                what: "basis size (must be at least the map size k)",
+                expected: k,
+                got: b.k(),
+            });
+        }
+    }
+    let (dx, dy) = compute_descriptors(basis_x, basis_y, opts)?;
+    Ok((
+        basis_x.project(dx.as_ref(), k),
+        basis_y.project(dy.as_ref(), k),
+    ))
+}
+
+/// The raw estimator from two bases: [`pair_descriptors`] then
+/// [`estimate_pair`] with the first `k` eigenvalues. Returns `C_{X,Y}`
+/// (`k × k`, `L²(X) → L²(Y)`, induced by `T : Y → X`), `C_{Y,X}` and the
+/// report.
+///
+/// # Errors
+/// As [`pair_descriptors`] and [`estimate_pair`].
+///
+/// # Example
+/// ```
+/// use coupled_solve::{estimate_from_bases, Params};
+/// use fmap_core::pipeline::DescriptorOptions;
+/// use spectral_basis::{compute_basis, BasisOptions};
+/// let mesh = mesh_gen::icosphere(2);
+/// let (basis, _) = compute_basis(&mesh, 20, &BasisOptions::default()).unwrap();
+/// let mut d = DescriptorOptions::default();
+/// d.k_descr = 20;
+/// let (c_xy, c_yx, report) =
+///     estimate_from_bases(&basis, &basis, 10, &d, &Params::default()).unwrap();
+/// assert_eq!((c_xy.k_to(), c_xy.k_from()), (10, 10));
+/// assert_eq!((c_yx.k_to(), c_yx.k_from()), (10, 10));
+/// assert!(report.converged);
+/// ```
+pub fn estimate_from_bases(
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
+    k: usize,
+    descriptors: &DescriptorOptions,
+    params: &Params,
+) -> Result<(FunctionalMap, FunctionalMap, PairReport), CoupledError> {
+    let (f, g) = pair_descriptors(basis_x, basis_y, k, descriptors)?;
+    estimate_pair(
+        f.as_ref(),
+        g.as_ref(),
+        &basis_x.eigenvalues[..k],
+        &basis_y.eigenvalues[..k],
+        params,
+    )
+}
+
+/// Estimates `C_{X,Y}` (`k_Y × k_X`, `L²(X) → L²(Y)`, induced by a
+/// pointwise map `Y → X`) and `C_{Y,X}` (`k_X × k_Y`) from descriptor
+/// coefficients `F` (`k_X × d`) on X and `G` (`k_Y × d`) on Y, and the
+/// Laplace–Beltrami eigenvalues `λ_X` (`k_X`), `λ_Y` (`k_Y`), with the method
+/// in `params.method`. All methods share `E₁ + E₂` (descriptors + `α`
 /// commutativity) and differ only in the coupling (crate docs).
+///
+/// Standard runs fmap-core's row-wise solve of each direction, Adjoint the
+/// CG backend of [`CoupledProblem::from_pair`] (both through the same
+/// problem type, fmap-core's [`fmap_core::estimate::WeightPreset::Raw`]),
+/// ERGB16 its manifold solver ([`crate::ergb16`]).
 ///
 /// # Errors
 /// Invalid input ([`CoupledError::DimensionMismatch`], `NonFinite`,
@@ -55,55 +139,55 @@ pub struct PairReport {
 /// instead).
 ///
 /// # Performance
-/// Standard / Adjoint: O(k⁴) setup + O(k³) per CG iteration;
-/// ERGB16: O(k³) per iteration.
+/// Standard: `O(k_Y k_X³)`; Adjoint: `O(k³)` setup and per CG iteration;
+/// ERGB16: `O(k³)` per iteration.
 pub fn estimate_pair(
     f: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
-    lambda_1: &[f64],
-    lambda_2: &[f64],
+    lambda_x: &[f64],
+    lambda_y: &[f64],
     params: &Params,
 ) -> Result<(FunctionalMap, FunctionalMap, PairReport), CoupledError> {
-    let data = PairData::new(f, g, lambda_1, lambda_2)?;
+    let data = PairData::new(f, g, lambda_x, lambda_y)?;
     let eff = params.effective(&data)?;
     let t0 = Instant::now();
-    let (c12, c21, iterations, relative_residual, energy, converged) = match params.method {
+    let (c_xy, c_yx, iterations, relative_residual, energy, converged) = match params.method {
         Method::Standard => {
-            let a = eff.weights.alpha;
-            let (c12, r1) = solve_one_direction(f, g, &eff.lambda_1, &eff.lambda_2, a)?;
-            let (c21, r2) = solve_one_direction(g, f, &eff.lambda_2, &eff.lambda_1, a)?;
-            let res = r1.max(r2);
-            if res.is_nan() || res > params.tol.max(params.accept_tol) {
-                return Err(CoupledError::NotConverged {
-                    solver: "standard row Cholesky",
-                    residual: res,
-                    tol: params.tol.max(params.accept_tol),
-                    iterations: 1,
-                });
-            }
+            let (lx, ly, a) = (&eff.lambda_x, &eff.lambda_y, eff.weights.alpha);
+            let (c_xy, r_xy) = standard_direction(f, g, lx, ly, a, params)?;
+            let (c_yx, r_yx) = standard_direction(g, f, ly, lx, a, params)?;
+            let res = r_xy.max(r_yx);
             let mut e = eff.clone();
             e.weights.beta = 0.0;
             e.weights.gamma = 0.0;
-            let energy = crate::coupled::adjoint_energy(&data, &e, c12.as_ref(), c21.as_ref());
-            (c12, c21, 0, res, energy, res <= params.tol)
+            let energy = adjoint_energy(&data, &e, c_xy.as_ref(), c_yx.as_ref());
+            (c_xy, c_yx, 0, res, energy, res <= params.tol)
         }
         Method::Adjoint => {
-            let (c12, c21, info) =
-                solve_adjoint_coupled(&data, &eff, params.tol, params.accept_tol, params.max_iter)?;
+            let problem = CoupledProblem::from_pair(&data, &eff)?;
+            let coupling = Coupling::new(eff.weights.beta, eff.weights.gamma);
+            let opts = SolveOptions {
+                backend: Backend::Pcg,
+                tol: params.tol,
+                accept_tol: params.accept_tol,
+                max_iter: params.max_iter,
+            };
+            let sol = solve_coupled(&problem, &coupling, &opts)?;
+            let energy = adjoint_energy(&data, &eff, sol.c_xy.c.as_ref(), sol.c_yx.c.as_ref());
             (
-                c12,
-                c21,
-                info.iterations,
-                info.relative_residual,
-                info.energy,
-                info.converged,
+                sol.c_xy.c,
+                sol.c_yx.c,
+                sol.iterations,
+                sol.relative_residual,
+                energy,
+                sol.converged,
             )
         }
         Method::Ergb16 => {
             let out = solve_ergb16(&data, &eff, params)?;
             (
-                out.c12,
-                out.c21,
+                out.c_xy,
+                out.c_yx,
                 out.iterations,
                 out.relative_gradient,
                 out.energy,
@@ -113,8 +197,8 @@ pub fn estimate_pair(
     };
     let seconds = t0.elapsed().as_secs_f64();
     Ok((
-        FunctionalMap::new(c12),
-        FunctionalMap::new(c21),
+        FunctionalMap::new(c_xy),
+        FunctionalMap::new(c_yx),
         PairReport {
             method: params.method,
             iterations,
@@ -125,4 +209,85 @@ pub fn estimate_pair(
             effective: eff,
         },
     ))
+}
+
+/// The standard one-directional estimate (OBCS*12, paper §5 first
+/// equation): the exact minimiser `C` (`k_Y × k_X`) of
+/// `‖CF − G‖² + α‖Δ_Y C − CΔ_X‖²` for `F` (`k_X × d`), `G` (`k_Y × d`),
+/// `λ_X` (`k_X`), `λ_Y` (`k_Y`), by fmap-core's row-wise Cholesky solve
+/// (one refinement step) of the raw problem ([`CoupledProblem::from_pair`]'s
+/// directions), and its relative optimality residual `‖∇E(C)‖/‖∇E(0)‖`.
+///
+/// # Errors
+/// [`CoupledError::Singular`] if a row system is not positive definite
+/// (e.g. fewer descriptors than `k_X` and `α = 0`).
+///
+/// # Performance
+/// `O(k_X²·d + k_Y·k_X³)`.
+pub(crate) fn solve_one_direction(
+    f: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    lambda_x: &[f64],
+    lambda_y: &[f64],
+    alpha: f64,
+) -> Result<(Mat<f64>, f64), CoupledError> {
+    let problem = raw_problem(f, g, lambda_x, lambda_y);
+    let est = fmap_core::estimate::FmapSolver::new(&problem, &raw_options(alpha))?
+        .solve()
+        .map_err(|e| match e {
+            fmap_core::FmapError::NotPositiveDefinite { .. } => CoupledError::Singular {
+                what: "row system F Fᵀ + α diag(D_i)",
+            },
+            e => CoupledError::Fmap(e),
+        })?;
+    Ok((est.map.c, est.info.residual))
+}
+
+/// [`solve_one_direction`] held to `max(tol, accept_tol)`.
+fn standard_direction(
+    f: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    lambda_x: &[f64],
+    lambda_y: &[f64],
+    alpha: f64,
+    params: &Params,
+) -> Result<(Mat<f64>, f64), CoupledError> {
+    let accept = params.tol.max(params.accept_tol);
+    let (c, res) = solve_one_direction(f, g, lambda_x, lambda_y, alpha)?;
+    if res.is_nan() || res > accept {
+        return Err(CoupledError::NotConverged {
+            solver: "standard row Cholesky",
+            residual: res,
+            tol: accept,
+            iterations: 1,
+        });
+    }
+    Ok((c, res))
+}
+
+/// The paper's raw energy `E₁ + E₂ + E₃` (crate docs) at `C_{X,Y}`
+/// (`k_Y × k_X`) and `C_{Y,X}` (`k_X × k_Y`) with the effective weights
+/// `eff`, evaluated term by term from `F`, `G` (independently of the
+/// solvers' operators). `O(k²·d)`.
+pub fn adjoint_energy(
+    data: &PairData<'_>,
+    eff: &Effective,
+    c_xy: MatRef<'_, f64>,
+    c_yx: MatRef<'_, f64>,
+) -> f64 {
+    let w = eff.weights;
+    let (lx, ly) = (&eff.lambda_x, &eff.lambda_y);
+    let e1 = (c_xy * data.f - data.g).norm_l2().powi(2);
+    let e2 = (c_yx * data.g - data.f).norm_l2().powi(2);
+    let mut reg = 0.0;
+    for i in 0..data.k_y() {
+        for j in 0..data.k_x() {
+            let (p, q) = (c_xy[(i, j)], c_yx[(j, i)]);
+            let dd = (ly[i] - lx[j]).powi(2);
+            reg += w.alpha * dd * (p * p + q * q)
+                + w.beta * (p - q).powi(2)
+                + w.gamma * (ly[i] * p - q * lx[j]).powi(2);
+        }
+    }
+    e1 + e2 + reg
 }

@@ -21,20 +21,28 @@ fn reference_params() -> Params {
     p
 }
 
-fn solve(s: &Synthetic, params: &Params) -> (faer::Mat<f64>, faer::Mat<f64>, SolveInfo) {
-    let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+fn solve(s: &Synthetic, params: &Params) -> (faer::Mat<f64>, faer::Mat<f64>, CoupledSolution) {
+    let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y).unwrap();
     let eff = params.effective(&data).unwrap();
-    solve_adjoint_coupled(&data, &eff, params.tol, params.tol, params.max_iter).unwrap()
+    solve_raw(
+        &data,
+        &eff,
+        Backend::Pcg,
+        params.tol,
+        params.tol,
+        params.max_iter,
+    )
+    .unwrap()
 }
 
 /// Smallest / largest eigenvalue of the (symmetric) normal-equation
 /// operator, by dense EVD of its columns: proves the cases are
 /// ill-conditioned.
 fn condition_number(s: &Synthetic, params: &Params) -> f64 {
-    let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+    let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y).unwrap();
     let eff = params.effective(&data).unwrap();
-    let sys = AdjointSystem::new(&data, &eff).unwrap();
-    let (k2, k1) = (data.k2(), data.k1());
+    let sys = pcg_system(&data, &eff);
+    let (k2, k1) = (data.k_y(), data.k_x());
     let h = k1 * k2;
     let mut a = faer::Mat::<f64>::zeros(2 * h, 2 * h);
     for col in 0..2 * h {
@@ -121,10 +129,13 @@ fn ill_conditioned_case_matches_the_dense_direct_solve() {
     for (seed, d) in [(1u64, 2usize), (2, 3), (3, 1)] {
         let s = synthetic(10, 11, d, 0.2, seed);
         let params = Params::default();
-        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y).unwrap();
         let eff = params.effective(&data).unwrap();
         let (c12, c21, info) = solve(&s, &params);
-        let (d12, d21) = solve_adjoint_dense(&data, &eff).unwrap();
+        let (d12, d21) = {
+            let (a, b, _) = solve_raw(&data, &eff, Backend::Dense, 1e-11, 1e-6, 0).unwrap();
+            (a, b)
+        };
         assert!(info.relative_residual <= 1e-10);
         assert!(rel(&c12, &d12) < 1e-6, "C12 {}", rel(&c12, &d12));
         assert!(rel(&c21, &d21) < 1e-6, "C21 {}", rel(&c21, &d21));
@@ -141,20 +152,20 @@ fn a_missed_tolerance_within_accept_tol_returns_the_maps_flagged() {
     let s = synthetic(40, 40, 5, 0.2, 11);
     let mut params = reference_params();
     params.max_iter = 10;
-    let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+    let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y).unwrap();
     let eff = params.effective(&data).unwrap();
-    let (c12, _, info) = solve_adjoint_coupled(&data, &eff, params.tol, 1.0, 10).unwrap();
+    let (c12, _, info) = solve_raw(&data, &eff, Backend::Pcg, params.tol, 1.0, 10).unwrap();
     assert!(!info.converged);
     assert!(info.relative_residual > params.tol && info.relative_residual <= 1.0);
     assert!(c12.norm_l2() > 0.0);
-    let tight = solve_adjoint_coupled(&data, &eff, params.tol, 1e-12, 10);
+    let tight = solve_raw(&data, &eff, Backend::Pcg, params.tol, 1e-12, 10);
     assert!(
         matches!(tight, Err(CoupledError::NotConverged { .. })),
         "{tight:?}"
     );
     params.accept_tol = 1.0;
     let run = |p: &Params| {
-        estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2, p)
+        estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y, p)
             .map(|(_, _, rep)| rep)
     };
     let rep = run(&params).unwrap();

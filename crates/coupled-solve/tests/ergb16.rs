@@ -38,11 +38,11 @@ proptest! {
         let s = synthetic(k, k, 8, 0.3, seed);
         let mut p = ergb_params(Ergb16Solver::Majorization, diag);
         p.ergb16_max_iter = 2000;
-        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y).unwrap();
         let eff = p.effective(&data).unwrap();
         let out = solve_ergb16(&data, &eff, &p).unwrap();
-        prop_assert!(orthogonality_error(&out.c12) < 1e-10);
-        prop_assert!(orthogonality_error(&out.c21) < 1e-10);
+        prop_assert!(orthogonality_error(&out.c_xy) < 1e-10);
+        prop_assert!(orthogonality_error(&out.c_yx) < 1e-10);
         // never worse than the orthogonal identity pair or the zero-iteration start
         let alpha = if diag { eff.weights.alpha } else { 0.0 };
         let eye = Mat::<f64>::identity(k, k);
@@ -50,7 +50,7 @@ proptest! {
         p0.ergb16_max_iter = 0;
         let start = solve_ergb16(&data, &eff, &p0).unwrap();
         prop_assert!(out.energy <= start.energy * (1.0 + 1e-12));
-        prop_assert!((out.energy - ergb16_energy(&data, &eff, alpha, out.c12.as_ref(), out.c21.as_ref())).abs() <= 1e-9 * out.energy.max(1e-12));
+        prop_assert!((out.energy - ergb16_energy(&data, &eff, alpha, out.c_xy.as_ref(), out.c_yx.as_ref())).abs() <= 1e-9 * out.energy.max(1e-12));
         let at_identity = ergb16_energy(&data, &eff, alpha, eye.as_ref(), eye.as_ref());
         prop_assert!(out.energy <= at_identity * (1.0 + 1e-12), "{} > identity pair {}", out.energy, at_identity);
         // more sweeps never increase the energy (MM is monotone)
@@ -72,18 +72,18 @@ proptest! {
     fn trust_region_reaches_the_gradient_tolerance_on_orthogonal_maps(seed in 0u64..1_000_000, k in 3usize..16, diag in any::<bool>()) {
         let s = synthetic(k, k, 8, 0.3, seed);
         let p = ergb_params(Ergb16Solver::TrustRegion, diag);
-        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y).unwrap();
         let eff = p.effective(&data).unwrap();
         let out = solve_ergb16(&data, &eff, &p).unwrap();
-        prop_assert!(orthogonality_error(&out.c12) <= 1e-10, "{}", orthogonality_error(&out.c12));
-        prop_assert!(orthogonality_error(&out.c21) <= 1e-10, "{}", orthogonality_error(&out.c21));
+        prop_assert!(orthogonality_error(&out.c_xy) <= 1e-10, "{}", orthogonality_error(&out.c_xy));
+        prop_assert!(orthogonality_error(&out.c_yx) <= 1e-10, "{}", orthogonality_error(&out.c_yx));
         prop_assert!(out.converged, "rel. gradient {:.2e} after {} iterations", out.relative_gradient, out.iterations);
         prop_assert!(out.relative_gradient <= p.ergb16_grad_tol);
         prop_assert!(out.iterations < p.ergb16_max_iter);
         // the reported energy is the energy of the returned maps, and not
         // above the start
         let alpha = if diag { eff.weights.alpha } else { 0.0 };
-        let e = ergb16_energy(&data, &eff, alpha, out.c12.as_ref(), out.c21.as_ref());
+        let e = ergb16_energy(&data, &eff, alpha, out.c_xy.as_ref(), out.c_yx.as_ref());
         prop_assert!((out.energy - e).abs() <= 1e-12 * e.max(1e-300));
         let mut p0 = p;
         p0.ergb16_max_iter = 0;
@@ -100,7 +100,7 @@ proptest! {
     fn trust_region_energy_is_not_above_mm_and_is_stationary(seed in 0u64..1_000_000, k in 3usize..16, diag in any::<bool>()) {
         let s = synthetic(k, k, 8, 0.3, seed);
         let p = ergb_params(Ergb16Solver::TrustRegion, diag);
-        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y).unwrap();
         let eff = p.effective(&data).unwrap();
         let tr = solve_ergb16(&data, &eff, &p).unwrap();
         let mut pm = ergb_params(Ergb16Solver::Majorization, diag);
@@ -122,7 +122,7 @@ proptest! {
             };
             let (o1, o2) = (om(1), om(2));
             let h = 1e-5;
-            let at = |t: f64| e(&(&tr.c12 * cayley(&o1, t)), &(&tr.c21 * cayley(&o2, t)));
+            let at = |t: f64| e(&(&tr.c_xy * cayley(&o1, t)), &(&tr.c_yx * cayley(&o2, t)));
             let slope = (at(h) - at(-h)) / (2.0 * h);
             let scale = tr.energy * (o1.norm_l2() + o2.norm_l2());
             prop_assert!(slope.abs() <= 1e-6 * scale, "dE/dt = {slope:.3e} (scale {scale:.3e})");
@@ -137,7 +137,7 @@ proptest! {
 // energy 5.08 against MM's 2.33: fails.
 #[test]
 fn trust_region_energy_is_not_above_mm_from_wrong_component_starts() {
-    let det_signs = |o: &Ergb16Output| (o.c12.determinant() > 0.0, o.c21.determinant() > 0.0);
+    let det_signs = |o: &Ergb16Output| (o.c_xy.determinant() > 0.0, o.c_yx.determinant() > 0.0);
     let mut switched = 0;
     for (seed, k, diag) in [
         (1015u64, 15usize, true),
@@ -148,7 +148,7 @@ fn trust_region_energy_is_not_above_mm_from_wrong_component_starts() {
         (6010, 10, true),
     ] {
         let s = synthetic(k, k, 8, 0.3, seed);
-        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+        let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y).unwrap();
         let p = ergb_params(Ergb16Solver::TrustRegion, diag);
         let eff = p.effective(&data).unwrap();
         let tr = solve_ergb16(&data, &eff, &p).unwrap();
@@ -184,8 +184,8 @@ fn ergb16_recovers_an_exact_orthogonal_map() {
         let (c12, c21, rep) = estimate_pair(
             s.f.as_ref(),
             s.g.as_ref(),
-            &s.lambda_1,
-            &s.lambda_2,
+            &s.lambda_x,
+            &s.lambda_y,
             &ergb_params(solver, true),
         )
         .unwrap();
@@ -212,7 +212,7 @@ fn ergb16_reports_not_converged_at_the_iteration_cap() {
         for diag in [true, false] {
             let mut p = ergb_params(solver, diag);
             p.ergb16_max_iter = 3;
-            let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+            let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y).unwrap();
             let eff = p.effective(&data).unwrap();
             let out = solve_ergb16(&data, &eff, &p).unwrap();
             assert_eq!(out.iterations, 3, "{solver:?} diag {diag}");
@@ -220,7 +220,7 @@ fn ergb16_reports_not_converged_at_the_iteration_cap() {
             assert!(out.relative_gradient > p.ergb16_grad_tol);
             // not an error through the pipeline either
             let (_, _, rep) =
-                estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2, &p).unwrap();
+                estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y, &p).unwrap();
             assert!(
                 !rep.converged && rep.iterations == 3,
                 "{solver:?} diag {diag}"
@@ -243,8 +243,8 @@ fn standard_and_adjoint_report_converged() {
         let (_, _, rep) = estimate_pair(
             s.f.as_ref(),
             s.g.as_ref(),
-            &s.lambda_1,
-            &s.lambda_2,
+            &s.lambda_x,
+            &s.lambda_y,
             &Params::with_method(m),
         )
         .unwrap();
@@ -362,7 +362,7 @@ fn faust_r_measurements() {
                 (out, t.elapsed().as_secs_f64())
             };
             let (reference, t_ref) = run(params(Ergb16Solver::TrustRegion, 2000, 1e-10));
-            let ref_map = nn(&reference.c12);
+            let ref_map = nn(&reference.c_xy);
             let d = if diag { "yes" } else { "no" };
             let row = |name: &str, c: &Mat<f64>, cols: String| {
                 let m = nn(c);
@@ -375,7 +375,7 @@ fn faust_r_measurements() {
                     / m.target.len() as f64;
                 println!(
                     "| {a}→{b} | {d} | {name} | {cols} | {:.1e} | {:.4} | {:.4} |",
-                    rel(c, &reference.c12),
+                    rel(c, &reference.c_xy),
                     differ,
                     geo(&m)
                 );
@@ -387,16 +387,16 @@ fn faust_r_measurements() {
                 )
             };
             let (o, t) = run(params(Ergb16Solver::Majorization, 2000, 1e-6));
-            row("MM, cap 2000", &o.c12, cols(&o, t));
+            row("MM, cap 2000", &o.c_xy, cols(&o, t));
             let (o, t) = run(params(Ergb16Solver::CayleyBb, 20_000, 1e-6));
-            row("Wen–Yin BB", &o.c12, cols(&o, t));
+            row("Wen–Yin BB", &o.c_xy, cols(&o, t));
             for tol in [1e-4, 1e-5, 1e-6, 1e-8] {
                 let (o, t) = run(params(Ergb16Solver::TrustRegion, 20_000, tol));
-                row(&format!("TR, tol {tol:.0e}"), &o.c12, cols(&o, t));
+                row(&format!("TR, tol {tol:.0e}"), &o.c_xy, cols(&o, t));
             }
             row(
                 "TR reference, tol 1e-10",
-                &reference.c12,
+                &reference.c_xy,
                 cols(&reference, t_ref),
             );
             let mut pa = Params::default();
@@ -424,11 +424,11 @@ fn wen_yin_reaches_the_gradient_tolerance_on_small_problems() {
         for diag in [true, false] {
             let s = synthetic(k, k, 8, 0.3, seed);
             let p = ergb_params(Ergb16Solver::CayleyBb, diag);
-            let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2).unwrap();
+            let data = PairData::new(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y).unwrap();
             let eff = p.effective(&data).unwrap();
             let out = solve_ergb16(&data, &eff, &p).unwrap();
-            assert!(orthogonality_error(&out.c12) <= 1e-10);
-            assert!(orthogonality_error(&out.c21) <= 1e-10);
+            assert!(orthogonality_error(&out.c_xy) <= 1e-10);
+            assert!(orthogonality_error(&out.c_yx) <= 1e-10);
             assert!(
                 out.converged,
                 "seed {seed} k {k} diag {diag}: {:.1e}",

@@ -62,7 +62,9 @@ fn faust_wks_pairs_converge_with_default_weights() {
             let data = coupled_solve::PairData::new(f[a].as_ref(), f[b].as_ref(), l1, l2).unwrap();
             let eff = params.effective(&data).unwrap();
             let t0 = std::time::Instant::now();
-            let sys = coupled_solve::AdjointSystem::new(&data, &eff).unwrap();
+            let problem = coupled_solve::CoupledProblem::from_pair(&data, &eff).unwrap();
+            let coupling = coupled_solve::Coupling::new(eff.weights.beta, eff.weights.gamma);
+            let sys = coupled_solve::PcgSystem::new(&problem, &coupling).unwrap();
             let t1 = t0.elapsed().as_secs_f64();
             let (_, _, its, _) = sys.solve(params.tol, params.tol, params.max_iter).unwrap();
             let t2 = t0.elapsed().as_secs_f64() - t1;

@@ -30,8 +30,8 @@ fn problems(k: usize, d: usize, n_ops: usize, seed: u64) -> (FmapProblem, FmapPr
     let comm = ops(&mut rand_mat, false);
     let orient = ops(&mut rand_mat, true);
     let fwd = FmapProblem {
-        evals_x: s.lambda_1.clone(),
-        evals_y: s.lambda_2.clone(),
+        evals_x: s.lambda_x.clone(),
+        evals_y: s.lambda_y.clone(),
         area_x: 1.3,
         area_y: 0.8,
         const_sign: 1.0,
@@ -42,8 +42,8 @@ fn problems(k: usize, d: usize, n_ops: usize, seed: u64) -> (FmapProblem, FmapPr
     };
     let swap = |v: &[(Mat<f64>, Mat<f64>)]| v.iter().map(|(a, b)| (b.clone(), a.clone())).collect();
     let rev = FmapProblem {
-        evals_x: s.lambda_2,
-        evals_y: s.lambda_1,
+        evals_x: s.lambda_y,
+        evals_y: s.lambda_x,
         area_x: 0.8,
         area_y: 1.3,
         const_sign: 1.0,

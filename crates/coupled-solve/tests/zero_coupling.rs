@@ -16,11 +16,11 @@ proptest! {
         params.weights.beta = 0.0;
         params.weights.gamma = 0.0;
         params.tol = 1e-12;
-        let (a12, a21, rep) = estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2, &params).unwrap();
+        let (a12, a21, rep) = estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y, &params).unwrap();
         prop_assert!(rep.relative_residual <= 1e-12);
         params.method = Method::Standard;
         params.tol = 1e-10;
-        let (s12, s21, _) = estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2, &params).unwrap();
+        let (s12, s21, _) = estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y, &params).unwrap();
         prop_assert!(rel(&a12.c, &s12.c) < 1e-8, "{}", rel(&a12.c, &s12.c));
         prop_assert!(rel(&a21.c, &s21.c) < 1e-8, "{}", rel(&a21.c, &s21.c));
     }
@@ -31,12 +31,12 @@ proptest! {
     ) {
         let s = synthetic(10, 10, 6, 0.4, seed);
         let p = Params::default();
-        let (c12, c21, _) = estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2, &p).unwrap();
+        let (c12, c21, _) = estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y, &p).unwrap();
         let (a, b) = (10f64.powf(sd), 10f64.powf(sl));
         let f = &s.f * faer::Scale(a);
         let g = &s.g * faer::Scale(a);
-        let l1: Vec<f64> = s.lambda_1.iter().map(|x| x * b).collect();
-        let l2: Vec<f64> = s.lambda_2.iter().map(|x| x * b).collect();
+        let l1: Vec<f64> = s.lambda_x.iter().map(|x| x * b).collect();
+        let l2: Vec<f64> = s.lambda_y.iter().map(|x| x * b).collect();
         let (d12, d21, _) = estimate_pair(f.as_ref(), g.as_ref(), &l1, &l2, &p).unwrap();
         prop_assert!(rel(&d12.c, &c12.c) < 1e-7);
         prop_assert!(rel(&d21.c, &c21.c) < 1e-7);
@@ -57,7 +57,7 @@ fn coupling_moves_the_maps_towards_mutual_adjoints() {
         let mut p = Params::with_method(m);
         p.weights.beta = 1.0;
         p.weights.gamma = 0.1;
-        estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2, &p).unwrap()
+        estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y, &p).unwrap()
     };
     let (s12, s21, _) = run(Method::Standard);
     let (a12, a21, _) = run(Method::Adjoint);
@@ -70,21 +70,21 @@ fn coupling_moves_the_maps_towards_mutual_adjoints() {
 fn bad_input_gives_typed_errors() {
     let s = synthetic(4, 4, 3, 0.1, 1);
     let p = Params::default();
-    let short = &s.lambda_1[..3];
+    let short = &s.lambda_x[..3];
     assert!(matches!(
-        estimate_pair(s.f.as_ref(), s.g.as_ref(), short, &s.lambda_2, &p),
+        estimate_pair(s.f.as_ref(), s.g.as_ref(), short, &s.lambda_y, &p),
         Err(CoupledError::DimensionMismatch { .. })
     ));
     let mut f = s.f.clone();
     f[(0, 0)] = f64::NAN;
     assert!(matches!(
-        estimate_pair(f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2, &p),
+        estimate_pair(f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y, &p),
         Err(CoupledError::NonFinite { .. })
     ));
     let mut q = p;
     q.weights.beta = -1.0;
     assert!(matches!(
-        estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_1, &s.lambda_2, &q),
+        estimate_pair(s.f.as_ref(), s.g.as_ref(), &s.lambda_x, &s.lambda_y, &q),
         Err(CoupledError::InvalidWeight { name: "beta", .. })
     ));
     let s2 = synthetic(4, 5, 3, 0.1, 1);
@@ -92,8 +92,8 @@ fn bad_input_gives_typed_errors() {
         estimate_pair(
             s2.f.as_ref(),
             s2.g.as_ref(),
-            &s2.lambda_1,
-            &s2.lambda_2,
+            &s2.lambda_x,
+            &s2.lambda_y,
             &Params::with_method(Method::Ergb16)
         ),
         Err(CoupledError::NotSquare { .. })

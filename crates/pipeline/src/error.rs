@@ -13,7 +13,7 @@ pub enum PipelineError {
     InvalidOption(String),
     /// The orientation-aware pipeline with the adjoint-coupled fit.
     #[error("adjoint-coupled matching pipeline")]
-    AdjointPipeline(#[source] fmap_core::FmapError),
+    AdjointPipeline(#[source] coupled_solve::CoupledError),
     /// The orientation-aware pipeline with the one-directional fit.
     #[error("matching pipeline")]
     StandardPipeline(#[source] fmap_core::FmapError),

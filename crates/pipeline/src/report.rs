@@ -54,7 +54,7 @@ pub enum InitReport {
     Raw {
         /// The solver's report.
         solver: PairReport,
-        /// Adjoint-vs-inverse gaps of the initial pair `(C₁₂, C₂₁)`.
+        /// Adjoint-vs-inverse gaps of the initial pair `(C_{X,Y}, C_{Y,X})`.
         adjoint_diagnostics: AdjointDiagnostics,
     },
 }

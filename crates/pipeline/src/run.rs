@@ -10,7 +10,7 @@ use coupled_solve::Params;
 use fmap_core::convert::{fmap_to_pointwise, pointwise_to_fmap, Recovery};
 use fmap_core::eval;
 use fmap_core::map_orientation::{map_orientation, OrientationOptions};
-use fmap_core::pipeline::{compute_descriptors, DescriptorOptions, MatchResult, PipelineOptions};
+use fmap_core::pipeline::{DescriptorOptions, MatchResult, PipelineOptions};
 use fmap_core::refine::{icp_refine, zoomout_refine, IcpOptions, ZoomOutOptions};
 use fmap_core::{FunctionalMap, PointMap};
 use mesh_io::TriMesh;
@@ -119,16 +119,15 @@ pub fn match_shapes(
         }
     } else {
         let t = Instant::now();
-        let (dx, dy) = compute_descriptors(bx, by, &dopts)?;
-        let f = bx.project(dx.as_ref(), k_init);
-        let g = by.project(dy.as_ref(), k_init);
+        let (f, g) = coupled_solve::pair_descriptors(bx, by, k_init, &dopts)
+            .map_err(PipelineError::Estimate)?;
         stages.push(("descriptors", t.elapsed().as_secs_f64()));
         let t = Instant::now();
         let p = Params::with_method(match opts.method {
             Method::Ergb16 => coupled_solve::Method::Ergb16,
             _ => coupled_solve::Method::Adjoint,
         });
-        let (c12, c21, rep) = coupled_solve::estimate_pair(
+        let (c_init, c_init_rev, rep) = coupled_solve::estimate_pair(
             f.as_ref(),
             g.as_ref(),
             &bx.eigenvalues[..k_init],
@@ -145,8 +144,8 @@ pub fn match_shapes(
             ));
         }
         let d = adjoint_diagnostics(
-            &c12,
-            &c21,
+            &c_init,
+            &c_init_rev,
             &bx.eigenvalues[..k_init],
             &by.eigenvalues[..k_init],
         )?;
@@ -163,10 +162,10 @@ pub fn match_shapes(
                 zo = zo.with_samples(tgt, src, n)?;
             }
             zo.landmarks = dopts.landmarks.clone();
-            let z = zoomout_refine(&c12, bx, by, &zo)?;
+            let z = zoomout_refine(&c_init, bx, by, &zo)?;
             (z.map, Some(z.point_map))
         } else {
-            refine_small(opts.refine, c12, bx, by, par)?
+            refine_small(opts.refine, c_init, bx, by, par)?
         };
         stages.push(("refine", t.elapsed().as_secs_f64()));
         out

@@ -8,8 +8,8 @@ use rand_chacha::ChaCha8Rng;
 pub struct Synthetic {
     pub f: Mat<f64>,
     pub g: Mat<f64>,
-    pub lambda_1: Vec<f64>,
-    pub lambda_2: Vec<f64>,
+    pub lambda_x: Vec<f64>,
+    pub lambda_y: Vec<f64>,
     /// The ground-truth C₁₂ (k₂ × k₁).
     pub c_true: Mat<f64>,
 }
@@ -52,17 +52,49 @@ pub fn synthetic(k1: usize, k2: usize, d: usize, noise: f64, seed: u64) -> Synth
             })
             .collect()
     };
-    let lambda_1 = spec(k1, &mut r);
-    let lambda_2 = spec(k2, &mut r);
+    let lambda_x = spec(k1, &mut r);
+    let lambda_y = spec(k2, &mut r);
     Synthetic {
         f,
         g,
-        lambda_1,
-        lambda_2,
+        lambda_x,
+        lambda_y,
         c_true: c,
     }
 }
 
 pub fn rel(a: &Mat<f64>, b: &Mat<f64>) -> f64 {
     (a - b).norm_l2() / b.norm_l2().max(1e-300)
+}
+
+/// The raw problem of `data` with weights `eff` solved by `backend`:
+/// `(C_{X,Y}, C_{Y,X}, solution)`.
+pub fn solve_raw(
+    data: &coupled_solve::PairData<'_>,
+    eff: &coupled_solve::Effective,
+    backend: coupled_solve::Backend,
+    tol: f64,
+    accept_tol: f64,
+    max_iter: usize,
+) -> Result<(Mat<f64>, Mat<f64>, coupled_solve::CoupledSolution), coupled_solve::CoupledError> {
+    let problem = coupled_solve::CoupledProblem::from_pair(data, eff)?;
+    let coupling = coupled_solve::Coupling::new(eff.weights.beta, eff.weights.gamma);
+    let opts = coupled_solve::SolveOptions {
+        backend,
+        tol,
+        accept_tol,
+        max_iter,
+    };
+    let sol = coupled_solve::solve_coupled(&problem, &coupling, &opts)?;
+    Ok((sol.c_xy.c.clone(), sol.c_yx.c.clone(), sol))
+}
+
+/// The CG backend's system for `data` with weights `eff`.
+pub fn pcg_system(
+    data: &coupled_solve::PairData<'_>,
+    eff: &coupled_solve::Effective,
+) -> coupled_solve::PcgSystem {
+    let problem = coupled_solve::CoupledProblem::from_pair(data, eff).unwrap();
+    let coupling = coupled_solve::Coupling::new(eff.weights.beta, eff.weights.gamma);
+    coupled_solve::PcgSystem::new(&problem, &coupling).unwrap()
 }

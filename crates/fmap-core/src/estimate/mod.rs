@@ -75,6 +75,14 @@ pub enum WeightPreset {
     /// (`Dlb / ‖Dlb‖_F²`) with `a = 1e-1, b = 0.5, c = 1e-3` and the first
     /// column fixed to the area ratio.
     AdjointFmapsMatlab,
+    /// The weights used literally on raw `F`, `G`, eigenvalues and
+    /// operators, no normalisation at all:
+    /// `E = ½w_d‖CF − G‖² + ½w_l Σ (λ^Y_i − λ^X_j)² C_ij² + ½Σ w‖CD − EC‖²`.
+    /// The problem type of `coupled-solve`'s paper-parity estimators
+    /// (`‖CF − G‖² + α‖Δ_Y C − CΔ_X‖²` is `2E` with `w_d = 1, w_l = α`).
+    /// Defaults `w_d = 1, w_l = 1e-3, w_c = w_o = 0`, constant column not
+    /// fixed.
+    Raw,
 }
 
 /// Which linear solver [`FmapSolver`] uses.
@@ -129,6 +137,7 @@ impl EstimateOptions {
             WeightPreset::ScaleFree => (1.0, 1e-2, 1e-1, 1e-1, true),
             WeightPreset::Pyfm => (1e-1, 1e-3, 1.0, 0.0, false),
             WeightPreset::AdjointFmapsMatlab => (1e-1, 1e-3, 0.5, 0.0, true),
+            WeightPreset::Raw => (1.0, 1e-3, 0.0, 0.0, false),
         };
         Self {
             preset,
@@ -351,7 +360,7 @@ pub struct FmapEstimate {
 /// Stateful estimator: normalises the problem once and keeps the products
 /// (`F Fᵀ`, `G Fᵀ`, `d`, scaled operators) and, for the direct solver, the
 /// factorisation, for repeated solves.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct FmapSolver {
     op: NormalOperator,
     opts: EstimateOptions,

@@ -20,6 +20,9 @@ pub struct NormalOperator {
     b: Mat<f64>,
     /// `w_l' d_ij`.
     lap: Mat<f64>,
+    /// `(a, b, w_l')` with `d_ij = (a_i − b_j)²`: the scaled spectra of Y
+    /// (`k_Y`) and X (`k_X`) behind `lap`.
+    lap_spectra: (Vec<f64>, Vec<f64>, f64),
     ops: Vec<(Mat<f64>, Mat<f64>, f64)>,
 }
 
@@ -61,6 +64,7 @@ impl NormalOperator {
         } else {
             (1.0, 1.0)
         };
+        let raw = o.preset == WeightPreset::Raw;
         let d = Mat::<f64>::from_fn(ky, kx, |i, j| {
             (p.evals_y[i] * sy - p.evals_x[j] * sx).powi(2)
         });
@@ -68,7 +72,9 @@ impl NormalOperator {
             .flat_map(|j| (0..ky).map(move |i| (i, j)))
             .map(|(i, j)| d[(i, j)])
             .sum();
-        let w_l = if scale_free {
+        let w_l = if raw {
+            o.w_lap
+        } else if scale_free {
             if dsum > 0.0 {
                 o.w_lap * (kx * ky) as f64 / dsum
             } else {
@@ -99,6 +105,11 @@ impl NormalOperator {
         }
         let fft = (&f * f.transpose()) * faer::Scale(w_d);
         let b = (&g * f.transpose()) * faer::Scale(w_d);
+        let lap_spectra = (
+            p.evals_y.iter().map(|l| l * sy).collect(),
+            p.evals_x.iter().map(|l| l * sx).collect(),
+            w_l,
+        );
         Self {
             f,
             g,
@@ -106,6 +117,7 @@ impl NormalOperator {
             fft,
             b,
             lap,
+            lap_spectra,
             ops,
         }
     }
@@ -134,6 +146,15 @@ impl NormalOperator {
     /// `w_l' d_ij` (`k_Y × k_X`).
     pub fn weighted_lap(&self) -> MatRef<'_, f64> {
         self.lap.as_ref()
+    }
+
+    /// The Laplacian term's factors `(a, b, w)`: `weighted_lap()[(i, j)] =
+    /// w·(a_i − b_j)²` with `a` the scaled eigenvalues of Y (`k_Y`) and `b`
+    /// those of X (`k_X`) (times the area for `ScaleFree`, literal
+    /// otherwise). Structured solvers (Kronecker-form preconditioners) use
+    /// them instead of the `k_Y × k_X` matrix.
+    pub fn laplacian_spectra(&self) -> (&[f64], &[f64], f64) {
+        (&self.lap_spectra.0, &self.lap_spectra.1, self.lap_spectra.2)
     }
 
     /// Diagonal of `H` without ridge (`k_Y × k_X`), the Jacobi preconditioner.

@@ -1,17 +1,24 @@
-//! The adjoint-regularised bidirectional problem of paper §5, solved
-//! exactly (to a guaranteed relative optimality residual).
+//! The CG backend of [`CoupledProblem`] for structured problems (no
+//! operator terms, no fixed entries): the paper's §5 energy with descriptor
+//! and Laplacian-commutativity terms, solved to a guaranteed relative
+//! optimality residual at any `k`.
 //!
-//! # Energy (our convention, shape 1 = paper's M, shape 2 = N)
-//! Unknowns `C₁₂` (`k₂ × k₁`, `L²(1) → L²(2)`) and `C₂₁` (`k₁ × k₂`):
+//! # Energy
+//! In the notation of this module (`1` = X, `2` = Y; `P = C_{X,Y}` and
+//! `Q = C_{Y,X}ᵀ`, both `k_Y × k_X`), the problem's energy is, up to the
+//! factor ½ of [`CoupledProblem`],
 //!
 //! ```text
-//! E₁ = ‖C₁₂F − G‖² + α‖Δ₂C₁₂ − C₁₂Δ₁‖²
-//! E₂ = ‖C₂₁G − F‖² + α‖Δ₁C₂₁ − C₂₁Δ₂‖²
-//! E₃ = β‖C₁₂ − C₂₁ᵀ‖² + γ‖Δ₂C₁₂ − C₂₁ᵀΔ₁‖²
+//! E₁ = ‖PF − G‖² + α‖Δ₂P − PΔ₁‖²            (forward, M₁ = w_d FFᵀ)
+//! E₂ = ‖QᵀG − F‖² + α‖Δ₁Qᵀ − QᵀΔ₂‖²         (reverse, M₂ = w_d GGᵀ)
+//! E₃ = β‖P − Q‖² + γ‖Δ₂P − QΔ₁‖²
 //! ```
 //!
-//! `C₂₁ᵀ = X^A(C₂₁)` is the area adjoint of `C₂₁` and
-//! `Δ₂C₁₂ − C₂₁ᵀΔ₁ = Δ₂(C₁₂ − X^C(C₂₁))` on `H¹₀`, so `E₃` pulls each map
+//! with `Δ₁ = Λ_X`, `Δ₂ = Λ_Y` the coupling spectra, `α` the Laplacian
+//! weight of each direction in those units (`w_l c²`, `c` the ratio of the
+//! Laplacian to the coupling spectra) and the two solvers' ridges added to
+//! the diagonal. `Q = X^A(C_{Y,X})` is the area adjoint and
+//! `Δ₂P − QΔ₁ = Δ₂(P − X^C(C_{Y,X}))` on `H¹₀`, so `E₃` pulls each map
 //! towards the adjoint of the other.
 //!
 //! # Normal equations
@@ -60,7 +67,7 @@
 //!
 //! The rotated operator only drives CG. The iterate is kept in the original
 //! basis: each pass rotates the true residual (entrywise operator
-//! [`AdjointSystem::apply`]) in, runs PCG, and adds the rotated-back
+//! [`PcgSystem::apply`]) in, runs PCG, and adds the rotated-back
 //! correction (defect correction). The guarantee `‖∇E‖/‖∇E(0)‖ ≤ tol` is
 //! checked with that entrywise residual; one pass suffices except when the
 //! rotations' rounding is amplified (huge `β`), where a second short pass
@@ -75,36 +82,21 @@
 //! remaining iterations come from the `Λ`-dependent terms in the (near) null
 //! space of `M₁`, `M₂`, which the rotated diagonal only approximates.
 
-use crate::params::Effective;
-use crate::problem::{commutator_weights, PairData};
+use crate::problem::{commutator_weights, CoupledProblem, Coupling};
 use crate::CoupledError;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par};
-use serde::Serialize;
-
-/// What a coupled solve achieved.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct SolveInfo {
-    /// CG iterations.
-    pub iterations: usize,
-    /// Relative optimality residual `‖∇E‖ / ‖∇E(0)‖`, recomputed from scratch
-    /// at the solution (not the recursive CG estimate).
-    pub relative_residual: f64,
-    /// Energy `E₁ + E₂ + E₃` at the solution.
-    pub energy: f64,
-    /// `relative_residual ≤ tol`. `false` (only possible up to the
-    /// `accept_tol` given to the solve) means a usable but less accurate
-    /// solution that callers should report.
-    pub converged: bool,
-}
 
 /// The operator 𝒜 of the normal equations, its right-hand side and the
 /// rotated-basis 2 × 2 block preconditioner (module docs). Reusable for
 /// several solves.
-pub struct AdjointSystem {
+pub struct PcgSystem {
     m1: Mat<f64>,
     m2: Mat<f64>,
+    /// Right-hand sides of the `P` and `Q` blocks (`k₂ × k₁`): the forward
+    /// solver's `w_d G Fᵀ` and the transposed reverse one.
     r: Mat<f64>,
+    rq: Mat<f64>,
     /// `b = −(β + γλ₂ᵢλ₁ⱼ)`: the `P`–`Q` pairing.
     b: Mat<f64>,
     /// `a + b = αD + γλ₂ᵢ(λ₂ᵢ − λ₁ⱼ)` with `a = αD + β + γλ₂ᵢ²` the
@@ -124,7 +116,9 @@ pub struct AdjointSystem {
     /// `UᵀΛU`.
     lh1: Mat<f64>,
     lh2: Mat<f64>,
+    /// `α` of the `P` (forward) and `Q` (reverse) blocks.
     alpha: f64,
+    alpha_q: f64,
     beta: f64,
     gamma: f64,
     /// Inverse 2 × 2 blocks of the preconditioner (`k₂ × k₁` each):
@@ -179,51 +173,65 @@ struct Work {
     u: Mat<f64>,
 }
 
-impl AdjointSystem {
-    /// Assembles the system for `data` with effective weights `eff`.
+impl PcgSystem {
+    /// Assembles the system for `problem` with the coupling `coupling`.
     ///
     /// # Errors
-    /// [`CoupledError::Singular`] if a symmetric eigendecomposition of the
-    /// preconditioner fails (only possible for non-finite data, which
-    /// [`PairData::new`] rejects).
+    /// [`CoupledError::Unsupported`] if the problem is not
+    /// [structured](CoupledProblem::is_structured);
+    /// [`CoupledError::InvalidWeight`]; [`CoupledError::Singular`] if a
+    /// symmetric eigendecomposition of the preconditioner fails (only
+    /// possible for non-finite data).
     ///
     /// # Performance
-    /// O(k²·d + k₁³ + k₂³ + k₁k₂(k₁ + k₂)): two symmetric EVDs and a few
-    /// GEMMs.
-    pub fn new(data: &PairData<'_>, eff: &Effective) -> Result<Self, CoupledError> {
-        let (k1, k2) = (data.k1(), data.k2());
-        let w = eff.weights;
-        let (l1, l2) = (&eff.lambda_1, &eff.lambda_2);
-        let mut m1 = Mat::<f64>::zeros(k1, k1);
-        let mut m2 = Mat::<f64>::zeros(k2, k2);
-        let mut r = Mat::<f64>::zeros(k2, k1);
-        gemm(m1.as_mut(), data.f, data.f.transpose());
-        gemm(m2.as_mut(), data.g, data.g.transpose());
-        gemm(r.as_mut(), data.g, data.f.transpose());
+    /// O(k₁³ + k₂³ + k₁k₂(k₁ + k₂)): two symmetric EVDs and a few GEMMs.
+    pub fn new(problem: &CoupledProblem, coupling: &Coupling) -> Result<Self, CoupledError> {
+        coupling.validate()?;
+        if !problem.is_structured() {
+            return Err(CoupledError::Unsupported {
+                what: "the CG backend needs a problem without operator terms or fixed entries (use the dense backend)",
+            });
+        }
+        let (opf, opr) = (
+            problem.forward.normal_operator(),
+            problem.reverse.normal_operator(),
+        );
+        let (k1, k2) = (problem.k_x(), problem.k_y());
+        let (l1, l2) = (&problem.nu, &problem.mu);
+        let c2 = problem.lap_over_coupling * problem.lap_over_coupling;
+        let alpha = opf.laplacian_spectra().2 * c2;
+        let alpha_q = opr.laplacian_spectra().2 * c2;
+        let (beta, gamma) = (coupling.beta, coupling.gamma);
+        let (rho_p, rho_q) = problem.rho;
+        let m1 = opf.weighted_fft().to_owned();
+        let m2 = opr.weighted_fft().to_owned();
+        let r = opf.rhs().to_owned();
+        let rq = opr.rhs().transpose().to_owned();
         let d = commutator_weights(l1, l2);
-        let b = Mat::from_fn(k2, k1, |i, j| -(w.beta + w.gamma * l2[i] * l1[j]));
+        let b = Mat::from_fn(k2, k1, |i, j| -(beta + gamma * l2[i] * l1[j]));
         let apb = Mat::from_fn(k2, k1, |i, j| {
-            w.alpha * d[(i, j)] + w.gamma * l2[i] * (l2[i] - l1[j])
+            alpha * d[(i, j)] + gamma * l2[i] * (l2[i] - l1[j]) + rho_p
         });
         let cpb = Mat::from_fn(k2, k1, |i, j| {
-            w.alpha * d[(i, j)] + w.gamma * l1[j] * (l1[j] - l2[i])
+            alpha_q * d[(i, j)] + gamma * l1[j] * (l1[j] - l2[i]) + rho_q
         });
 
-        let u1 = rotation_basis(&m1, l1, w.alpha)?;
-        let u2 = rotation_basis(&m2, l2, w.alpha)?;
+        let u1 = rotation_basis(&m1, l1, alpha)?;
+        let u2 = rotation_basis(&m2, l2, alpha_q)?;
         let sq = |l: &[f64], s: f64, o: f64| l.iter().map(|x| o + s * x * x).collect::<Vec<_>>();
-        let rotate_sym = |u: &Mat<f64>, m: &Mat<f64>, l: &[f64]| {
-            // Uᵀ(M + αΛ²)U
+        let rotate_sym = |u: &Mat<f64>, m: &Mat<f64>, l: &[f64], a: f64| {
+            // Uᵀ(M + aΛ²)U
             let mut mu = Mat::<f64>::zeros(m.nrows(), u.ncols());
             gemm(mu.as_mut(), m.as_ref(), u.as_ref());
             let mut out = Mat::<f64>::zeros(u.ncols(), u.ncols());
             gemm(out.as_mut(), u.transpose(), mu.as_ref());
-            out + congruence_diag(u, &sq(l, w.alpha, 0.0))
+            out + congruence_diag(u, &sq(l, a, 0.0))
         };
-        let ah1 = rotate_sym(&u1, &m1, l1);
-        let ah2 = rotate_sym(&u2, &m2, l2);
-        let bh1 = congruence_diag(&u1, &sq(l1, w.alpha + w.gamma, w.beta));
-        let bh2 = congruence_diag(&u2, &sq(l2, w.alpha + w.gamma, w.beta));
+        // P block: B₂ P + P A₁ (forward α); Q block: A₂ Q + Q B₁ (reverse α).
+        let ah1 = rotate_sym(&u1, &m1, l1, alpha);
+        let ah2 = rotate_sym(&u2, &m2, l2, alpha_q);
+        let bh1 = congruence_diag(&u1, &sq(l1, alpha_q + gamma, beta + rho_q));
+        let bh2 = congruence_diag(&u2, &sq(l2, alpha + gamma, beta + rho_p));
         let lh1 = congruence_diag(&u1, l1);
         let lh2 = congruence_diag(&u2, l2);
 
@@ -239,9 +247,9 @@ impl AdjointSystem {
         for q in 0..k1 {
             for p in 0..k2 {
                 let ll = lh2[(p, p)] * lh1[(q, q)];
-                let x = (bh2[(p, p)] + ah1[(q, q)] - 2.0 * w.alpha * ll).max(0.0) + ridge;
-                let z = (ah2[(p, p)] + bh1[(q, q)] - 2.0 * w.alpha * ll).max(0.0) + ridge;
-                let y = -w.beta - w.gamma * ll;
+                let x = (bh2[(p, p)] + ah1[(q, q)] - 2.0 * alpha * ll).max(0.0) + ridge;
+                let z = (ah2[(p, p)] + bh1[(q, q)] - 2.0 * alpha_q * ll).max(0.0) + ridge;
+                let y = -beta - gamma * ll;
                 let det = x * z - y * y;
                 if det > 1e-12 * x * z {
                     ipp[(p, q)] = z / det;
@@ -258,6 +266,7 @@ impl AdjointSystem {
             m1,
             m2,
             r,
+            rq,
             b,
             apb,
             cpb,
@@ -269,9 +278,10 @@ impl AdjointSystem {
             bh2,
             lh1,
             lh2,
-            alpha: w.alpha,
-            beta: w.beta,
-            gamma: w.gamma,
+            alpha,
+            alpha_q,
+            beta,
+            gamma,
             ipp,
             iqq,
             ipq,
@@ -299,9 +309,15 @@ impl AdjointSystem {
         (ap, aq)
     }
 
-    /// The right-hand side `R = G Fᵀ` (same for both blocks).
-    pub fn rhs(&self) -> MatRef<'_, f64> {
-        self.r.as_ref()
+    /// The right-hand sides `(R_P, R_Q)` of the two blocks (`k₂ × k₁`
+    /// each; `w_d G Fᵀ` for both when `F`, `G` carry the same weight).
+    pub fn rhs(&self) -> (MatRef<'_, f64>, MatRef<'_, f64>) {
+        (self.r.as_ref(), self.rq.as_ref())
+    }
+
+    /// `‖(R_P, R_Q)‖`.
+    fn rhs_norm(&self) -> f64 {
+        (self.r.squared_norm_l2() + self.rq.squared_norm_l2()).sqrt()
     }
 
     /// `out = U₂ᵀ x U₁`.
@@ -325,11 +341,12 @@ impl AdjointSystem {
         aq: MatMut<'_, f64>,
         w: &mut Work,
     ) {
-        self.apply_rotated_half(p, q, ap, &self.bh2, &self.ah1, w);
-        self.apply_rotated_half(q, p, aq, &self.ah2, &self.bh1, w);
+        self.apply_rotated_half(p, q, ap, &self.bh2, &self.ah1, self.alpha, w);
+        self.apply_rotated_half(q, p, aq, &self.ah2, &self.bh1, self.alpha_q, w);
     }
 
     /// `out = bl·x + x·ar − βy + Λ̂₂(−2αx − γy)Λ̂₁` (4 GEMMs).
+    #[allow(clippy::too_many_arguments)]
     fn apply_rotated_half(
         &self,
         x: MatRef<'_, f64>,
@@ -337,9 +354,10 @@ impl AdjointSystem {
         mut out: MatMut<'_, f64>,
         bl: &Mat<f64>,
         ar: &Mat<f64>,
+        al: f64,
         w: &mut Work,
     ) {
-        let (al, be, ga) = (self.alpha, self.beta, self.gamma);
+        let (be, ga) = (self.beta, self.gamma);
         gemm(out.as_mut(), bl.as_ref(), x);
         matmul(out.as_mut(), Accum::Add, x, ar.as_ref(), 1.0, Par::Seq);
         for j in 0..x.ncols() {
@@ -383,8 +401,8 @@ impl AdjointSystem {
     /// Relative optimality residual `‖𝒜(P,Q) − (R,R)‖ / ‖(R,R)‖`.
     pub fn relative_residual(&self, p: MatRef<'_, f64>, q: MatRef<'_, f64>) -> f64 {
         let (ap, aq) = self.apply(p, q);
-        let num = ((&ap - &self.r).norm_l2().powi(2) + (&aq - &self.r).norm_l2().powi(2)).sqrt();
-        let den = 2f64.sqrt() * self.r.norm_l2();
+        let num = ((&ap - &self.r).norm_l2().powi(2) + (&aq - &self.rq).norm_l2().powi(2)).sqrt();
+        let den = self.rhs_norm();
         if den > 0.0 {
             num / den
         } else {
@@ -393,7 +411,8 @@ impl AdjointSystem {
     }
 
     /// Preconditioned CG from a zero start to relative residual `tol`;
-    /// returns `P = C₁₂`, `Q = C₂₁ᵀ` (both `k₂ × k₁`), the total number of
+    /// returns `P = C_{X,Y}`, `Q = C_{Y,X}ᵀ` (both `k_Y × k_X`, solver
+    /// units), the total number of
     /// CG iterations and the recomputed relative residual (above `tol` when
     /// the solve stalled or hit `max_iter` between `tol` and `accept_tol`:
     /// the caller reports it as not converged).
@@ -422,13 +441,13 @@ impl AdjointSystem {
     ) -> Result<(Mat<f64>, Mat<f64>, usize, f64), CoupledError> {
         let (k2, k1) = (self.r.nrows(), self.r.ncols());
         let z = || Mat::<f64>::zeros(k2, k1);
-        let bnorm = 2f64.sqrt() * self.r.norm_l2();
+        let bnorm = self.rhs_norm();
         if bnorm == 0.0 {
             return Ok((z(), z(), 0, 0.0));
         }
         let mut w = Work { t: z(), u: z() };
         let (mut p, mut q) = (z(), z());
-        let (mut tp, mut tq) = (self.r.clone(), self.r.clone());
+        let (mut tp, mut tq) = (self.r.clone(), self.rq.clone());
         let (mut dp, mut dq) = (z(), z());
         let mut res = 1.0;
         let mut it = 0;
@@ -441,7 +460,7 @@ impl AdjointSystem {
             q += &dq;
             let (xp, xq) = self.apply(p.as_ref(), q.as_ref());
             tp = &self.r - &xp;
-            tq = &self.r - &xq;
+            tq = &self.rq - &xq;
             let new_res = (tp.norm_l2().powi(2) + tq.norm_l2().powi(2)).sqrt() / bnorm;
             let stalled = new_res.is_nan() || new_res > 0.5 * res || used.2 == 0;
             res = new_res;
@@ -527,69 +546,4 @@ impl AdjointSystem {
         }
         (p, q, it)
     }
-}
-
-/// `E₁ + E₂ + E₃` at `C₁₂` (`k₂ × k₁`), `C₂₁` (`k₁ × k₂`). O(k²·d).
-pub fn adjoint_energy(
-    data: &PairData<'_>,
-    eff: &Effective,
-    c12: MatRef<'_, f64>,
-    c21: MatRef<'_, f64>,
-) -> f64 {
-    let w = eff.weights;
-    let (l1, l2) = (&eff.lambda_1, &eff.lambda_2);
-    let e1 = (c12 * data.f - data.g).norm_l2().powi(2);
-    let e2 = (c21 * data.g - data.f).norm_l2().powi(2);
-    let mut reg = 0.0;
-    for i in 0..data.k2() {
-        for j in 0..data.k1() {
-            let (p, q) = (c12[(i, j)], c21[(j, i)]);
-            let dd = (l2[i] - l1[j]).powi(2);
-            reg += w.alpha * dd * (p * p + q * q)
-                + w.beta * (p - q).powi(2)
-                + w.gamma * (l2[i] * p - q * l1[j]).powi(2);
-        }
-    }
-    e1 + e2 + reg
-}
-
-/// Exact minimiser of `E₁ + E₂ + E₃` (see module docs): returns `C₁₂`
-/// (`k₂ × k₁`), `C₂₁` (`k₁ × k₂`) and [`SolveInfo`]. Guarantees
-/// `‖∇E‖/‖∇E(0)‖ ≤ tol` (recomputed at the returned maps, then
-/// `SolveInfo::converged`); between `tol` and `accept_tol` the maps are
-/// returned with `converged = false`; above both,
-/// [`CoupledError::NotConverged`].
-///
-/// # Errors
-/// See [`AdjointSystem::new`], [`AdjointSystem::solve`].
-///
-/// # Performance
-/// O(k²·d + k₁³ + k₂³) setup + O(k₁k₂(k₁+k₂)) per CG iteration (8 GEMMs),
-/// sequential. Measured 2026-12-13 (`cargo bench -p coupled-solve --bench
-/// coupled_solve`, synthetic, 20 descriptors, load ≈ 6 on 2 cores): scale-free
-/// defaults 46 iterations ≈ 5.5 ms at 60 × 60, 63 iterations ≈ 25 ms at
-/// 100 × 100; paper raw weights 57 / 70 iterations, ≈ 5.9 / 27 ms. On FAUST
-/// WKS descriptors (test `faust_adjoint_iterations`) 250–300 iterations
-/// (≈ 60–70 ms) at 60 × 60 and 300–340 (≈ 95–115 ms) at 100 × 100.
-pub fn solve_adjoint_coupled(
-    data: &PairData<'_>,
-    eff: &Effective,
-    tol: f64,
-    accept_tol: f64,
-    max_iter: usize,
-) -> Result<(Mat<f64>, Mat<f64>, SolveInfo), CoupledError> {
-    let sys = AdjointSystem::new(data, eff)?;
-    let (p, q, iterations, relative_residual) = sys.solve(tol, accept_tol, max_iter)?;
-    let c21 = q.transpose().to_owned();
-    let energy = adjoint_energy(data, eff, p.as_ref(), c21.as_ref());
-    Ok((
-        p,
-        c21,
-        SolveInfo {
-            iterations,
-            relative_residual,
-            energy,
-            converged: relative_residual <= tol,
-        },
-    ))
 }
