@@ -51,6 +51,7 @@
 #![warn(rustdoc::broken_intra_doc_links)]
 
 pub mod convert;
+pub mod descriptors;
 pub mod error;
 pub mod estimate;
 pub mod eval;
