@@ -1,38 +1,33 @@
-//! The heat method for geodesic distance (Crane, Weischedel & Wardetzky 2013).
+//! The heat method for geodesic distance (Crane, Weischedel & Wardetzky 2013),
+//! on `dec-operators`' operators.
 //!
 //! 1. Heat flow: `(A + t W) u = δ_S` with `t = h²`, `h` the mean edge
 //!    length, `δ_S` the indicator of the sources (`W` the PSD cotangent
-//!    stiffness, `A` the lumped mass).
-//! 2. Per face, `X = −∇u / |∇u|` (piecewise-constant unit field).
-//! 3. Poisson: `W φ = −div X` (integrated divergence, the cotan formula),
-//!    with `W` regularised as `W + ε A`, `ε = 1e-10 · tr W / tr A`, which only
+//!    stiffness [`cotan_laplacian`], `A` the [`lumped_mass`]).
+//! 2. Per face, `X = −∇u / |∇u|` (piecewise-constant unit field, `∇u = G u`
+//!    with the [`gradient`](fn@gradient) `G`).
+//! 3. Poisson: `W φ = −Div X` ([`divergence`](fn@divergence) `Div = −Gᵀ D`,
+//!    the integrated divergence — the cotan formula of the paper), with `W`
+//!    regularised as `W + ε A`, `ε = 1e-10 · tr W / tr A`, which only
 //!    moves the constant mode; then `φ` is shifted so that its minimum over
 //!    the sources is 0.
 //!
 //! Boundaries use the natural (Neumann) condition only. Both matrices are
 //! factorised once (sparse LLᵀ with AMD ordering); each query costs two
-//! sparse triangular solve pairs plus O(n_faces).
+//! sparse triangular solve pairs plus two sparse products with 9 non-zeros
+//! per face.
 
 use super::topology::check_sources;
 use crate::error::GeodesicError;
+use dec_operators::assembly::csc_from_triplets;
+use dec_operators::{cotan_laplacian, divergence, face_areas, gradient, lumped_mass};
 use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::sparse::linalg::solvers::Llt;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Mat, Side};
-use mesh_io::mesh::{cross, dot, norm, sub};
+use faer::{Accum, Mat, Par, Side};
+use mesh_io::mesh::{norm, sub};
 use mesh_io::TriMesh;
-
-/// Per-face data for gradient and divergence.
-#[derive(Clone, Debug)]
-struct FaceOps {
-    corners: [u32; 3],
-    /// `∇u = Σ_i u_i grad[i]` (vectors `N × e_i / 2A`).
-    grad: [[f64; 3]; 3],
-    /// Edge vectors `p_{i+1} − p_i` for `i = 0, 1, 2`.
-    edge: [[f64; 3]; 3],
-    /// Cotangent of the angle at each corner.
-    cot: [f64; 3],
-}
 
 /// Heat-method distance solver with both factorisations cached
 /// (geometry-central's `HeatMethodDistanceSolver`).
@@ -50,19 +45,36 @@ pub struct HeatSolver {
     t: f64,
     heat: Llt<usize, f64>,
     poisson: Llt<usize, f64>,
-    faces: Vec<FaceOps>,
+    /// [`gradient`](fn@gradient) `G` (`3·n_faces × n`).
+    grad: SparseColMat<usize, f64>,
+    /// [`divergence`](fn@divergence) `Div = −Gᵀ D` (`n × 3·n_faces`).
+    div: SparseColMat<usize, f64>,
 }
 
-fn cotangents(p: [[f64; 3]; 3]) -> [f64; 3] {
-    let mut out = [0.0; 3];
-    let twice_area = norm(cross(sub(p[1], p[0]), sub(p[2], p[0])));
-    for (i, o) in out.iter_mut().enumerate() {
-        let a = p[i];
-        let b = p[(i + 1) % 3];
-        let c = p[(i + 2) % 3];
-        *o = dot(sub(b, a), sub(c, a)) / twice_area;
+/// `scale_w · W + diag(scale_a · mass)`.
+fn shifted(
+    w: &SparseColMat<usize, f64>,
+    scale_w: f64,
+    mass: &[f64],
+    scale_a: f64,
+) -> SparseColMat<usize, f64> {
+    let n = w.ncols();
+    let mut trip = Vec::with_capacity(w.compute_nnz() + n);
+    for j in 0..n {
+        let rows = w.as_ref().row_idx_of_col_raw(j);
+        let vals = w.as_ref().val_of_col(j);
+        trip.extend(
+            rows.iter()
+                .zip(vals)
+                .map(|(&i, &v)| Triplet::new(i, j, scale_w * v)),
+        );
     }
-    out
+    trip.extend(
+        mass.iter()
+            .enumerate()
+            .map(|(i, &m)| Triplet::new(i, i, scale_a * m)),
+    );
+    csc_from_triplets(n, n, &trip)
 }
 
 impl HeatSolver {
@@ -108,75 +120,45 @@ impl HeatSolver {
                 what: "mesh positions",
             });
         }
-        let mut faces = Vec::with_capacity(mesh.n_faces());
-        let mut mass = vec![0.0; n];
-        let mut trip = Vec::with_capacity(12 * mesh.n_faces());
-        for f in &mesh.faces {
-            if f.iter().any(|&v| v as usize >= n) {
-                return Err(GeodesicError::IndexOutOfRange {
-                    what: "face corner",
-                    index: f.iter().map(|&v| v as usize).max().unwrap_or(0),
-                    bound: n,
-                });
-            }
-            let p = f.map(|v| mesh.positions[v as usize]);
-            let nrm = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-            let twice_area = norm(nrm);
-            if twice_area.is_nan() || twice_area <= 0.0 {
-                return Err(GeodesicError::DegenerateMesh {
-                    reason: "zero-area face (heat method)",
-                });
-            }
-            let unit = nrm.map(|x| x / twice_area);
-            let mut grad = [[0.0; 3]; 3];
-            for (i, g) in grad.iter_mut().enumerate() {
-                // edge opposite corner i, oriented counter-clockwise
-                let e = sub(p[(i + 2) % 3], p[(i + 1) % 3]);
-                *g = cross(unit, e).map(|x| x / twice_area);
-            }
-            let edge = [sub(p[1], p[0]), sub(p[2], p[1]), sub(p[0], p[2])];
-            let cot = cotangents(p);
-            for &v in f {
-                mass[v as usize] += twice_area / 6.0;
-            }
-            for c in 0..3 {
-                let i = f[(c + 1) % 3] as usize;
-                let j = f[(c + 2) % 3] as usize;
-                let w = 0.5 * cot[c];
-                trip.push(Triplet::new(i, j, -w));
-                trip.push(Triplet::new(j, i, -w));
-                trip.push(Triplet::new(i, i, w));
-                trip.push(Triplet::new(j, j, w));
-            }
-            faces.push(FaceOps {
-                corners: *f,
-                grad,
-                edge,
-                cot,
+        if let Some(f) = mesh
+            .faces
+            .iter()
+            .find(|f| f.iter().any(|&v| v as usize >= n))
+        {
+            return Err(GeodesicError::IndexOutOfRange {
+                what: "face corner",
+                index: f.iter().map(|&v| v as usize).max().unwrap_or(0),
+                bound: n,
             });
         }
-        let trace_w: f64 = trip.iter().filter(|t| t.row == t.col).map(|t| t.val).sum();
+        // dec-operators gives degenerate faces zero weight, area and
+        // gradient; the heat method refuses them instead (below this
+        // threshold, or non-finite, `triangle_hat_gradients` returns zeros).
+        if face_areas(mesh)
+            .iter()
+            .any(|&a| !(2.0 * a > f64::MIN_POSITIVE && a.is_finite()))
+        {
+            return Err(GeodesicError::DegenerateMesh {
+                reason: "zero-area face (heat method)",
+            });
+        }
+        let w = cotan_laplacian(mesh);
+        let mass = lumped_mass(mesh);
+        let trace_w: f64 = (0..n)
+            .map(|j| {
+                let rows = w.as_ref().row_idx_of_col_raw(j);
+                let vals = w.as_ref().val_of_col(j);
+                rows.iter()
+                    .zip(vals)
+                    .filter(|(&i, _)| i == j)
+                    .map(|(_, &v)| v)
+                    .sum::<f64>()
+            })
+            .sum();
         let trace_a: f64 = mass.iter().sum();
         let eps = 1e-10 * trace_w.abs() / trace_a;
-        let assemble =
-            |scale_w: f64, scale_a: f64| -> Result<SparseColMat<usize, f64>, GeodesicError> {
-                let mut tr: Vec<Triplet<usize, usize, f64>> = trip
-                    .iter()
-                    .map(|e| Triplet::new(e.row, e.col, scale_w * e.val))
-                    .collect();
-                tr.extend(
-                    mass.iter()
-                        .enumerate()
-                        .map(|(i, &m)| Triplet::new(i, i, scale_a * m)),
-                );
-                SparseColMat::try_new_from_triplets(n, n, &tr).map_err(|_| {
-                    GeodesicError::DegenerateMesh {
-                        reason: "sparse assembly failed",
-                    }
-                })
-            };
-        let heat_mat = assemble(t, 1.0)?;
-        let poisson_mat = assemble(1.0, eps)?;
+        let heat_mat = shifted(&w, t, &mass, 1.0);
+        let poisson_mat = shifted(&w, 1.0, &mass, eps);
         let heat =
             heat_mat
                 .sp_cholesky(Side::Lower)
@@ -193,7 +175,8 @@ impl HeatSolver {
             t,
             heat,
             poisson,
-            faces,
+            grad: gradient(mesh),
+            div: divergence(mesh),
         })
     }
 
@@ -219,31 +202,34 @@ impl HeatSolver {
             u[(s as usize, 0)] = 1.0;
         }
         self.heat.solve_in_place(u.as_mut());
-        let mut div = Mat::<f64>::zeros(self.n, 1);
-        for f in &self.faces {
-            let c = f.corners.map(|v| v as usize);
-            let mut g = [0.0; 3];
-            for i in 0..3 {
-                let ui = u[(c[i], 0)];
-                for (gk, dk) in g.iter_mut().zip(&f.grad[i]) {
-                    *gk += ui * dk;
-                }
-            }
+        // X = −∇u / |∇u| per face (faces with ∇u = 0 or non-finite: X = 0)
+        let mut x = Mat::<f64>::zeros(self.grad.nrows(), 1);
+        sparse_dense_matmul(
+            x.as_mut(),
+            Accum::Replace,
+            self.grad.as_ref(),
+            u.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        for f in 0..x.nrows() / 3 {
+            let g = [x[(3 * f, 0)], x[(3 * f + 1, 0)], x[(3 * f + 2, 0)]];
             let gn = norm(g);
-            if gn.is_nan() || gn <= 0.0 || !gn.is_finite() {
-                continue;
-            }
-            let x = g.map(|v| -v / gn);
-            for i in 0..3 {
-                // e1 = p_{i+1} − p_i (opposite corner i+2), e2 = p_{i+2} − p_i
-                // (opposite corner i+1)
-                let e1 = f.edge[i];
-                let e2 = f.edge[(i + 2) % 3].map(|v| -v);
-                let val = 0.5 * (f.cot[(i + 2) % 3] * dot(e1, x) + f.cot[(i + 1) % 3] * dot(e2, x));
-                div[(c[i], 0)] += val;
+            let ok = gn.is_finite() && gn > 0.0;
+            for (d, gd) in g.iter().enumerate() {
+                x[(3 * f + d, 0)] = if ok { -gd / gn } else { 0.0 };
             }
         }
-        // W φ = −div X
+        let mut div = Mat::<f64>::zeros(self.n, 1);
+        sparse_dense_matmul(
+            div.as_mut(),
+            Accum::Replace,
+            self.div.as_ref(),
+            x.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        // W φ = −Div X
         for i in 0..self.n {
             div[(i, 0)] = -div[(i, 0)];
         }

@@ -78,3 +78,26 @@ fn heat_rejects_bad_sources() {
     assert!(s.distance(&[1000]).is_err());
     assert!(HeatSolver::with_time(&mesh, -1.0).is_err());
 }
+
+#[test]
+fn heat_rejects_degenerate_and_malformed_meshes() {
+    use geodesic::GeodesicError;
+    // dec-operators gives a zero-area face zero weight and area; the heat
+    // method must refuse it rather than factorise a singular system.
+    let mut mesh = mesh_gen::grid(3, 3, 1.0, 1.0);
+    let (a, b) = (mesh.positions[0], mesh.positions[1]);
+    mesh.positions
+        .push([0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.0]);
+    let mid = (mesh.positions.len() - 1) as u32;
+    mesh.faces.push([0, 1, mid]);
+    assert!(matches!(
+        HeatSolver::new(&mesh),
+        Err(GeodesicError::DegenerateMesh { .. })
+    ));
+    let mut bad = mesh_gen::grid(3, 3, 1.0, 1.0);
+    bad.faces.push([0, 1, 999]);
+    assert!(matches!(
+        HeatSolver::with_time(&bad, 0.01),
+        Err(GeodesicError::IndexOutOfRange { index: 999, .. })
+    ));
+}
