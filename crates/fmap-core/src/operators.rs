@@ -4,8 +4,10 @@
 //! All are `k × k` matrices acting on spectral coefficients of one shape.
 
 use crate::error::FmapError;
-use faer::{Mat, MatRef};
-use mesh_io::mesh::{cross, dot, norm, sub};
+use dec_operators::{face_areas, face_normals, gradient, triangle_hat_gradients};
+use faer::sparse::linalg::matmul::sparse_dense_matmul;
+use faer::{Accum, Mat, MatRef, Par};
+use mesh_io::mesh::{cross, dot, norm};
 use mesh_io::TriMesh;
 use spectral_basis::LbBasis;
 
@@ -50,52 +52,50 @@ pub fn multiplication_operator(
     Ok(phi.transpose() * weighted)
 }
 
-/// Per-face unit normals and areas; errors on zero-area faces.
-fn face_frames(mesh: &TriMesh) -> Result<Vec<([f64; 3], f64)>, FmapError> {
-    mesh.faces
+/// Per-face unit normals and areas (`dec-operators`' [`face_normals`],
+/// [`face_areas`]); errors on degenerate faces (those to which
+/// [`triangle_hat_gradients`] gives zero gradients).
+fn face_frames(mesh: &TriMesh) -> Result<(Vec<[f64; 3]>, Vec<f64>), FmapError> {
+    let areas = face_areas(mesh);
+    if areas
         .iter()
-        .map(|f| {
-            let p = f.map(|v| mesh.positions[v as usize]);
-            let nn = cross(sub(p[1], p[0]), sub(p[2], p[0]));
-            let l = norm(nn);
-            if l.is_nan() || l <= 0.0 {
-                return Err(FmapError::DegenerateMesh {
-                    reason: "zero-area face",
-                });
-            }
-            Ok((nn.map(|x| x / l), 0.5 * l))
-        })
-        .collect()
+        .any(|&a| !(2.0 * a > f64::MIN_POSITIVE && a.is_finite()))
+    {
+        return Err(FmapError::DegenerateMesh {
+            reason: "zero-area face",
+        });
+    }
+    Ok((face_normals(mesh), areas))
 }
 
-/// Per-face gradient of a per-vertex function (piecewise linear):
-/// `∇f = Σ_i f_i (n × e_i) / (2 A_f)`, `e_i` the edge opposite vertex `i`
-/// (counter-clockwise). Returns `n_faces` vectors.
-///
-/// (Private to this crate: `dec-operators` has no gradient yet.)
+/// Per-face gradient of a per-vertex function (piecewise linear): the
+/// `n_faces` blocks `(G f)[3t..3t + 3]` of `dec-operators`' [`gradient`] `G`,
+/// i.e. `∇f|_t = Σ_i f_i (n × e_i) / (2 A_t)`, `e_i` the edge opposite
+/// vertex `i` (counter-clockwise).
 ///
 /// # Errors
 /// [`FmapError::DegenerateMesh`] on a zero-area face.
+///
+/// # Panics
+/// If `f.len() != mesh.n_vertices()`.
+///
+/// # Performance
+/// O(n_faces): assembles `G` (9 non-zeros per face) and applies it once.
 pub fn face_gradients(mesh: &TriMesh, f: &[f64]) -> Result<Vec<[f64; 3]>, FmapError> {
     assert_eq!(f.len(), mesh.n_vertices());
-    let frames = face_frames(mesh)?;
-    Ok(mesh
-        .faces
-        .iter()
-        .zip(&frames)
-        .map(|(fc, (n, a))| {
-            let p = fc.map(|v| mesh.positions[v as usize]);
-            let mut g = [0.0; 3];
-            for i in 0..3 {
-                let e = sub(p[(i + 2) % 3], p[(i + 1) % 3]);
-                let r = cross(*n, e);
-                let fi = f[fc[i] as usize];
-                for c in 0..3 {
-                    g[c] += fi * r[c] / (2.0 * a);
-                }
-            }
-            g
-        })
+    face_frames(mesh)?;
+    let g = gradient(mesh);
+    let mut out = Mat::<f64>::zeros(g.nrows(), 1);
+    sparse_dense_matmul(
+        out.as_mut(),
+        Accum::Replace,
+        g.as_ref(),
+        MatRef::from_column_major_slice(f, f.len(), 1),
+        1.0,
+        Par::Seq,
+    );
+    Ok((0..mesh.n_faces())
+        .map(|t| [out[(3 * t, 0)], out[(3 * t + 1, 0)], out[(3 * t + 2, 0)]])
         .collect())
 }
 
@@ -126,9 +126,15 @@ pub fn orientation_operator(
     sign: OrientationSign,
 ) -> Result<Mat<f64>, FmapError> {
     let phi = basis.truncated(k);
-    let frames = face_frames(mesh)?;
     let grads = face_gradients(mesh, f)?;
-    let wphi = orientation_apply(mesh, &frames, &grads, phi, scaling == GradientScaling::Unit);
+    let (normals, areas) = face_frames(mesh)?;
+    let wphi = orientation_apply(
+        mesh,
+        (&normals, &areas),
+        &grads,
+        phi,
+        scaling == GradientScaling::Unit,
+    );
     let mut op = phi.transpose() * wphi;
     if sign == OrientationSign::Reversing {
         op = -op;
@@ -158,7 +164,7 @@ pub enum OrientationSign {
 
 fn orientation_apply(
     mesh: &TriMesh,
-    frames: &[([f64; 3], f64)],
+    (normals, areas): (&[[f64; 3]], &[f64]),
     grads: &[[f64; 3]],
     phi: MatRef<'_, f64>,
     normalize: bool,
@@ -166,7 +172,7 @@ fn orientation_apply(
     let k = phi.ncols();
     let mut out = Mat::<f64>::zeros(phi.nrows(), k);
     let mut v = vec![0.0; k];
-    for ((fc, (n, _a)), g) in mesh.faces.iter().zip(frames).zip(grads) {
+    for (t, (fc, g)) in mesh.faces.iter().zip(grads).enumerate() {
         let mut gf = *g;
         if normalize {
             let l = norm(gf);
@@ -174,14 +180,12 @@ fn orientation_apply(
                 gf = gf.map(|x| x / l);
             }
         }
-        let r = cross(*n, gf);
-        let p = fc.map(|x| mesh.positions[x as usize]);
+        let r = cross(normals[t], gf);
+        let hat = triangle_hat_gradients(fc.map(|x| mesh.positions[x as usize]));
         v.iter_mut().for_each(|x| *x = 0.0);
-        for i in 0..3 {
-            // Jc_i = (n × e_i)/2 with e_i opposite vertex i.
-            let e = sub(p[(i + 2) % 3], p[(i + 1) % 3]);
-            let jc = cross(*n, e).map(|x| 0.5 * x);
-            let s = dot(jc, r) / 3.0;
+        for (i, hat_i) in hat.iter().enumerate() {
+            // |t| ∇φ_i · (n × ∇f) / 3: the vertex average (weights |t|/3)
+            let s = areas[t] * dot(*hat_i, r) / 3.0;
             let row = fc[i] as usize;
             for (j, vj) in v.iter_mut().enumerate() {
                 *vj += s * phi[(row, j)];
