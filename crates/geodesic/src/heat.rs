@@ -85,6 +85,7 @@ impl HeatSolver {
     /// ([`GeodesicError::DegenerateMesh`]) or a failed factorisation
     /// ([`GeodesicError::NotPositiveDefinite`]).
     pub fn new(mesh: &TriMesh) -> Result<Self, GeodesicError> {
+        check_mesh(mesh)?;
         let mut sum = 0.0;
         let mut cnt = 0usize;
         for f in &mesh.faces {
@@ -109,27 +110,9 @@ impl HeatSolver {
     /// As [`HeatSolver::new`], or `t` not finite and positive.
     pub fn with_time(mesh: &TriMesh, t: f64) -> Result<Self, GeodesicError> {
         let n = mesh.n_vertices();
-        if mesh.n_faces() == 0 || n == 0 {
-            return Err(GeodesicError::Empty { what: "mesh faces" });
-        }
+        check_mesh(mesh)?;
         if !(t.is_finite() && t > 0.0) {
             return Err(GeodesicError::NonFinite { what: "heat time" });
-        }
-        if mesh.positions.iter().flatten().any(|x| !x.is_finite()) {
-            return Err(GeodesicError::NonFinite {
-                what: "mesh positions",
-            });
-        }
-        if let Some(f) = mesh
-            .faces
-            .iter()
-            .find(|f| f.iter().any(|&v| v as usize >= n))
-        {
-            return Err(GeodesicError::IndexOutOfRange {
-                what: "face corner",
-                index: f.iter().map(|&v| v as usize).max().unwrap_or(0),
-                bound: n,
-            });
         }
         // dec-operators gives degenerate faces zero weight, area and
         // gradient; the heat method refuses them instead (below this
@@ -250,4 +233,30 @@ impl HeatSolver {
 /// As [`HeatSolver::new`] and [`HeatSolver::distance`].
 pub fn heat_geodesic_distances(mesh: &TriMesh, sources: &[u32]) -> Result<Vec<f64>, GeodesicError> {
     HeatSolver::new(mesh)?.distance(sources)
+}
+
+/// Non-empty, finite positions, face corners in range: what both
+/// constructors need before reading any position.
+fn check_mesh(mesh: &TriMesh) -> Result<(), GeodesicError> {
+    let n = mesh.n_vertices();
+    if mesh.n_faces() == 0 || n == 0 {
+        return Err(GeodesicError::Empty { what: "mesh faces" });
+    }
+    if mesh.positions.iter().flatten().any(|x| !x.is_finite()) {
+        return Err(GeodesicError::NonFinite {
+            what: "mesh positions",
+        });
+    }
+    if let Some(f) = mesh
+        .faces
+        .iter()
+        .find(|f| f.iter().any(|&v| v as usize >= n))
+    {
+        return Err(GeodesicError::IndexOutOfRange {
+            what: "face corner",
+            index: f.iter().map(|&v| v as usize).max().unwrap_or(0),
+            bound: n,
+        });
+    }
+    Ok(())
 }

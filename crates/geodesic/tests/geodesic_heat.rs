@@ -100,4 +100,10 @@ fn heat_rejects_degenerate_and_malformed_meshes() {
         HeatSolver::with_time(&bad, 0.01),
         Err(GeodesicError::IndexOutOfRange { index: 999, .. })
     ));
+    // `new` reads edge lengths first: it must check the corners too (it
+    // panicked on them before)
+    assert!(matches!(
+        HeatSolver::new(&bad),
+        Err(GeodesicError::IndexOutOfRange { index: 999, .. })
+    ));
 }
