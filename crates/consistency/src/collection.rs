@@ -293,7 +293,8 @@ pub(crate) fn least_squares_map(
     let g = a.transpose() * &a;
     let g = Mat::from_fn(m, m, |p, q| 0.5 * (g[(p, q)] + g[(q, p)]));
     let rhs = a.transpose() * &b;
-    let (vals, vecs) = crate::highlight::sym_eig(&g).map_err(|_| FitFailure::Eigen)?;
+    let (vals, vecs) =
+        dec_operators::sym_eig(g.as_ref(), faer::Par::Seq).ok_or(FitFailure::Eigen)?;
     let (lo, hi) = (vals[0], vals[m - 1]);
     let condition = if lo > 0.0 { hi / lo } else { f64::INFINITY };
     if condition.is_nan() || condition > max_condition {

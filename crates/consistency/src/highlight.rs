@@ -4,7 +4,8 @@
 use crate::collection::ShapeCollection;
 use crate::quadratic::{adjoint_table, consistency_form, InnerProduct};
 use crate::ConsistencyError;
-use faer::Mat;
+use dec_operators::sym_eig;
+use faer::{Mat, Par};
 
 /// How the ε threshold of Algorithm 1 step (2) is chosen.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -130,12 +131,6 @@ impl Highlights {
     }
 }
 
-/// Eigen-decomposition of a symmetric matrix (ascending values,
-/// orthonormal vectors as columns): [`spectral_basis::sym_eig`], sequential.
-pub(crate) fn sym_eig(q: &Mat<f64>) -> Result<(Vec<f64>, Mat<f64>), ConsistencyError> {
-    spectral_basis::sym_eig(q.as_ref(), faer::Par::Seq).ok_or(ConsistencyError::EigenFailed)
-}
-
 /// Chooses the subspace dimension `k` from the ascending spectrum `mu` of
 /// `W^C` (`n·m` values) by `rule`, for `n` shapes and basis size `m`.
 /// Returns `(k, ε)` with `1 ≤ k ≤ mu.len()`. Cost O(m).
@@ -223,7 +218,7 @@ pub fn highlight_deformations(
             .collect()
     };
     let wc = consistency_form(&crop(&col.maps), m);
-    let (mu, vecs) = sym_eig(&wc)?;
+    let (mu, vecs) = sym_eig(wc.as_ref(), Par::Seq).ok_or(ConsistencyError::EigenFailed)?;
     let (k, epsilon) = choose_epsilon(&mu, n, m, opts.epsilon);
     let f = vecs.as_ref().subcols(0, k).to_owned();
     let evals: Vec<&[f64]> = (0..n).map(|i| col.eigenvalues(i)).collect();
@@ -231,7 +226,7 @@ pub fn highlight_deformations(
     let vx = consistency_form(&x, m);
     let reduced = f.transpose() * &vx * &f;
     let reduced = Mat::from_fn(k, k, |a, b| 0.5 * (reduced[(a, b)] + reduced[(b, a)]));
-    let (s, b) = sym_eig(&reduced)?;
+    let (s, b) = sym_eig(reduced.as_ref(), Par::Seq).ok_or(ConsistencyError::EigenFailed)?;
     let n_out = opts.n_functions.min(k);
     let mut scores = s.clone();
     scores.reverse();

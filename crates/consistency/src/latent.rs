@@ -1,9 +1,10 @@
 //! A consistent latent basis for the collection (\[WHG13\], \[HWG14\]).
 
 use crate::collection::ShapeCollection;
-use crate::highlight::sym_eig;
 use crate::quadratic::consistency_form;
 use crate::ConsistencyError;
+use dec_operators::sym_eig;
+use faer::Par;
 
 /// Latent functions: `(inconsistencies, coefficients[t][shape][r])`.
 pub type LatentFunctions = (Vec<f64>, Vec<Vec<Vec<f64>>>);
@@ -19,7 +20,8 @@ pub type LatentFunctions = (Vec<f64>, Vec<Vec<Vec<f64>>>);
 pub fn latent_basis(col: &ShapeCollection, k: usize) -> Result<LatentFunctions, ConsistencyError> {
     let m = col.m;
     let n = col.len();
-    let (mu, v) = sym_eig(&consistency_form(&col.maps, m))?;
+    let (mu, v) = sym_eig(consistency_form(&col.maps, m).as_ref(), Par::Seq)
+        .ok_or(ConsistencyError::EigenFailed)?;
     let k = k.min(n * m);
     let funcs = (0..k)
         .map(|t| {

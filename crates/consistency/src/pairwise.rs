@@ -2,10 +2,10 @@
 //! operators (\[ROA*13\], \[OBCCG13\]).
 
 use crate::collection::ShapeCollection;
-use crate::highlight::sym_eig;
 use crate::quadratic::InnerProduct;
 use crate::ConsistencyError;
-use faer::Mat;
+use dec_operators::sym_eig;
+use faer::{Mat, Par};
 
 /// Highlight functions of one shape difference operator on its base shape.
 #[derive(Clone, Debug)]
@@ -63,7 +63,7 @@ pub fn shape_difference_modes(
         }
     };
     let sym = Mat::from_fn(m, m, |a, b| 0.5 * (sym[(a, b)] + sym[(b, a)]));
-    let (vals, vecs) = sym_eig(&sym)?;
+    let (vals, vecs) = sym_eig(sym.as_ref(), Par::Seq).ok_or(ConsistencyError::EigenFailed)?;
     let mut eigenvalues = Vec::with_capacity(m);
     let mut coefficients = Vec::with_capacity(m);
     for t in (0..m).rev() {

@@ -13,9 +13,10 @@
 //! it is the adjoint of `C_{N,M}`, so for a bijection `X^A_{M,N} = C_{N,M}ᵀ`
 //! in LB bases.
 
-use crate::dense::{mul_seq, sym_evd_seq};
+use crate::dense::mul_seq;
 use crate::error::PointwiseError;
-use faer::Mat;
+use dec_operators::sym_eig;
+use faer::{Mat, Par};
 use fmap_core::FunctionalMap;
 use spectral_basis::LbBasis;
 
@@ -57,7 +58,9 @@ pub fn estimate_adjoint(
     let kappa = adjoint::kappa(c_mn, basis_m, basis_n)?;
     let mk = adjoint::multiplication_operator(basis_m, &kappa, k_m)?;
     let mk = Mat::<f64>::from_fn(k_m, k_m, |i, j| 0.5 * (mk[(i, j)] + mk[(j, i)]));
-    let (s, u) = sym_evd_seq(mk.as_ref(), "EVD of M_κ")?;
+    let (s, u) = sym_eig(mk.as_ref(), Par::Seq).ok_or(PointwiseError::Decomposition {
+        what: "EVD of M_κ",
+    })?;
     let amax = s.iter().fold(0.0f64, |a, &b| a.max(b.abs()));
     let amin = s.iter().fold(f64::INFINITY, |a, &b| a.min(b.abs()));
     let rcond = if amax > 0.0 { amin / amax } else { 0.0 };

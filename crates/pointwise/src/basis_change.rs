@@ -7,9 +7,10 @@
 //! `eᵀ Δ_N e = diag(μ)` (μ ascending). Coefficients transform as
 //! `c̃ = e⁻¹ c`, hence `C̃_{M,N} = e⁻¹ C_{M,N}`.
 
-use crate::dense::{mul_seq, sym_evd_seq};
+use crate::dense::mul_seq;
 use crate::error::{check_finite, PointwiseError};
-use faer::{Mat, MatRef};
+use dec_operators::sym_eig;
+use faer::{Mat, MatRef, Par};
 
 /// Parameters of [`basis_change`].
 #[derive(Clone, Debug, PartialEq)]
@@ -100,7 +101,8 @@ pub fn basis_change(
         return Err(PointwiseError::NonFinite { what: "Δ_N" });
     }
     let h_sym = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (h_tilde[(i, j)] + h_tilde[(j, i)]));
-    let (lam_h, u) = sym_evd_seq(h_sym.as_ref(), "EVD of H̃")?;
+    let (lam_h, u) = sym_eig(h_sym.as_ref(), Par::Seq)
+        .ok_or(PointwiseError::Decomposition { what: "EVD of H̃" })?;
     let lambda_max = lam_h[k - 1];
     if lambda_max.is_nan() || lambda_max <= 0.0 {
         return Err(PointwiseError::NotPositiveDefinite {
@@ -126,7 +128,9 @@ pub fn basis_change(
     let d_r = Mat::<f64>::from_fn(k, k, |i, j| delta_n[i] * r_inv[(i, j)]);
     let s = mul_seq(r_inv.transpose(), d_r.as_ref());
     let s = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (s[(i, j)] + s[(j, i)]));
-    let (mu, mut q) = sym_evd_seq(s.as_ref(), "EVD of H_ε^{-1/2} Δ_N H_ε^{-1/2}")?;
+    let (mu, mut q) = sym_eig(s.as_ref(), Par::Seq).ok_or(PointwiseError::Decomposition {
+        what: "EVD of H_ε^{-1/2} Δ_N H_ε^{-1/2}",
+    })?;
     // e = U Λ^{-1/2} Q.
     let mut e = mul_seq(r_inv.as_ref(), q.as_ref());
     // Sign rule on e (and consistently on Q).

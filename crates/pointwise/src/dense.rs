@@ -4,9 +4,9 @@
 //! global parallelism setting; on this project's shared 2-core machines the
 //! resulting rayon oversubscription made a `60 × 60` EVD take tens of
 //! milliseconds. Everything here runs with the `Par` it is given (the
-//! `k × k` kernels always sequentially).
+//! `k × k` kernels always sequentially); the symmetric EVD is the
+//! workspace's one, [`dec_operators::sym_eig`], called with `Par::Seq`.
 
-use crate::error::PointwiseError;
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatRef, Par};
 
@@ -20,16 +20,6 @@ pub(crate) fn mul(a: MatRef<'_, f64>, b: MatRef<'_, f64>, par: Par) -> Mat<f64> 
 /// `a · b`, sequential (for the small `k × k` products).
 pub(crate) fn mul_seq(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Mat<f64> {
     mul(a, b, Par::Seq)
-}
-
-/// Sequential symmetric EVD of the lower triangle of `a` (`k × k`):
-/// eigenvalues ascending and the orthonormal eigenvectors as columns
-/// ([`spectral_basis::sym_eig`] with `Par::Seq`).
-pub(crate) fn sym_evd_seq(
-    a: MatRef<'_, f64>,
-    what: &'static str,
-) -> Result<(Vec<f64>, Mat<f64>), PointwiseError> {
-    spectral_basis::sym_eig(a, Par::Seq).ok_or(PointwiseError::Decomposition { what })
 }
 
 /// Sequential Cholesky factor `L` (lower, `a = L Lᵀ`) of a symmetric
@@ -70,7 +60,7 @@ mod tests {
         let a = mul_seq(b.as_ref(), b.transpose());
         let l = cholesky_seq(a.as_ref()).unwrap();
         assert!((mul_seq(l.as_ref(), l.transpose()) - &a).norm_l2() < 1e-12 * a.norm_l2());
-        let (lam, u) = sym_evd_seq(a.as_ref(), "test").unwrap();
+        let (lam, u) = dec_operators::sym_eig(a.as_ref(), Par::Seq).unwrap();
         assert!(lam.windows(2).all(|w| w[0] <= w[1]));
         let us = Mat::<f64>::from_fn(5, 5, |i, j| u[(i, j)] * lam[j]);
         assert!((mul_seq(us.as_ref(), u.transpose()) - &a).norm_l2() < 1e-12 * a.norm_l2());

@@ -19,9 +19,10 @@
 //! `r(H) = L‖H − Π(H − G(H)/L)‖_F / max(‖B‖_F, 1e-300)` is `≤ tol`; `r = 0`
 //! iff `H` is optimal (`H ⪰ 0`, `G ⪰ 0`, `HG = 0`).
 
-use crate::dense::{mul_seq, sym_evd_seq};
+use crate::dense::mul_seq;
 use crate::error::{check_finite, PointwiseError};
-use faer::{Mat, MatRef};
+use dec_operators::sym_eig;
+use faer::{Mat, MatRef, Par};
 
 /// Parameters of [`fit_psd`].
 #[derive(Clone, Debug, PartialEq)]
@@ -61,11 +62,15 @@ pub struct PsdFitInfo {
     pub unconstrained_min_eig: f64,
 }
 
-/// Symmetric EVD `(eigenvalues ascending, U)`.
-fn sym_evd(a: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>), PointwiseError> {
+/// The error of a failed EVD in this module.
+const EVD_FAILED: PointwiseError = PointwiseError::Decomposition {
+    what: "symmetric EVD (PSD fit)",
+};
+
+/// `½(a + aᵀ)`, the matrix every EVD of this module decomposes.
+fn symmetric_part(a: MatRef<'_, f64>) -> Mat<f64> {
     let k = a.nrows();
-    let s = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]));
-    sym_evd_seq(s.as_ref(), "symmetric EVD (PSD fit)")
+    Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (a[(i, j)] + a[(j, i)]))
 }
 
 /// `U diag(f(λ)) Uᵀ`.
@@ -77,7 +82,7 @@ fn recompose(u: &Mat<f64>, lam: &[f64]) -> Mat<f64> {
 
 /// Projection onto the PSD cone in Frobenius norm.
 pub fn project_psd(a: MatRef<'_, f64>) -> Result<Mat<f64>, PointwiseError> {
-    let (lam, u) = sym_evd(a)?;
+    let (lam, u) = sym_eig(symmetric_part(a).as_ref(), Par::Seq).ok_or(EVD_FAILED)?;
     let lp: Vec<f64> = lam.iter().map(|&l| l.max(0.0)).collect();
     Ok(recompose(&u, &lp))
 }
@@ -98,7 +103,7 @@ pub fn fit_symmetric_unconstrained(
 
 fn lyapunov_solve(s: &Mat<f64>, b: &Mat<f64>) -> Result<Mat<f64>, PointwiseError> {
     let k = s.nrows();
-    let (sig, u) = sym_evd(s.as_ref())?;
+    let (sig, u) = sym_eig(symmetric_part(s.as_ref()).as_ref(), Par::Seq).ok_or(EVD_FAILED)?;
     let smax = sig.last().copied().unwrap_or(0.0).max(0.0);
     let bp = mul_seq(mul_seq(u.transpose(), b.as_ref()).as_ref(), u.as_ref());
     let hp = Mat::<f64>::from_fn(k, k, |i, j| {
@@ -191,10 +196,20 @@ pub fn fit_psd(
 ) -> Result<(Mat<f64>, PsdFitInfo), PointwiseError> {
     check_inputs(x, c)?;
     let (s, b) = normal_terms(x, c);
-    let lip = sym_evd(s.as_ref())?.0.last().copied().unwrap_or(0.0);
+    let lip = sym_eig(symmetric_part(s.as_ref()).as_ref(), Par::Seq)
+        .ok_or(EVD_FAILED)?
+        .0
+        .last()
+        .copied()
+        .unwrap_or(0.0);
     let bnorm = frob(&b).max(1e-300);
     let h_unc = lyapunov_solve(&s, &b)?;
-    let unconstrained_min_eig = sym_evd(h_unc.as_ref())?.0.first().copied().unwrap_or(0.0);
+    let unconstrained_min_eig = sym_eig(symmetric_part(h_unc.as_ref()).as_ref(), Par::Seq)
+        .ok_or(EVD_FAILED)?
+        .0
+        .first()
+        .copied()
+        .unwrap_or(0.0);
     let mut h = project_psd(h_unc.as_ref())?;
     if lip.is_nan() || lip <= 0.0 {
         // C = 0: every H is optimal; H = 0 is the minimum-norm one.
