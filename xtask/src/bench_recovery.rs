@@ -10,8 +10,9 @@
 //!   `60 × 60` maps and 40 columns.
 //!
 //! Direction: for a pair `(source, target)` the recovered map goes
-//! `source → target`; in the paper's notation `N = source`, `M = target`,
-//! and `C_{M,N} = Φ_Nᵀ A_N Π Φ_M` is built from the ground truth.
+//! `source → target`; in `pointwise`'s grammar `X = target`, `Y = source`
+//! (the paper's M and N), and `C_{X,Y} = Φ_Yᵀ A_Y Π Φ_X` is built from the
+//! ground truth.
 
 use crate::protocol::dataset;
 use crate::protocol::geodesic_cache::CachedGeodesic;
@@ -73,7 +74,7 @@ struct Shape<'a> {
     basis: &'a LbBasis,
 }
 
-/// One pair: `c_mn` from the ground truth, then the three recoveries, each
+/// One pair: `C_{X,Y}` from the ground truth, then the three recoveries, each
 /// evaluated. Returns `(name, result, exact)` per method.
 #[allow(clippy::too_many_arguments)]
 fn recover_pair(
@@ -86,7 +87,7 @@ fn recover_pair(
     solver: &CachedGeodesic,
 ) -> Result<Vec<(String, PairResult, bool)>> {
     let k = args.k;
-    // C_{M,N} with M = target (X), N = source (Y): k × k.
+    // C_{X,Y} with X = target, Y = source: k × k.
     let c: FunctionalMap = match dense_gt {
         Some(t) => pointwise_to_fmap(t, tgt.basis, k, src.basis, k, Par::Seq)?,
         None => {

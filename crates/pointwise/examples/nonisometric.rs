@@ -10,8 +10,8 @@
 //! (units of √area of the target), AUC of the accuracy curve on [0, 0.25],
 //! coverage and wall time per method.
 //!
-//! Direction: M is the shape the map lands on, N the one it starts on;
-//! `C_{M,N}` (`k_N × k_M`) is induced by the ground truth `T : N → M`.
+//! Direction: X is the shape the map lands on, Y the one it starts on;
+//! `C_{X,Y}` (`k_Y × k_X`) is induced by the ground truth `T : Y → X`.
 
 use faer::Par;
 use fmap_core::convert::{pointwise_to_fmap, pointwise_to_fmap_lstsq};
@@ -31,16 +31,16 @@ const K_SEARCH: usize = 40;
 
 struct Pair {
     name: &'static str,
-    m: TriMesh,
-    n: TriMesh,
-    /// Ground truth `(y ∈ N, x ∈ M)`.
+    mesh_x: TriMesh,
+    mesh_y: TriMesh,
+    /// Ground truth `(y ∈ Y, x ∈ X)`.
     gt: Vec<(u32, u32)>,
     dense: bool,
 }
 
 fn load(data: &Path) -> anyhow::Result<Vec<Pair>> {
     let mut pairs = Vec::new();
-    // cat (M, 7207) ← lion (N, 5000): lion2cat line j = cat vertex of lion vertex j.
+    // cat (X, 7207) ← lion (Y, 5000): lion2cat line j = cat vertex of lion vertex j.
     let d = data.join("pyFM_cat_lion");
     let cat = mesh_io::read_mesh(d.join("cat-00.off"))?;
     let lion = mesh_io::read_mesh(d.join("lion-00.off"))?;
@@ -52,50 +52,53 @@ fn load(data: &Path) -> anyhow::Result<Vec<Pair>> {
             .enumerate()
             .map(|(y, &x)| (y as u32, x))
             .collect(),
-        m: cat,
-        n: lion,
+        mesh_x: cat,
+        mesh_y: lion,
         dense: true,
     });
-    // TOSCA gorilla_01 (M) ← man_01 (N): A.vts[k] ↔ B.vts[k].
+    // TOSCA gorilla_01 (X) ← man_01 (Y): A.vts[k] ↔ B.vts[k].
     let d = data.join("TOSCA_nonIso_r/vtx_5k");
-    let m = mesh_io::read_mesh(d.join("8_gorilla_01.off"))?;
-    let n = mesh_io::read_mesh(d.join("8_man_01.off"))?;
-    let a = mesh_io::read_vts(d.join("corres/8_gorilla_01.vts"), Some(m.n_vertices()))?;
-    let b = mesh_io::read_vts(d.join("corres/8_man_01.vts"), Some(n.n_vertices()))?;
+    let mesh_x = mesh_io::read_mesh(d.join("8_gorilla_01.off"))?;
+    let mesh_y = mesh_io::read_mesh(d.join("8_man_01.off"))?;
+    let a = mesh_io::read_vts(d.join("corres/8_gorilla_01.vts"), Some(mesh_x.n_vertices()))?;
+    let b = mesh_io::read_vts(d.join("corres/8_man_01.vts"), Some(mesh_y.n_vertices()))?;
     pairs.push(Pair {
         name: "gorilla_01 <- man_01",
         gt: mesh_io::gt_pairs_from_vts(&a, &b)?,
-        m,
-        n,
+        mesh_x,
+        mesh_y,
         dense: false,
     });
-    // SCAPE mesh052 (M) ← mesh053 (N), both .vts index the 12500-vertex template.
+    // SCAPE mesh052 (X) ← mesh053 (Y), both .vts index the 12500-vertex template.
     let d = data.join("SCAPE_a");
-    let m = mesh_io::read_mesh(d.join("shapes_test/mesh052.off"))?;
-    let n = mesh_io::read_mesh(d.join("shapes_test/mesh053.off"))?;
-    let a = mesh_io::read_vts(d.join("corres/mesh052.vts"), Some(m.n_vertices()))?;
-    let b = mesh_io::read_vts(d.join("corres/mesh053.vts"), Some(n.n_vertices()))?;
+    let mesh_x = mesh_io::read_mesh(d.join("shapes_test/mesh052.off"))?;
+    let mesh_y = mesh_io::read_mesh(d.join("shapes_test/mesh053.off"))?;
+    let a = mesh_io::read_vts(d.join("corres/mesh052.vts"), Some(mesh_x.n_vertices()))?;
+    let b = mesh_io::read_vts(d.join("corres/mesh053.vts"), Some(mesh_y.n_vertices()))?;
     let mut gt = mesh_io::gt_pairs_from_vts(&a, &b)?;
     gt.sort();
     gt.dedup_by_key(|p| p.0);
     pairs.push(Pair {
         name: "SCAPE mesh052 <- mesh053",
         gt,
-        m,
-        n,
+        mesh_x,
+        mesh_y,
         dense: false,
     });
     Ok(pairs)
 }
 
-fn gt_fmap(p: &Pair, bm: &LbBasis, bn: &LbBasis) -> anyhow::Result<FunctionalMap> {
+fn gt_fmap(p: &Pair, bx: &LbBasis, by: &LbBasis) -> anyhow::Result<FunctionalMap> {
     if p.dense {
-        let t = PointMap::new(p.gt.iter().map(|&(_, x)| x).collect(), p.m.n_vertices());
-        Ok(pointwise_to_fmap(&t, bm, K, bn, K, Par::Seq)?)
+        let t = PointMap::new(
+            p.gt.iter().map(|&(_, x)| x).collect(),
+            p.mesh_x.n_vertices(),
+        );
+        Ok(pointwise_to_fmap(&t, bx, K, by, K, Par::Seq)?)
     } else {
         let ys: Vec<u32> = p.gt.iter().map(|q| q.0).collect();
         let xs: Vec<u32> = p.gt.iter().map(|q| q.1).collect();
-        Ok(pointwise_to_fmap_lstsq(&ys, &xs, bm, K, bn, K)?)
+        Ok(pointwise_to_fmap_lstsq(&ys, &xs, bx, K, by, K)?)
     }
 }
 
@@ -126,30 +129,30 @@ fn main() -> anyhow::Result<()> {
     println!("|---|---|---|---|---|---|");
     for p in load(&data)? {
         let t0 = Instant::now();
-        let bm = basis(&p.m)?;
-        let bn = basis(&p.n)?;
+        let bx = basis(&p.mesh_x)?;
+        let by = basis(&p.mesh_y)?;
         eprintln!(
             "{}: bases in {:.2} s ({} / {} vertices)",
             p.name,
             t0.elapsed().as_secs_f64(),
-            p.m.n_vertices(),
-            p.n.n_vertices()
+            p.mesh_x.n_vertices(),
+            p.mesh_y.n_vertices()
         );
-        let c = gt_fmap(&p, &bm, &bn)?;
+        let c = gt_fmap(&p, &bx, &by)?;
         let gt = GroundTruth::Pairs(p.gt.clone());
         let mut rows: Vec<(&str, PointMap, f64)> = Vec::new();
         let t = Instant::now();
-        let nn = nn_recovery(&c, &bm, &bn, Embedding::Spectral, Par::Seq)?;
+        let nn = nn_recovery(&c, &bx, &by, Embedding::Spectral, Par::Seq)?;
         rows.push(("NN [OBCS*12]", nn, t.elapsed().as_secs_f64()));
         let t = Instant::now();
-        let rm = rmc15(&c, &bm, &bn, &Rmc15Params::default())?;
+        let rm = rmc15(&c, &bx, &by, &Rmc15Params::default())?;
         rows.push(("RMC15 (10 it.)", rm.map, t.elapsed().as_secs_f64()));
         let t = Instant::now();
         let params = ChangeOfBasisParams {
             search_columns: Some(K_SEARCH),
             ..Default::default()
         };
-        let cob = recover_from_fmap(&c, &bm, &bn, &params)?;
+        let cob = recover_from_fmap(&c, &bx, &by, &params)?;
         let fit = cob.fit.clone();
         rows.push(("change of basis", cob.map, t.elapsed().as_secs_f64()));
         if let Some(f) = fit {
@@ -159,7 +162,7 @@ fn main() -> anyhow::Result<()> {
             );
         }
         for (name, map, secs) in rows {
-            let q = map_quality(&p.m, &bm.mass, &map, &gt, Par::Seq)?;
+            let q = map_quality(&p.mesh_x, &bx.mass, &map, &gt, Par::Seq)?;
             println!(
                 "| {} | {} | {:.4} | {:.3} | {:.3} | {:.2} |",
                 p.name,

@@ -1,11 +1,11 @@
-//! The change of basis of Section 7: a basis of `L²(N)` orthonormal for a
-//! modified inner product `H̃_N`.
+//! The change of basis of Section 7: a basis of `L²(Y)` orthonormal for a
+//! modified inner product `H̃_Y`.
 //!
-//! Solves the dense generalised eigenproblem `Δ_N φ = μ H̃_N φ`
-//! (`k_N × k_N`) and stores the eigenvectors as the columns of `e`, so that
-//! the new basis is `Φ̃_N = Φ_N e` with `eᵀ H̃_N e = I` and
-//! `eᵀ Δ_N e = diag(μ)` (μ ascending). Coefficients transform as
-//! `c̃ = e⁻¹ c`, hence `C̃_{M,N} = e⁻¹ C_{M,N}`.
+//! Solves the dense generalised eigenproblem `Δ_Y φ = μ H̃_Y φ`
+//! (`k_Y × k_Y`) and stores the eigenvectors as the columns of `e`, so that
+//! the new basis is `Φ̃_Y = Φ_Y e` with `eᵀ H̃_Y e = I` and
+//! `eᵀ Δ_Y e = diag(μ)` (μ ascending). Coefficients transform as
+//! `c̃ = e⁻¹ c`, hence `C̃_{X,Y} = e⁻¹ C_{X,Y}`.
 
 use crate::dense::mul_seq;
 use crate::error::{check_finite, PointwiseError};
@@ -18,8 +18,8 @@ pub struct BasisChangeParams {
     /// Relative eigenvalue floor `ε`: the matrix used is
     /// `H_ε = U diag(max(λ_i, ε·λ_max)) Uᵀ` for `sym(H̃) = U diag(λ) Uᵀ`,
     /// which makes a merely positive semi-definite `H̃` (e.g.
-    /// `C_{N,M}ᵀC_{N,M}` with `k_M < k_N`, or a PSD fit whose `C` has
-    /// `k_N > k_M`) invertible with condition number `≤ 1/ε`, and leaves the
+    /// `C_{Y,X}ᵀC_{Y,X}` with `k_X < k_Y`, or a PSD fit whose `C` has
+    /// `k_Y > k_X`) invertible with condition number `≤ 1/ε`, and leaves the
     /// well-determined part of `H̃` untouched. Default `1e-6`.
     pub epsilon: f64,
     /// Accepted `max_ij |(eᵀ H_ε e − I)_ij|`; larger gives
@@ -36,17 +36,17 @@ impl Default for BasisChangeParams {
     }
 }
 
-/// A change of basis `Φ̃_N = Φ_N e` on shape N.
+/// A change of basis `Φ̃_Y = Φ_Y e` on shape Y.
 #[derive(Clone, Debug)]
 pub struct BasisChange {
-    /// `e`, `k_N × k_N`: columns are the generalised eigenvectors,
+    /// `e`, `k_Y × k_Y`: columns are the generalised eigenvectors,
     /// `eᵀ H_ε e = I`. Sign rule: the entry of largest magnitude of each
     /// column is positive.
     pub e: Mat<f64>,
-    /// `e⁻¹`, `k_N × k_N` (closed form `Qᵀ Λ_ε^{1/2} Uᵀ`, see
+    /// `e⁻¹`, `k_Y × k_Y` (closed form `Qᵀ Λ_ε^{1/2} Uᵀ`, see
     /// [`basis_change`]).
     pub e_inv: Mat<f64>,
-    /// Generalised eigenvalues `μ` of `Δ_N φ = μ H_ε φ`, ascending (`k_N`).
+    /// Generalised eigenvalues `μ` of `Δ_Y φ = μ H_ε φ`, ascending (`k_Y`).
     pub mu: Vec<f64>,
     /// Largest amount by which an eigenvalue of `sym(H̃)` was raised to the
     /// floor `ε·λ_max` (0 when `H̃` is well conditioned).
@@ -55,27 +55,27 @@ pub struct BasisChange {
     pub orthonormality_residual: f64,
 }
 
-/// Builds the basis change for the inner product `h_tilde` (`H̃_N`,
-/// `k_N × k_N`, symmetric positive semi-definite) and the LB eigenvalues
-/// `delta_n` (`Δ_N`, the first `k_N` eigenvalues of N).
+/// Builds the basis change for the inner product `h_tilde` (`H̃_Y`,
+/// `k_Y × k_Y`, symmetric positive semi-definite) and the LB eigenvalues
+/// `delta_y` (`Δ_Y`, the first `k_Y` eigenvalues of Y).
 ///
 /// Method: `sym(H̃) = U diag(λ) Uᵀ`, floor `λ_ε = max(λ, ε λ_max)`,
-/// `S = Λ_ε^{-1/2} Uᵀ Δ_N U Λ_ε^{-1/2} = Q diag(μ) Qᵀ` (dense symmetric
+/// `S = Λ_ε^{-1/2} Uᵀ Δ_Y U Λ_ε^{-1/2} = Q diag(μ) Qᵀ` (dense symmetric
 /// EVDs), `e = U Λ_ε^{-1/2} Q`, `e⁻¹ = Qᵀ Λ_ε^{1/2} Uᵀ`.
 ///
 /// # Errors
 /// [`PointwiseError::DimensionMismatch`] if `h_tilde` is not square or
-/// `delta_n.len() != k_N`; [`PointwiseError::NonFinite`];
+/// `delta_y.len() != k_Y`; [`PointwiseError::NonFinite`];
 /// [`PointwiseError::NotPositiveDefinite`] if `λ_max(H̃) ≤ 0` or `ε ≤ 0`; [`PointwiseError::Decomposition`]
 /// if the dense EVD fails; [`PointwiseError::NotConverged`] if the achieved
 /// orthonormality residual exceeds `params.orthonormality_tol` (ill-conditioned `H_ε`: increase
 /// `epsilon`).
 ///
 /// # Performance
-/// O(k_N³); negligible next to the nearest-neighbour search.
+/// O(k_Y³); negligible next to the nearest-neighbour search.
 pub fn basis_change(
     h_tilde: MatRef<'_, f64>,
-    delta_n: &[f64],
+    delta_y: &[f64],
     params: &BasisChangeParams,
 ) -> Result<BasisChange, PointwiseError> {
     let k = h_tilde.nrows();
@@ -86,19 +86,19 @@ pub fn basis_change(
             got: h_tilde.ncols(),
         });
     }
-    if delta_n.len() != k {
+    if delta_y.len() != k {
         return Err(PointwiseError::DimensionMismatch {
-            what: "Δ_N length vs H̃",
+            what: "Δ_Y length vs H̃",
             expected: k,
-            got: delta_n.len(),
+            got: delta_y.len(),
         });
     }
     if k == 0 {
         return Err(PointwiseError::Empty { what: "H̃" });
     }
     check_finite(h_tilde, "H̃")?;
-    if delta_n.iter().any(|d| !d.is_finite()) {
-        return Err(PointwiseError::NonFinite { what: "Δ_N" });
+    if delta_y.iter().any(|d| !d.is_finite()) {
+        return Err(PointwiseError::NonFinite { what: "Δ_Y" });
     }
     let h_sym = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (h_tilde[(i, j)] + h_tilde[(j, i)]));
     let (lam_h, u) = sym_eig(h_sym.as_ref(), Par::Seq)
@@ -125,11 +125,11 @@ pub fn basis_change(
     });
     let r_inv = Mat::<f64>::from_fn(k, k, |i, j| u[(i, j)] / lam[j].sqrt()); // U Λ^{-1/2}
                                                                              // S = R⁻¹ Δ R⁻ᵀ = Λ^{-1/2} Uᵀ Δ U Λ^{-1/2}.
-    let d_r = Mat::<f64>::from_fn(k, k, |i, j| delta_n[i] * r_inv[(i, j)]);
+    let d_r = Mat::<f64>::from_fn(k, k, |i, j| delta_y[i] * r_inv[(i, j)]);
     let s = mul_seq(r_inv.transpose(), d_r.as_ref());
     let s = Mat::<f64>::from_fn(k, k, |i, j| 0.5 * (s[(i, j)] + s[(j, i)]));
     let (mu, mut q) = sym_eig(s.as_ref(), Par::Seq).ok_or(PointwiseError::Decomposition {
-        what: "EVD of H_ε^{-1/2} Δ_N H_ε^{-1/2}",
+        what: "EVD of H_ε^{-1/2} Δ_Y H_ε^{-1/2}",
     })?;
     // e = U Λ^{-1/2} Q.
     let mut e = mul_seq(r_inv.as_ref(), q.as_ref());

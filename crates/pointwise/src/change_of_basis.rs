@@ -1,27 +1,26 @@
 //! Pointwise recovery through the adjoint-driven change of basis (Section 7).
 //!
-//! # Roles of M and N (paper → this crate)
-//! The paper recovers `T : N → M` from `C_{M,N} : L²(M) → L²(N)`
-//! (`k_N × k_M`). In this workspace's convention `C_{X,Y}` is induced by
-//! `T : Y → X`, so the paper's `C_{M,N}` is a [`FunctionalMap`] with
-//! `X = M`, `Y = N`, and the recovered [`PointMap`] stores `target[y] = x`
-//! (`y ∈ N`, `x ∈ M`). The approximate inverse `C_{N,M} : L²(N) → L²(M)` is a
-//! `k_M' × k_N` matrix (any `k_M'`, e.g. the full basis on M).
+//! # Directions
+//! Recovers `T : Y → X` from `C_{X,Y} : L²(X) → L²(Y)` (`k_Y × k_X`, a
+//! [`FunctionalMap`]); the recovered [`PointMap`] stores `target[y] = x`
+//! (`y ∈ Y`, `x ∈ X`). The paper's M is X and its N is Y (crate docs,
+//! "Direction convention"). The approximate inverse `C_{Y,X} : L²(Y) → L²(X)` is a
+//! `k_X' × k_Y` matrix (any `k_X'`, e.g. the full basis on X).
 //!
 //! # Method
-//! 1. New inner product on N: `H̃_N = C_{N,M}ᵀ H_M C_{N,M}` with `H_M = I`
-//!    (Φ_M is A-orthonormal) — or, without `C_{N,M}`, the PSD fit
-//!    `H̃ = argmin_{H ⪰ 0} ‖X^A_{M,N} − H C_{M,N}‖_F` with `X^A` estimated
+//! 1. New inner product on Y: `H̃_Y = C_{Y,X}ᵀ H_X C_{Y,X}` with `H_X = I`
+//!    (Φ_X is A-orthonormal) — or, without `C_{Y,X}`, the PSD fit
+//!    `H̃ = argmin_{H ⪰ 0} ‖X^A_{X,Y} − H C_{X,Y}‖_F` with `X^A` estimated
 //!    through the κ identity (Prop. 3.2), see [`recover_from_fmap`].
-//! 2. `e` from `Δ_N φ = μ H̃_N φ` ([`crate::basis_change()`]),
-//!    `Φ̃_N = Φ_N e`, `C̃_{M,N} = e⁻¹ C_{M,N}`.
-//! 3. \[OBCS*12\] search in the new basis: rows of `Φ̃_N` (`n_N × k_N`)
-//!    against rows of `Φ_M[:, :k'] C̃[:, :k']ᵀ` (`n_M × k_N`), using the
+//! 2. `e` from `Δ_Y φ = μ H̃_Y φ` ([`crate::basis_change()`]),
+//!    `Φ̃_Y = Φ_Y e`, `C̃_{X,Y} = e⁻¹ C_{X,Y}`.
+//! 3. \[OBCS*12\] search in the new basis: rows of `Φ̃_Y` (`n_Y × k_Y`)
+//!    against rows of `Φ_X[:, :k'] C̃[:, :k']ᵀ` (`n_X × k_Y`), using the
 //!    first `k'` columns of `C̃` (`search_columns`, paper: 20 or 40).
 //!
 //! When `C̃` has orthonormal columns (the aim of the construction) this
-//! search has the same minimiser as comparing `C̃[:, :k']ᵀ Φ̃_N` rows with
-//! `Φ_M[:, :k']` rows, which is the form used in the proof of Prop. 7.1.
+//! search has the same minimiser as comparing `C̃[:, :k']ᵀ Φ̃_Y` rows with
+//! `Φ_X[:, :k']` rows, which is the form used in the proof of Prop. 7.1.
 
 use crate::adjoint_estimate::{estimate_adjoint, AdjointEstimate};
 use crate::basis_change::{basis_change, BasisChange, BasisChangeParams};
@@ -39,8 +38,8 @@ use spectral_basis::LbBasis;
 pub struct ChangeOfBasisParams {
     /// Regularisation of `H̃` for the generalised eigenproblem.
     pub basis: BasisChangeParams,
-    /// `k'`: number of leading columns of `C̃_{M,N}` (basis functions on M)
-    /// used in the search. `None` = all `k_M`. Paper: 20 (spheres), 40
+    /// `k'`: number of leading columns of `C̃_{X,Y}` (basis functions on X)
+    /// used in the search. `None` = all `k_X`. Paper: 20 (spheres), 40
     /// (non-isometric pairs). Default `None`.
     pub search_columns: Option<usize>,
     /// FISTA settings for the PSD fit (only [`recover_from_fmap`]).
@@ -63,13 +62,13 @@ impl Default for ChangeOfBasisParams {
 /// Result of a change-of-basis recovery.
 #[derive(Clone, Debug)]
 pub struct ChangeOfBasisRecovery {
-    /// Recovered `T̂ : N → M` (`target[y] = x`, `n_target = n_M`).
+    /// Recovered `T̂ : Y → X` (`target[y] = x`, `n_target = n_X`).
     pub map: PointMap,
-    /// `H̃_N` (`k_N × k_N`) that defined the new basis.
+    /// `H̃_Y` (`k_Y × k_Y`) that defined the new basis.
     pub h_tilde: Mat<f64>,
-    /// The basis change `Φ̃_N = Φ_N e`.
+    /// The basis change `Φ̃_Y = Φ_Y e`.
     pub change: BasisChange,
-    /// `C̃_{M,N} = e⁻¹ C_{M,N}` (`k_N × k_M`).
+    /// `C̃_{X,Y} = e⁻¹ C_{X,Y}` (`k_Y × k_X`).
     pub c_tilde: Mat<f64>,
     /// The adjoint estimate (only [`recover_from_fmap`]).
     pub adjoint: Option<AdjointEstimate>,
@@ -77,42 +76,42 @@ pub struct ChangeOfBasisRecovery {
     pub fit: Option<PsdFitInfo>,
 }
 
-/// Setting 1 of Section 7: recovery of `T : N → M` from `C_{M,N}` given an
-/// approximate inverse `C_{N,M}`.
+/// Setting 1 of Section 7: recovery of `T : Y → X` from `C_{X,Y}` given an
+/// approximate inverse `C_{Y,X}`.
 ///
-/// - `c_mn`: `C_{M,N}`, `k_N × k_M` (`X = M`, `Y = N` in [`FunctionalMap`]).
-/// - `c_nm`: `C_{N,M} : L²(N) → L²(M)`, `k_M' × k_N` (same `k_N`; `k_M'`
-///   free, e.g. the full basis of M in Prop. 7.1).
+/// - `c_xy`: `C_{X,Y}`, `k_Y × k_X`.
+/// - `c_yx`: `C_{Y,X} : L²(Y) → L²(X)`, `k_X' × k_Y` (same `k_Y`; `k_X'`
+///   free, e.g. the full basis of X in Prop. 7.1).
 ///
 /// # Errors
 /// Size mismatches, NaN, and the errors of [`basis_change`].
 ///
 /// # Performance
-/// O(k_M'·k_N² + k_N³) for `H̃` and `e`, then O(n_N·n_M·k_N) for the search.
+/// O(k_X'·k_Y² + k_Y³) for `H̃` and `e`, then O(n_Y·n_X·k_Y) for the search.
 pub fn recover_with_inverse(
-    c_mn: &FunctionalMap,
-    c_nm: &FunctionalMap,
-    basis_m: &LbBasis,
-    basis_n: &LbBasis,
+    c_xy: &FunctionalMap,
+    c_yx: &FunctionalMap,
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
     params: &ChangeOfBasisParams,
 ) -> Result<ChangeOfBasisRecovery, PointwiseError> {
-    check_fmap_and_bases(c_mn.c.as_ref(), basis_m, basis_n)?;
-    let k_n = c_mn.c.nrows();
-    if c_nm.c.ncols() != k_n {
+    check_fmap_and_bases(c_xy.c.as_ref(), basis_x, basis_y)?;
+    let k_y = c_xy.c.nrows();
+    if c_yx.c.ncols() != k_y {
         return Err(PointwiseError::DimensionMismatch {
-            what: "C_{N,M} columns vs C_{M,N} rows (k_N)",
-            expected: k_n,
-            got: c_nm.c.ncols(),
+            what: "C_{Y,X} columns vs C_{X,Y} rows (k_Y)",
+            expected: k_y,
+            got: c_yx.c.ncols(),
         });
     }
-    check_finite(c_nm.c.as_ref(), "C_{N,M}")?;
-    let h_tilde = crate::dense::mul(c_nm.c.transpose(), c_nm.c.as_ref(), params.par);
-    finish(c_mn, h_tilde, None, None, basis_m, basis_n, params)
+    check_finite(c_yx.c.as_ref(), "C_{Y,X}")?;
+    let h_tilde = crate::dense::mul(c_yx.c.transpose(), c_yx.c.as_ref(), params.par);
+    finish(c_xy, h_tilde, None, None, basis_x, basis_y, params)
 }
 
-/// Setting 2 of Section 7: recovery of `T : N → M` from `C_{M,N}` alone.
+/// Setting 2 of Section 7: recovery of `T : Y → X` from `C_{X,Y}` alone.
 ///
-/// 1. `X^A_{M,N} ≈` [`estimate_adjoint`] (κ identity, Prop. 3.2);
+/// 1. `X^A_{X,Y} ≈` [`estimate_adjoint`] (κ identity, Prop. 3.2);
 /// 2. `H̃ = argmin_{H ⪰ 0} ‖X^A − H C‖_F` by FISTA ([`fit_psd`]);
 /// 3. the basis change and search as in [`recover_with_inverse`].
 ///
@@ -121,37 +120,37 @@ pub fn recover_with_inverse(
 /// [`fit_psd`] (non-convergence is an error).
 ///
 /// # Performance
-/// O(n_M·k_M²) for κ, O(iterations·k_N³) for the fit, then the search
-/// O(n_N·n_M·k_N).
+/// O(n_X·k_X²) for κ, O(iterations·k_Y³) for the fit, then the search
+/// O(n_Y·n_X·k_Y).
 pub fn recover_from_fmap(
-    c_mn: &FunctionalMap,
-    basis_m: &LbBasis,
-    basis_n: &LbBasis,
+    c_xy: &FunctionalMap,
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
     params: &ChangeOfBasisParams,
 ) -> Result<ChangeOfBasisRecovery, PointwiseError> {
-    check_fmap_and_bases(c_mn.c.as_ref(), basis_m, basis_n)?;
-    let adj = estimate_adjoint(c_mn, basis_m, basis_n)?;
-    let (h, info) = fit_psd(adj.x_adjoint.as_ref(), c_mn.c.as_ref(), &params.psd_fit)?;
-    finish(c_mn, h, Some(adj), Some(info), basis_m, basis_n, params)
+    check_fmap_and_bases(c_xy.c.as_ref(), basis_x, basis_y)?;
+    let adj = estimate_adjoint(c_xy, basis_x, basis_y)?;
+    let (h, info) = fit_psd(adj.x_adjoint.as_ref(), c_xy.c.as_ref(), &params.psd_fit)?;
+    finish(c_xy, h, Some(adj), Some(info), basis_x, basis_y, params)
 }
 
 fn finish(
-    c_mn: &FunctionalMap,
+    c_xy: &FunctionalMap,
     h_tilde: Mat<f64>,
     adjoint: Option<AdjointEstimate>,
     fit: Option<PsdFitInfo>,
-    basis_m: &LbBasis,
-    basis_n: &LbBasis,
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
     params: &ChangeOfBasisParams,
 ) -> Result<ChangeOfBasisRecovery, PointwiseError> {
-    let k_n = c_mn.c.nrows();
-    let change = basis_change(h_tilde.as_ref(), &basis_n.eigenvalues[..k_n], &params.basis)?;
-    let c_tilde = mul_seq(change.e_inv.as_ref(), c_mn.c.as_ref());
+    let k_y = c_xy.c.nrows();
+    let change = basis_change(h_tilde.as_ref(), &basis_y.eigenvalues[..k_y], &params.basis)?;
+    let c_tilde = mul_seq(change.e_inv.as_ref(), c_xy.c.as_ref());
     let map = nn_in_changed_basis(
         &change,
         c_tilde.as_ref(),
-        basis_m,
-        basis_n,
+        basis_x,
+        basis_y,
         params.search_columns,
         params.par,
     )?;
@@ -165,55 +164,55 @@ fn finish(
     })
 }
 
-/// The \[OBCS*12\] search in the changed basis: rows of `Φ̃_N = Φ_N e`
-/// (`n_N × k_N`) against rows of `Φ_M[:, :k'] C̃[:, :k']ᵀ` (`n_M × k_N`).
+/// The \[OBCS*12\] search in the changed basis: rows of `Φ̃_Y = Φ_Y e`
+/// (`n_Y × k_Y`) against rows of `Φ_X[:, :k'] C̃[:, :k']ᵀ` (`n_X × k_Y`).
 ///
-/// - `c_tilde`: `C̃_{M,N} = e⁻¹ C_{M,N}`, `k_N × k_M`.
-/// - `search_columns`: `k' ≤ k_M` (`None` = `k_M`).
-/// - returns `T̂ : N → M`.
+/// - `c_tilde`: `C̃_{X,Y} = e⁻¹ C_{X,Y}`, `k_Y × k_X`.
+/// - `search_columns`: `k' ≤ k_X` (`None` = `k_X`).
+/// - returns `T̂ : Y → X`.
 ///
 /// # Errors
-/// [`PointwiseError::DimensionMismatch`] if `e` is not `k_N × k_N` or
-/// `k' > k_M`; [`PointwiseError::BasisTooSmall`] if a basis is too short.
+/// [`PointwiseError::DimensionMismatch`] if `e` is not `k_Y × k_Y` or
+/// `k' > k_X`; [`PointwiseError::BasisTooSmall`] if a basis is too short.
 ///
 /// Implementation: with `QᵀQ = R Rᵀ` (`Q = C̃[:, :k']`, Cholesky), the
-/// search is carried out exactly equivalently between rows of `Φ_M[:, :k'] R`
-/// and rows of `Φ̃_N Q R⁻ᵀ` in `k'` dimensions (same minimiser, the dropped
+/// search is carried out exactly equivalently between rows of `Φ_X[:, :k'] R`
+/// and rows of `Φ̃_Y Q R⁻ᵀ` in `k'` dimensions (same minimiser, the dropped
 /// terms depend only on the query); if `QᵀQ` is numerically singular
-/// (diagonal of `R` below `1e-6·max`) the direct `k_N`-dimensional search is
+/// (diagonal of `R` below `1e-6·max`) the direct `k_Y`-dimensional search is
 /// used.
 ///
 /// # Performance
-/// O(n_N·k_N² + n_M·k'²) to embed, O(n_N·n_M·k') to search.
+/// O(n_Y·k_Y² + n_X·k'²) to embed, O(n_Y·n_X·k') to search.
 pub fn nn_in_changed_basis(
     change: &BasisChange,
     c_tilde: faer::MatRef<'_, f64>,
-    basis_m: &LbBasis,
-    basis_n: &LbBasis,
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
     search_columns: Option<usize>,
     par: Par,
 ) -> Result<PointMap, PointwiseError> {
-    check_fmap_and_bases(c_tilde, basis_m, basis_n)?;
-    let (k_n, k_m) = (c_tilde.nrows(), c_tilde.ncols());
-    if change.e.nrows() != k_n || change.e.ncols() != k_n {
+    check_fmap_and_bases(c_tilde, basis_x, basis_y)?;
+    let (k_y, k_x) = (c_tilde.nrows(), c_tilde.ncols());
+    if change.e.nrows() != k_y || change.e.ncols() != k_y {
         return Err(PointwiseError::DimensionMismatch {
-            what: "e vs C̃ rows (k_N)",
-            expected: k_n,
+            what: "e vs C̃ rows (k_Y)",
+            expected: k_y,
             got: change.e.nrows(),
         });
     }
-    let kp = search_columns.unwrap_or(k_m);
-    if kp == 0 || kp > k_m {
+    let kp = search_columns.unwrap_or(k_x);
+    if kp == 0 || kp > k_x {
         return Err(PointwiseError::DimensionMismatch {
-            what: "search columns k' (≤ k_M)",
-            expected: k_m,
+            what: "search columns k' (≤ k_X)",
+            expected: k_x,
             got: kp,
         });
     }
-    let q = c_tilde.subcols(0, kp); // Q = C̃[:, :k'], k_N × k'
-    let phi_tilde_n = mul(basis_n.truncated(k_n), change.e.as_ref(), par); // Φ̃_N, n_N × k_N
+    let q = c_tilde.subcols(0, kp); // Q = C̃[:, :k'], k_Y × k'
+    let phi_tilde_y = mul(basis_y.truncated(k_y), change.e.as_ref(), par); // Φ̃_Y, n_Y × k_Y
                                                                            // ‖a − Q b‖² = ‖Rᵀ b − R⁻¹ Qᵀ a‖² + (terms independent of b) with
-                                                                           // QᵀQ = R Rᵀ: the same minimiser in k' instead of k_N dimensions.
+                                                                           // QᵀQ = R Rᵀ: the same minimiser in k' instead of k_Y dimensions.
     let gram = mul_seq(q.transpose(), q);
     let reduced = cholesky_seq(gram.as_ref()).filter(|l| {
         let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
@@ -225,8 +224,8 @@ pub fn nn_in_changed_basis(
     });
     let target = match reduced {
         Some(l) => {
-            let targets = mul(basis_m.truncated(kp), l.as_ref(), par); // rows: (Lᵀ b_x)ᵀ
-            let mut qa = mul(q.transpose(), phi_tilde_n.transpose(), par); // k' × n_N
+            let targets = mul(basis_x.truncated(kp), l.as_ref(), par); // rows: (Lᵀ b_x)ᵀ
+            let mut qa = mul(q.transpose(), phi_tilde_y.transpose(), par); // k' × n_Y
             faer::linalg::triangular_solve::solve_lower_triangular_in_place(
                 l.as_ref(),
                 qa.as_mut(),
@@ -235,12 +234,12 @@ pub fn nn_in_changed_basis(
             nearest_rows(targets.as_ref(), qa.transpose(), par)
         }
         None => {
-            let targets = mul(basis_m.truncated(kp), q.transpose(), par);
-            nearest_rows(targets.as_ref(), phi_tilde_n.as_ref(), par)
+            let targets = mul(basis_x.truncated(kp), q.transpose(), par);
+            nearest_rows(targets.as_ref(), phi_tilde_y.as_ref(), par)
         }
     };
     Ok(PointMap {
         target,
-        n_target: basis_m.n_vertices(),
+        n_target: basis_x.n_vertices(),
     })
 }

@@ -4,37 +4,37 @@ use crate::error::{check_finite, PointwiseError};
 use faer::MatRef;
 use spectral_basis::LbBasis;
 
-/// Checks `C_{M,N}` (`k_N × k_M`) against the two bases and for finiteness.
+/// Checks `C_{X,Y}` (`k_Y × k_X`) against the two bases and for finiteness.
 pub(crate) fn check_fmap_and_bases(
-    c_mn: MatRef<'_, f64>,
-    basis_m: &LbBasis,
-    basis_n: &LbBasis,
+    c_xy: MatRef<'_, f64>,
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
 ) -> Result<(), PointwiseError> {
-    if c_mn.nrows() == 0 || c_mn.ncols() == 0 {
+    if c_xy.nrows() == 0 || c_xy.ncols() == 0 {
         return Err(PointwiseError::Empty {
-            what: "functional map C_{M,N}",
+            what: "functional map C_{X,Y}",
         });
     }
-    if basis_m.n_vertices() == 0 || basis_n.n_vertices() == 0 {
+    if basis_x.n_vertices() == 0 || basis_y.n_vertices() == 0 {
         return Err(PointwiseError::Empty {
             what: "basis (no vertices)",
         });
     }
-    if c_mn.ncols() > basis_m.k() {
+    if c_xy.ncols() > basis_x.k() {
         return Err(PointwiseError::BasisTooSmall {
-            what: "C_{M,N} columns (basis on M)",
-            needed: c_mn.ncols(),
-            available: basis_m.k(),
+            what: "C_{X,Y} columns (basis on X)",
+            needed: c_xy.ncols(),
+            available: basis_x.k(),
         });
     }
-    if c_mn.nrows() > basis_n.k() {
+    if c_xy.nrows() > basis_y.k() {
         return Err(PointwiseError::BasisTooSmall {
-            what: "C_{M,N} rows (basis on N)",
-            needed: c_mn.nrows(),
-            available: basis_n.k(),
+            what: "C_{X,Y} rows (basis on Y)",
+            needed: c_xy.nrows(),
+            available: basis_y.k(),
         });
     }
-    for (b, what) in [(basis_m, "mass of M"), (basis_n, "mass of N")] {
+    for (b, what) in [(basis_x, "mass of X"), (basis_y, "mass of Y")] {
         if b.mass.len() != b.n_vertices() {
             return Err(PointwiseError::DimensionMismatch {
                 what,
@@ -46,8 +46,8 @@ pub(crate) fn check_fmap_and_bases(
             return Err(PointwiseError::NonFinite { what });
         }
     }
-    check_finite(c_mn, "functional map C_{M,N}")?;
-    check_finite(basis_m.vectors.as_ref(), "basis Φ_M")?;
-    check_finite(basis_n.vectors.as_ref(), "basis Φ_N")?;
+    check_finite(c_xy, "functional map C_{X,Y}")?;
+    check_finite(basis_x.vectors.as_ref(), "basis Φ_X")?;
+    check_finite(basis_y.vectors.as_ref(), "basis Φ_Y")?;
     Ok(())
 }

@@ -4,22 +4,32 @@
 //! Cremers (VMV 2015, "RMC15").
 //!
 //! # Direction convention
-//! All recovery functions take the paper's `C_{M,N} : L²(M) → L²(N)`, a
-//! `k_N × k_M` [`fmap_core::FunctionalMap`] (columns: basis of M, rows: basis
-//! of N), induced by `T : N → M`, and return that `T` as a
-//! [`fmap_core::PointMap`] with `target[y] = x` (`y` a vertex of N, `x` of M,
-//! `n_target = n_M`). In the workspace's `C_{X,Y}` grammar: `X = M`, `Y = N`.
+//! The workspace's grammar (`docs/ARCHITECTURE.md`): all recovery functions
+//! take `C_{X,Y} : L²(X) → L²(Y)`, a `k_Y × k_X`
+//! [`fmap_core::FunctionalMap`] (columns: basis of X, rows: basis of Y),
+//! induced by `T : Y → X`, and return that `T` as a
+//! [`fmap_core::PointMap`] with `target[y] = x` (`y` a vertex of Y, `x` of X,
+//! `n_target = n_X`): X is the shape the recovered map lands on, Y the one
+//! it starts from.
+//!
+//! **The paper's symbols.** Section 7 names the shapes M and N: it recovers
+//! `T : N → M` from `C_{M,N} : L²(M) → L²(N)`. Its **M is our X and its N
+//! our Y**, so its `C_{M,N}`, `C_{N,M}`, `X^A_{M,N}`, `H̃_N`, `Δ_N`, `Φ_N`,
+//! `k_M` are `C_{X,Y}`, `C_{Y,X}`, `X^A_{X,Y}`, `H̃_Y`, `Δ_Y`, `Φ_Y`, `k_X`
+//! here (and parameters are named `c_xy`, `basis_x`, `basis_y`, …). `X^A`
+//! is the paper's symbol for an adjoint (a matrix), not the shape X; `M_κ`
+//! (Prop. 3.2's multiplication matrix) and RMC15's M-step keep their names.
 //! The bases are [`spectral_basis::LbBasis`] with `Φᵀ A Φ = I`, so the area
-//! adjoint of `C_{M,N}` is `C_{M,N}ᵀ`, and `X^A_{M,N}` (the adjoint of
-//! `C_{N,M}`) is `k_N × k_M` like `C_{M,N}`.
+//! adjoint of `C_{X,Y}` is `C_{X,Y}ᵀ`, and `X^A_{X,Y}` (the adjoint of
+//! `C_{Y,X}`) is `k_Y × k_X` like `C_{X,Y}`.
 //!
 //! # Contents
 //! - [`nn_recovery`]: \[OBCS*12\] in its spectral and Dirac forms
 //!   ([`Embedding`]), delegating to `fmap_core::convert::fmap_to_pointwise`.
-//! - [`recover_with_inverse`]: Section 7 with a given `C_{N,M}`:
-//!   `H̃_N = C_{N,M}ᵀ C_{N,M}`, `Δ_N φ = μ H̃_N φ` ([`basis_change()`]),
-//!   search in `Φ̃_N = Φ_N e` ([`nn_in_changed_basis`]); Prop. 7.1.
-//! - [`recover_from_fmap`]: Section 7 from `C_{M,N}` alone: `X^A` via the κ
+//! - [`recover_with_inverse`]: Section 7 with a given `C_{Y,X}`:
+//!   `H̃_Y = C_{Y,X}ᵀ C_{Y,X}`, `Δ_Y φ = μ H̃_Y φ` ([`basis_change()`]),
+//!   search in `Φ̃_Y = Φ_Y e` ([`nn_in_changed_basis`]); Prop. 7.1.
+//! - [`recover_from_fmap`]: Section 7 from `C_{X,Y}` alone: `X^A` via the κ
 //!   identity ([`estimate_adjoint`], Prop. 3.2), `H̃ = argmin_{H ⪰ 0}
 //!   ‖X^A − H C‖_F` ([`fit_psd`], FISTA + PSD projection), then as above with
 //!   `C̃ = e⁻¹ C`.
@@ -39,9 +49,9 @@
 //! use fmap_core::{FunctionalMap, PointMap};
 //! use pointwise::{nn_recovery, recover_from_fmap, ChangeOfBasisParams, Embedding};
 //!
-//! let m = mesh_gen::icosphere(2); // 162 vertices
-//! let mut n = m.clone();
-//! for p in &mut n.positions {
+//! let mesh_x = mesh_gen::icosphere(2); // 162 vertices
+//! let mut mesh_y = mesh_x.clone();
+//! for p in &mut mesh_y.positions {
 //!     let s = 1.0 + 0.3 * (2.0 * p[0]).sin() * p[2];
 //!     *p = [s * p[0], s * p[1], 1.1 * s * p[2]];
 //! }
@@ -49,14 +59,14 @@
 //!     let w = dec_operators::cotan_laplacian(mesh).to_dense();
 //!     spectral_basis::dense::eigs_dense(&w, &dec_operators::lumped_mass(mesh), 20)
 //! };
-//! let (bm, bn) = (basis(&m), basis(&n));
-//! // C_{M,N} = Φ_Nᵀ A_N Φ_M (T = identity), 20 × 20.
-//! let c = FunctionalMap::new(bn.project(bm.vectors.as_ref(), 20));
-//! let cob = recover_from_fmap(&c, &bm, &bn, &ChangeOfBasisParams::default()).unwrap();
+//! let (bx, by) = (basis(&mesh_x), basis(&mesh_y));
+//! // C_{X,Y} = Φ_Yᵀ A_Y Φ_X (T = identity), 20 × 20.
+//! let c = FunctionalMap::new(by.project(bx.vectors.as_ref(), 20));
+//! let cob = recover_from_fmap(&c, &bx, &by, &ChangeOfBasisParams::default()).unwrap();
 //! let truth = PointMap::identity(162);
 //! let hits = |t: &PointMap| t.target.iter().zip(&truth.target).filter(|(a, b)| a == b).count();
 //! assert_eq!(hits(&cob.map), 162);
-//! let nn = nn_recovery(&c, &bm, &bn, Embedding::Spectral, Par::Seq).unwrap();
+//! let nn = nn_recovery(&c, &bx, &by, Embedding::Spectral, Par::Seq).unwrap();
 //! assert!(hits(&nn) <= 162);
 //! assert!(cob.fit.unwrap().kkt_residual <= 1e-9);
 //! # let _ = Mat::<f64>::zeros(1, 1);

@@ -2,8 +2,9 @@
 //! (FISTA with adaptive restart), no SDP package.
 //!
 //! Shapes: `X`, `C` are `k × m`; `H` is `k × k` symmetric positive
-//! semi-definite. In Section 7, `X = X^A_{M,N}` and `C = C_{M,N}` (`k_N × k_M`),
-//! and `H̃` plays the area shape difference `D^A_{N,M}` of Prop. 3.1
+//! semi-definite. In Section 7 the matrix `X` is the adjoint estimate
+//! `X^A_{X,Y}` and `C = C_{X,Y}` (`k_Y × k_X`),
+//! and `H̃` plays the area shape difference `D^A_{Y,X}` of Prop. 3.1
 //! (`X^A = D^A C`).
 //!
 //! # Method and guarantee

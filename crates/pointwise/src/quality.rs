@@ -11,43 +11,43 @@ use fmap_core::geodesic::ExactGeodesic;
 use fmap_core::PointMap;
 use mesh_io::TriMesh;
 
-/// Quality of a recovered `T̂ : N → M` against a ground truth `T* : N → M`.
+/// Quality of a recovered `T̂ : Y → X` against a ground truth `T* : Y → X`.
 #[derive(Clone, Debug)]
 pub struct MapQuality {
-    /// Per ground-truth pair: `d_M(T̂(y), T*(y)) / √area(M)` (exact geodesics).
+    /// Per ground-truth pair: `d_X(T̂(y), T*(y)) / √area(X)` (exact geodesics).
     pub errors: Vec<f64>,
     /// Mean of `errors`.
     pub mean_error: f64,
     /// Cumulative accuracy curve on `[0, 0.25]`, 101 thresholds.
     pub curve: AccuracyCurve,
-    /// Area fraction of M hit by `T̂`.
+    /// Area fraction of X hit by `T̂`.
     pub coverage: f64,
-    /// Vertex fraction of M hit by `T̂`.
+    /// Vertex fraction of X hit by `T̂`.
     pub surjectivity: f64,
 }
 
-/// Evaluates `map` (`T̂ : N → M`) on the target mesh `mesh_m` with lumped
-/// vertex areas `mass_m` (`n_M`).
+/// Evaluates `map` (`T̂ : Y → X`) on the target mesh `mesh_x` with lumped
+/// vertex areas `mass_x` (`n_X`).
 ///
 /// # Errors
-/// [`PointwiseError::Fmap`] for size mismatches or a degenerate `mesh_m`.
+/// [`PointwiseError::Fmap`] for size mismatches or a degenerate `mesh_x`.
 ///
 /// # Performance
 /// One exact geodesic query per distinct ground-truth target, each stopping
 /// at its farthest requested vertex (cheap for small errors).
 pub fn map_quality(
-    mesh_m: &TriMesh,
-    mass_m: &[f64],
+    mesh_x: &TriMesh,
+    mass_x: &[f64],
     map: &PointMap,
     gt: &GroundTruth,
     par: Par,
 ) -> Result<MapQuality, PointwiseError> {
-    let solver = ExactGeodesic::new(mesh_m).map_err(fmap_core::FmapError::from)?;
-    let errors = geodesic_errors(&solver, mesh_m.surface_area(), map, gt, par)?;
+    let solver = ExactGeodesic::new(mesh_x).map_err(fmap_core::FmapError::from)?;
+    let errors = geodesic_errors(&solver, mesh_x.surface_area(), map, gt, par)?;
     let mean_error = errors.iter().sum::<f64>() / errors.len().max(1) as f64;
     Ok(MapQuality {
         curve: accuracy_curve(&errors, 0.25, 101),
-        coverage: coverage(map, mass_m)?,
+        coverage: coverage(map, mass_x)?,
         surjectivity: surjectivity(map),
         mean_error,
         errors,

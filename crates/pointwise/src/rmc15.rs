@@ -3,19 +3,19 @@
 //! refinement from functional correspondence* (VMV 2015).
 //!
 //! Our reading (no public code; see `docs/RMC15.md` for the derivation and
-//! the deviations): the rows `y_j = Φ_N[j, :k_N]` of N are data points, the
-//! images `C x_i` of the rows `x_i = Φ_M[i, :k_M]` of M are the centroids of
+//! the deviations): the rows `y_j = Φ_Y[j, :k_Y]` of Y are data points, the
+//! images `C x_i` of the rows `x_i = Φ_X[i, :k_X]` of X are the centroids of
 //! an isotropic Gaussian mixture with a uniform outlier component (weight
 //! `w`), as in coherent point drift. EM alternates
 //! - E-step: `P_ij ∝ exp(−‖y_j − C x_i‖²/(2σ²))`, normalised per `j` with the
-//!   outlier term `(2πσ²)^{d/2} · w/(1−w) · n_M/n_N` (`d = k_N`), truncated
+//!   outlier term `(2πσ²)^{d/2} · w/(1−w) · n_X/n_Y` (`d = k_Y`), truncated
 //!   to the `candidates` nearest centroids of each `y_j` (sparse);
 //! - M-step: `C ← argmin Σ P_ij ‖y_j − C x_i‖² + λ‖C − C₀‖²_F` (regularised
 //!   least squares towards the input map, or orthogonal Procrustes when
 //!   `CᵀC = I` is imposed) and `σ² ← Σ P_ij ‖y_j − C x_i‖² / (d Σ P_ij)`.
 //!
 //! The output map is `T̂(j) = argmax_i P_ij` for the final `C` (= nearest
-//! centroid). Direction: input `C_{M,N}` (`k_N × k_M`), output `T̂ : N → M`.
+//! centroid). Direction: input `C_{X,Y}` (`k_Y × k_X`), output `T̂ : Y → X`.
 
 use crate::checks::check_fmap_and_bases;
 use crate::dense::mul;
@@ -32,7 +32,7 @@ pub enum Rmc15Update {
     /// value is the relative weight `λ` (dimensionless).
     Regularised(f64),
     /// `C = argmin Σ P_ij‖y_j − C x_i‖²` subject to `CᵀC = I` (needs
-    /// `k_N ≥ k_M`): orthogonal Procrustes on `Σ P_ij y_j x_iᵀ`.
+    /// `k_Y ≥ k_X`): orthogonal Procrustes on `Σ P_ij y_j x_iᵀ`.
     Orthogonal,
 }
 
@@ -42,8 +42,8 @@ pub struct Rmc15Params {
     /// EM iterations (the paper of Huang & Ovsjanikov used 10). Default 10.
     pub iterations: usize,
     /// Uniform outlier weight `w ∈ [0, 1)`. Default 0: CPD's outlier
-    /// constant `(2πσ²)^{d/2}·w/(1−w)·n_M/n_N` is not scale free, and at
-    /// `d = k_N = 60` with the initial `σ²` it exceeds every Gaussian term
+    /// constant `(2πσ²)^{d/2}·w/(1−w)·n_X/n_Y` is not scale free, and at
+    /// `d = k_Y = 60` with the initial `σ²` it exceeds every Gaussian term
     /// (all points start as outliers); measured on cat ← lion (60 × 60 GT
     /// map): mean geodesic error 0.0200 with `w = 0`, 0.0225 with `w = 0.1`
     /// (NN: 0.0244).
@@ -71,37 +71,37 @@ impl Default for Rmc15Params {
 /// Output of [`rmc15`].
 #[derive(Clone, Debug)]
 pub struct Rmc15Result {
-    /// Recovered `T̂ : N → M` (`target[y] = x`).
+    /// Recovered `T̂ : Y → X` (`target[y] = x`).
     pub map: PointMap,
-    /// Refined `C_{M,N}` (`k_N × k_M`).
+    /// Refined `C_{X,Y}` (`k_Y × k_X`).
     pub c: Mat<f64>,
     /// `σ²` after each iteration (`iterations + 1` entries; the first is the
     /// initial value).
     pub sigma2: Vec<f64>,
 }
 
-/// RMC15 recovery of `T : N → M` from `C_{M,N}` (see module docs).
+/// RMC15 recovery of `T : Y → X` from `C_{X,Y}` (see module docs).
 ///
 /// # Errors
 /// Input errors as [`crate::nn_recovery`];
 /// [`PointwiseError::DimensionMismatch`] for `candidates == 0`, `w ∉ [0,1)`
-/// or `Orthogonal` with `k_N < k_M`; [`PointwiseError::Decomposition`] if
+/// or `Orthogonal` with `k_Y < k_X`; [`PointwiseError::Decomposition`] if
 /// the M-step's small dense solve fails.
 ///
 /// # Performance
-/// Per iteration O(n_N·n_M·k_N) for the candidate search (blocked GEMM) and
-/// O(n_N·K·k_N + (n_N + n_M)·k_M·k_N) for the E and M steps.
+/// Per iteration O(n_Y·n_X·k_Y) for the candidate search (blocked GEMM) and
+/// O(n_Y·K·k_Y + (n_Y + n_X)·k_X·k_Y) for the E and M steps.
 pub fn rmc15(
-    c_mn: &FunctionalMap,
-    basis_m: &LbBasis,
-    basis_n: &LbBasis,
+    c_xy: &FunctionalMap,
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
     params: &Rmc15Params,
 ) -> Result<Rmc15Result, PointwiseError> {
-    let c0 = c_mn.c.as_ref();
-    check_fmap_and_bases(c0, basis_m, basis_n)?;
-    let (k_n, k_m) = (c0.nrows(), c0.ncols());
-    let (n_m, n_n) = (basis_m.n_vertices(), basis_n.n_vertices());
-    let kk = params.candidates.min(n_m);
+    let c0 = c_xy.c.as_ref();
+    check_fmap_and_bases(c0, basis_x, basis_y)?;
+    let (k_y, k_x) = (c0.nrows(), c0.ncols());
+    let (n_x, n_y) = (basis_x.n_vertices(), basis_y.n_vertices());
+    let kk = params.candidates.min(n_x);
     if kk == 0 {
         return Err(PointwiseError::DimensionMismatch {
             what: "RMC15 candidates (≥ 1)",
@@ -115,18 +115,18 @@ pub fn rmc15(
             what: "RMC15 outlier weight (must be in [0, 1))",
         });
     }
-    if params.update == Rmc15Update::Orthogonal && k_n < k_m {
+    if params.update == Rmc15Update::Orthogonal && k_y < k_x {
         return Err(PointwiseError::DimensionMismatch {
-            what: "RMC15 orthogonal update needs k_N ≥ k_M",
-            expected: k_m,
-            got: k_n,
+            what: "RMC15 orthogonal update needs k_Y ≥ k_X",
+            expected: k_x,
+            got: k_y,
         });
     }
-    let x = basis_m.truncated(k_m);
-    let y = basis_n.truncated(k_n);
-    let d = k_n as f64;
+    let x = basis_x.truncated(k_x);
+    let y = basis_y.truncated(k_y);
+    let d = k_y as f64;
     let log_ratio = if w > 0.0 {
-        (w / (1.0 - w)).ln() + (n_m as f64 / n_n as f64).ln()
+        (w / (1.0 - w)).ln() + (n_x as f64 / n_y as f64).ln()
     } else {
         f64::NEG_INFINITY
     };
@@ -134,7 +134,7 @@ pub fn rmc15(
     let mut sigma2_hist = Vec::with_capacity(params.iterations + 1);
     let mut sigma2 = f64::NAN;
     for it in 0..params.iterations {
-        let centroids = mul(x, c.transpose(), params.par); // n_M × k_N
+        let centroids = mul(x, c.transpose(), params.par); // n_X × k_Y
         let (idx, d2) = knn_rows(centroids.as_ref(), y, kk, params.par);
         if it == 0 {
             let mean = d2.iter().sum::<f64>() / d2.len() as f64;
@@ -143,8 +143,8 @@ pub fn rmc15(
         }
         // E-step (log domain).
         let log_out = 0.5 * d * (2.0 * std::f64::consts::PI * sigma2).ln() + log_ratio;
-        let mut p = vec![0.0f64; n_n * kk];
-        for j in 0..n_n {
+        let mut p = vec![0.0f64; n_y * kk];
+        for j in 0..n_y {
             let row = &d2[j * kk..(j + 1) * kk];
             let mut m = log_out;
             for &dd in row {
@@ -161,20 +161,20 @@ pub fn rmc15(
             }
         }
         // M-step: B = Σ P_ij y_j x_iᵀ = Yᵀ X̄, A = Σ P_ij x_i x_iᵀ = Xᵀ diag(colsum) X.
-        let mut xbar = Mat::<f64>::zeros(n_n, k_m);
-        let mut colsum = vec![0.0f64; n_m];
-        for j in 0..n_n {
+        let mut xbar = Mat::<f64>::zeros(n_y, k_x);
+        let mut colsum = vec![0.0f64; n_x];
+        for j in 0..n_y {
             for s in 0..kk {
                 let i = idx[j * kk + s] as usize;
                 let pij = p[j * kk + s];
                 colsum[i] += pij;
-                for q in 0..k_m {
+                for q in 0..k_x {
                     xbar[(j, q)] += pij * x[(i, q)];
                 }
             }
         }
         let np: f64 = colsum.iter().sum();
-        let b = mul(y.transpose(), xbar.as_ref(), params.par); // k_N × k_M
+        let b = mul(y.transpose(), xbar.as_ref(), params.par); // k_Y × k_X
         c = match params.update {
             Rmc15Update::Orthogonal => {
                 let svd = b.thin_svd().map_err(|_| PointwiseError::Decomposition {
@@ -183,13 +183,13 @@ pub fn rmc15(
                 svd.U() * svd.V().transpose()
             }
             Rmc15Update::Regularised(lambda) => {
-                let wx = Mat::<f64>::from_fn(n_m, k_m, |i, q| colsum[i] * x[(i, q)]);
+                let wx = Mat::<f64>::from_fn(n_x, k_x, |i, q| colsum[i] * x[(i, q)]);
                 let lam = lambda * np.max(1e-300);
                 let mut a = mul(x.transpose(), wx.as_ref(), params.par);
-                for q in 0..k_m {
+                for q in 0..k_x {
                     a[(q, q)] += lam;
                 }
-                let rhs = Mat::<f64>::from_fn(k_n, k_m, |r, q| b[(r, q)] + lam * c0[(r, q)]);
+                let rhs = Mat::<f64>::from_fn(k_y, k_x, |r, q| b[(r, q)] + lam * c0[(r, q)]);
                 // C A = rhs  ⇔  A Cᵀ = rhsᵀ (A symmetric positive definite).
                 let llt = a
                     .llt(Side::Lower)
@@ -203,11 +203,11 @@ pub fn rmc15(
         // σ² with the new C over the same sparse responsibilities.
         let centroids = mul(x, c.transpose(), params.par);
         let mut acc = 0.0;
-        for j in 0..n_n {
+        for j in 0..n_y {
             for s in 0..kk {
                 let i = idx[j * kk + s] as usize;
                 let mut dd = 0.0;
-                for r in 0..k_n {
+                for r in 0..k_y {
                     dd += (y[(j, r)] - centroids[(i, r)]).powi(2);
                 }
                 acc += p[j * kk + s] * dd;
@@ -221,7 +221,7 @@ pub fn rmc15(
     Ok(Rmc15Result {
         map: PointMap {
             target,
-            n_target: n_m,
+            n_target: n_x,
         },
         c,
         sigma2: sigma2_hist,

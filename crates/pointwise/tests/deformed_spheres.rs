@@ -47,24 +47,24 @@ fn run(
         cache[i].clone().unwrap()
     };
     let mut out = Vec::new();
-    for &(im, in_) in &pr {
-        let (bm, bn) = (basis(im), basis(in_));
-        let truth = PointMap::identity(set[in_].n_vertices());
-        let c = gt_fmap(&truth, &bm, &bn, k, k);
-        let nn = nn_recovery(&c, &bm, &bn, Embedding::Spectral, faer::Par::Seq).unwrap();
-        let rm = rmc15(&c, &bm, &bn, &Rmc15Params::default()).unwrap().map;
+    for &(ix, iy) in &pr {
+        let (bx, by) = (basis(ix), basis(iy));
+        let truth = PointMap::identity(set[iy].n_vertices());
+        let c = gt_fmap(&truth, &bx, &by, k, k);
+        let nn = nn_recovery(&c, &bx, &by, Embedding::Spectral, faer::Par::Seq).unwrap();
+        let rm = rmc15(&c, &bx, &by, &Rmc15Params::default()).unwrap().map;
         let params_cob = ChangeOfBasisParams {
             search_columns: Some(k_search),
             ..Default::default()
         };
-        let cob = recover_from_fmap(&c, &bm, &bn, &params_cob).unwrap().map;
+        let cob = recover_from_fmap(&c, &bx, &by, &params_cob).unwrap().map;
         let maps = [&nn, &rm, &cob];
         let s = PairScores {
             exact: maps.map(|m| exact_fraction(m, &truth) == 1.0),
-            mean: maps.map(|m| mean_euclidean_error(&set[im], m, &truth)),
+            mean: maps.map(|m| mean_euclidean_error(&set[ix], m, &truth)),
         };
         eprintln!(
-            "pair ({im:2},{in_:2}): mean err NN {:.4} RMC15 {:.4} CoB {:.2e}  exact-frac CoB {:.4}",
+            "pair ({ix:2},{iy:2}): mean err NN {:.4} RMC15 {:.4} CoB {:.2e}  exact-frac CoB {:.4}",
             s.mean[0],
             s.mean[1],
             s.mean[2],

@@ -1,5 +1,5 @@
-//! Prop. 7.1 / Figure 5: with a fixed 3-dimensional basis on M and a growing
-//! basis on N, the change-of-basis recovery error vanishes at the full basis
+//! Prop. 7.1 / Figure 5: with a fixed 3-dimensional basis on X and a growing
+//! basis on Y, the change-of-basis recovery error vanishes at the full basis
 //! while plain nearest-neighbour search does not improve.
 
 mod common;
@@ -17,50 +17,50 @@ fn change_of_basis_error_vanishes_at_full_basis_nn_does_not() {
         segments: 24,
         ..Default::default()
     };
-    let mesh_m = p.sphere(0, 7);
-    let mesh_n = p.sphere(6, 1);
-    let n = mesh_m.n_vertices();
+    let mesh_x = p.sphere(0, 7);
+    let mesh_y = p.sphere(6, 1);
+    let n = mesh_x.n_vertices();
     assert_eq!(n, 290);
-    let basis_m = dense_basis(&mesh_m, n);
-    let basis_n = dense_basis(&mesh_n, n);
+    let basis_x = dense_basis(&mesh_x, n);
+    let basis_y = dense_basis(&mesh_y, n);
     let truth = PointMap::identity(n);
-    let k_m = 3;
+    let k_x = 3;
     let mut nn_err = Vec::new();
     let mut cob_err = Vec::new();
     let ks = [3usize, 10, 40, 120, 200, n];
-    for &k_n in &ks {
-        let c_mn = gt_fmap(&truth, &basis_m, &basis_n, k_m, k_n);
-        // C_{N,M} in the full basis of M (as in the paper's experiment),
-        // induced by T⁻¹ = identity: Φ_Mᵀ A_M Φ_N (n × k_N).
-        let c_nm = gt_fmap(&truth, &basis_n, &basis_m, k_n, n);
-        let nn = nn_recovery(&c_mn, &basis_m, &basis_n, Embedding::Spectral, Par::Seq).unwrap();
+    for &k_y in &ks {
+        let c_xy = gt_fmap(&truth, &basis_x, &basis_y, k_x, k_y);
+        // C_{Y,X} in the full basis of X (as in the paper's experiment),
+        // induced by T⁻¹ = identity: Φ_Xᵀ A_X Φ_Y (n × k_Y).
+        let c_yx = gt_fmap(&truth, &basis_y, &basis_x, k_y, n);
+        let nn = nn_recovery(&c_xy, &basis_x, &basis_y, Embedding::Spectral, Par::Seq).unwrap();
         let cob = recover_with_inverse(
-            &c_mn,
-            &c_nm,
-            &basis_m,
-            &basis_n,
+            &c_xy,
+            &c_yx,
+            &basis_x,
+            &basis_y,
             &ChangeOfBasisParams::default(),
         )
         .unwrap();
-        nn_err.push(mean_euclidean_error(&mesh_m, &nn, &truth));
-        cob_err.push(mean_euclidean_error(&mesh_m, &cob.map, &truth));
-        let _ = FunctionalMap::k_from(&c_mn);
+        nn_err.push(mean_euclidean_error(&mesh_x, &nn, &truth));
+        cob_err.push(mean_euclidean_error(&mesh_x, &cob.map, &truth));
+        let _ = FunctionalMap::k_from(&c_xy);
     }
-    eprintln!("k_N: {ks:?}\nNN : {nn_err:?}\nCoB: {cob_err:?}");
+    eprintln!("k_Y: {ks:?}\nNN : {nn_err:?}\nCoB: {cob_err:?}");
     let last = ks.len() - 1;
     // Full basis: exact recovery of every vertex.
     assert!(
         cob_err[last] < 1e-12,
-        "change of basis at k_N = n: {}",
+        "change of basis at k_Y = n: {}",
         cob_err[last]
     );
-    // The error decreases monotonically and is large for small k_N.
+    // The error decreases monotonically and is large for small k_Y.
     assert!(
         cob_err.windows(2).all(|w| w[1] <= w[0] + 1e-12),
         "{cob_err:?}"
     );
     assert!(cob_err[0] > 0.05);
-    // NN does not improve with k_N: stays within a factor 2 of its k_N = 3 value
+    // NN does not improve with k_Y: stays within a factor 2 of its k_Y = 3 value
     // and far from zero.
     assert!(nn_err[last] > 0.5 * nn_err[0], "NN improved: {nn_err:?}");
     assert!(nn_err[last] > 0.05);

@@ -19,12 +19,12 @@ fn small_pair() -> (mesh_io::TriMesh, mesh_io::TriMesh, LbBasis, LbBasis) {
         segments: 20,
         ..Default::default()
     };
-    let (m, n) = (p.sphere(1, 6), p.sphere(7, 2));
-    let (bm, bn) = (dense_basis(&m, 40), dense_basis(&n, 40));
-    (m, n, bm, bn)
+    let (mesh_x, mesh_y) = (p.sphere(1, 6), p.sphere(7, 2));
+    let (bx, by) = (dense_basis(&mesh_x, 40), dense_basis(&mesh_y, 40));
+    (mesh_x, mesh_y, bx, by)
 }
 
-/// A fixed permutation of the vertices of `mesh` (N = permuted copy of M's
+/// A fixed permutation of the vertices of `mesh` (Y = permuted copy of X's
 /// deformation) so the ground truth is not the identity.
 fn permuted(mesh: &mesh_io::TriMesh) -> (mesh_io::TriMesh, PointMap) {
     let n = mesh.n_vertices();
@@ -49,7 +49,7 @@ fn permuted(mesh: &mesh_io::TriMesh) -> (mesh_io::TriMesh, PointMap) {
         .iter()
         .map(|f| f.map(|v| inv[v as usize]))
         .collect();
-    // T : N → M, vertex `new` of N is vertex perm[new] of M.
+    // T : Y → X, vertex `new` of Y is vertex perm[new] of X.
     (
         mesh_io::TriMesh::new(positions, faces),
         PointMap::new(perm, n),
@@ -63,60 +63,60 @@ fn nn_is_exact_on_a_permuted_copy_in_both_embeddings() {
         segments: 20,
         ..Default::default()
     };
-    let m = p.sphere(3, 4);
-    let (n, truth) = permuted(&m);
-    let (bm, bn) = (dense_basis(&m, 30), dense_basis(&n, 30));
-    let c = gt_fmap(&truth, &bm, &bn, 30, 30);
+    let mesh_x = p.sphere(3, 4);
+    let (mesh_y, truth) = permuted(&mesh_x);
+    let (bx, by) = (dense_basis(&mesh_x, 30), dense_basis(&mesh_y, 30));
+    let c = gt_fmap(&truth, &bx, &by, 30, 30);
     for emb in [Embedding::Spectral, Embedding::Dirac] {
-        let t = nn_recovery(&c, &bm, &bn, emb, Par::Seq).unwrap();
+        let t = nn_recovery(&c, &bx, &by, emb, Par::Seq).unwrap();
         assert_eq!(exact_fraction(&t, &truth), 1.0, "{emb:?}");
     }
-    let cob = recover_from_fmap(&c, &bm, &bn, &ChangeOfBasisParams::default()).unwrap();
+    let cob = recover_from_fmap(&c, &bx, &by, &ChangeOfBasisParams::default()).unwrap();
     assert_eq!(exact_fraction(&cob.map, &truth), 1.0);
 }
 
 #[test]
 fn kappa_estimate_reproduces_the_inverse_maps_adjoint() {
-    // Bijection T = identity between two deformed spheres: X^A_{M,N} is the
-    // transpose of C_{N,M} = Φ_Mᵀ A_M Φ_N (Prop. 3.1/3.2), here truncated.
-    let (_m, _n, bm, bn) = small_pair();
-    let id = PointMap::identity(bm.n_vertices());
+    // Bijection T = identity between two deformed spheres: X^A_{X,Y} is the
+    // transpose of C_{Y,X} = Φ_Xᵀ A_X Φ_Y (Prop. 3.1/3.2), here truncated.
+    let (_, _, bx, by) = small_pair();
+    let id = PointMap::identity(bx.n_vertices());
     let k = 20;
-    let c_mn = gt_fmap(&id, &bm, &bn, k, k);
-    let c_nm = gt_fmap(&id, &bn, &bm, k, k);
-    let est = estimate_adjoint(&c_mn, &bm, &bn).unwrap();
-    let truth = c_nm.c.transpose().to_owned();
+    let c_xy = gt_fmap(&id, &bx, &by, k, k);
+    let c_yx = gt_fmap(&id, &by, &bx, k, k);
+    let est = estimate_adjoint(&c_xy, &bx, &by).unwrap();
+    let truth = c_yx.c.transpose().to_owned();
     let rel = (&est.x_adjoint - &truth).norm_l2() / truth.norm_l2();
-    // Against the naive guess X^A ≈ C_{M,N} (area preserving maps only):
-    let naive = (&c_mn.c - &truth).norm_l2() / truth.norm_l2();
+    // Against the naive guess X^A ≈ C_{X,Y} (area preserving maps only):
+    let naive = (&c_xy.c - &truth).norm_l2() / truth.norm_l2();
     eprintln!("relative error of X^A: κ estimate {rel:.3e}, naive C {naive:.3e}");
     assert!(rel < 0.5 * naive, "κ estimate {rel} vs naive {naive}");
-    // κ integrates to area(N): ∫_M κ dA_M = ∫_N 1 dA_N (up to truncation).
-    let int_m: f64 = est.kappa.iter().zip(&bm.mass).map(|(k, a)| k * a).sum();
-    let area_n: f64 = bn.mass.iter().sum();
+    // κ integrates to area(Y): ∫_X κ dA_X = ∫_Y 1 dA_Y (up to truncation).
+    let int_x: f64 = est.kappa.iter().zip(&bx.mass).map(|(k, a)| k * a).sum();
+    let area_y: f64 = by.mass.iter().sum();
     assert!(
-        (int_m - area_n).abs() < 1e-8 * area_n,
-        "{int_m} vs {area_n}"
+        (int_x - area_y).abs() < 1e-8 * area_y,
+        "{int_x} vs {area_y}"
     );
 }
 
 #[test]
 fn with_exact_inverse_the_new_basis_orthonormalises_c() {
-    // C̃ᵀ C̃ = Cᵀ H̃ C = I when H̃ = C_{N,M}ᵀ C_{N,M} with the full basis on M
-    // (proof of Prop. 7.1), checked on the first k_M columns.
+    // C̃ᵀ C̃ = Cᵀ H̃ C = I when H̃ = C_{Y,X}ᵀ C_{Y,X} with the full basis on X
+    // (proof of Prop. 7.1), checked on the first k_X columns.
     let p = DeformedSphereParams {
         rings: 8,
         segments: 16,
         ..Default::default()
     };
-    let (m, n) = (p.sphere(0, 7), p.sphere(7, 0));
-    let nv = m.n_vertices();
-    let (bm, bn) = (dense_basis(&m, nv), dense_basis(&n, nv));
+    let (mesh_x, mesh_y) = (p.sphere(0, 7), p.sphere(7, 0));
+    let nv = mesh_x.n_vertices();
+    let (bx, by) = (dense_basis(&mesh_x, nv), dense_basis(&mesh_y, nv));
     let id = PointMap::identity(nv);
-    let c_mn = gt_fmap(&id, &bm, &bn, 10, nv);
-    let c_nm = gt_fmap(&id, &bn, &bm, nv, nv);
+    let c_xy = gt_fmap(&id, &bx, &by, 10, nv);
+    let c_yx = gt_fmap(&id, &by, &bx, nv, nv);
     let rec =
-        recover_with_inverse(&c_mn, &c_nm, &bm, &bn, &ChangeOfBasisParams::default()).unwrap();
+        recover_with_inverse(&c_xy, &c_yx, &bx, &by, &ChangeOfBasisParams::default()).unwrap();
     let g: Mat<f64> = rec.c_tilde.transpose() * &rec.c_tilde;
     let err = (&g - Mat::<f64>::identity(10, 10)).norm_l2();
     assert!(err < 1e-8, "‖C̃ᵀC̃ − I‖ = {err}");
@@ -125,23 +125,23 @@ fn with_exact_inverse_the_new_basis_orthonormalises_c() {
 
 #[test]
 fn rmc15_with_a_strong_anchor_equals_nn_and_reports_sigma() {
-    let (_m, _n, bm, bn) = small_pair();
-    let id = PointMap::identity(bm.n_vertices());
-    let c = gt_fmap(&id, &bm, &bn, 30, 30);
-    let nn = nn_recovery(&c, &bm, &bn, Embedding::Spectral, Par::Seq).unwrap();
+    let (_, _, bx, by) = small_pair();
+    let id = PointMap::identity(bx.n_vertices());
+    let c = gt_fmap(&id, &bx, &by, 30, 30);
+    let nn = nn_recovery(&c, &bx, &by, Embedding::Spectral, Par::Seq).unwrap();
     let params = Rmc15Params {
         update: Rmc15Update::Regularised(1e12),
         ..Default::default()
     };
-    let r = rmc15(&c, &bm, &bn, &params).unwrap();
+    let r = rmc15(&c, &bx, &by, &params).unwrap();
     assert_eq!(r.map, nn);
     assert_eq!(r.sigma2.len(), params.iterations + 1);
     // Free updates: σ² decreases from its initial value; maps stay valid.
     for update in [Rmc15Update::Regularised(1e-2), Rmc15Update::Orthogonal] {
         let r = rmc15(
             &c,
-            &bm,
-            &bn,
+            &bx,
+            &by,
             &Rmc15Params {
                 update,
                 ..Default::default()
@@ -153,25 +153,25 @@ fn rmc15_with_a_strong_anchor_equals_nn_and_reports_sigma() {
             "{update:?}: {:?}",
             r.sigma2
         );
-        assert_eq!(r.map.n_target, bm.n_vertices());
+        assert_eq!(r.map.n_target, bx.n_vertices());
         assert!(exact_fraction(&r.map, &id) > 0.5, "{update:?}");
     }
 }
 
 #[test]
 fn parallel_and_sequential_searches_agree() {
-    let (_m, _n, bm, bn) = small_pair();
-    let id = PointMap::identity(bm.n_vertices());
-    let c = gt_fmap(&id, &bm, &bn, 20, 30);
+    let (_, _, bx, by) = small_pair();
+    let id = PointMap::identity(bx.n_vertices());
+    let c = gt_fmap(&id, &bx, &by, 20, 30);
     let par = Par::rayon(2);
-    let a = nn_recovery(&c, &bm, &bn, Embedding::Spectral, Par::Seq).unwrap();
-    let b = nn_recovery(&c, &bm, &bn, Embedding::Spectral, par).unwrap();
+    let a = nn_recovery(&c, &bx, &by, Embedding::Spectral, Par::Seq).unwrap();
+    let b = nn_recovery(&c, &bx, &by, Embedding::Spectral, par).unwrap();
     assert_eq!(a, b);
-    let ra = rmc15(&c, &bm, &bn, &Rmc15Params::default()).unwrap();
+    let ra = rmc15(&c, &bx, &by, &Rmc15Params::default()).unwrap();
     let rb = rmc15(
         &c,
-        &bm,
-        &bn,
+        &bx,
+        &by,
         &Rmc15Params {
             par,
             ..Default::default()
@@ -185,34 +185,34 @@ fn parallel_and_sequential_searches_agree() {
         ..Default::default()
     };
     assert_eq!(
-        recover_from_fmap(&c, &bm, &bn, &pa).unwrap().map,
-        recover_from_fmap(&c, &bm, &bn, &pb).unwrap().map
+        recover_from_fmap(&c, &bx, &by, &pa).unwrap().map,
+        recover_from_fmap(&c, &bx, &by, &pb).unwrap().map
     );
 }
 
 #[test]
 fn bad_inputs_give_typed_errors() {
-    let (_m, _n, bm, bn) = small_pair();
+    let (_, _, bx, by) = small_pair();
     let big = FunctionalMap::new(Mat::<f64>::zeros(41, 10));
     assert!(matches!(
-        nn_recovery(&big, &bm, &bn, Embedding::Spectral, Par::Seq),
+        nn_recovery(&big, &bx, &by, Embedding::Spectral, Par::Seq),
         Err(PointwiseError::BasisTooSmall { .. })
     ));
     let mut nan = Mat::<f64>::identity(10, 10);
     nan[(2, 3)] = f64::NAN;
     let nan = FunctionalMap::new(nan);
     assert!(matches!(
-        recover_from_fmap(&nan, &bm, &bn, &ChangeOfBasisParams::default()),
+        recover_from_fmap(&nan, &bx, &by, &ChangeOfBasisParams::default()),
         Err(PointwiseError::NonFinite { .. })
     ));
     assert!(matches!(
-        rmc15(&nan, &bm, &bn, &Rmc15Params::default()),
+        rmc15(&nan, &bx, &by, &Rmc15Params::default()),
         Err(PointwiseError::NonFinite { .. })
     ));
     let c = FunctionalMap::new(Mat::<f64>::identity(10, 10));
     let wrong_inv = FunctionalMap::new(Mat::<f64>::identity(10, 9));
     assert!(matches!(
-        recover_with_inverse(&c, &wrong_inv, &bm, &bn, &ChangeOfBasisParams::default()),
+        recover_with_inverse(&c, &wrong_inv, &bx, &by, &ChangeOfBasisParams::default()),
         Err(PointwiseError::DimensionMismatch { .. })
     ));
     let too_many_cols = ChangeOfBasisParams {
@@ -220,13 +220,13 @@ fn bad_inputs_give_typed_errors() {
         ..Default::default()
     };
     assert!(matches!(
-        recover_from_fmap(&c, &bm, &bn, &too_many_cols),
+        recover_from_fmap(&c, &bx, &by, &too_many_cols),
         Err(PointwiseError::DimensionMismatch { .. })
     ));
     // A map that is zero has κ = 0 and a singular M_κ.
     let zero = FunctionalMap::new(Mat::<f64>::zeros(10, 10));
     assert!(matches!(
-        estimate_adjoint(&zero, &bm, &bn),
+        estimate_adjoint(&zero, &bx, &by),
         Err(PointwiseError::Singular { .. })
     ));
 }

@@ -13,17 +13,17 @@ pub fn dense_basis(mesh: &TriMesh, k: usize) -> LbBasis {
     spectral_basis::dense::eigs_dense(&w, &mass, k)
 }
 
-/// `C_{M,N} = Φ_Nᵀ A_N Π Φ_M` (`k_N × k_M`) induced by `T : N → M`.
+/// `C_{X,Y} = Φ_Yᵀ A_Y Π Φ_X` (`k_Y × k_X`) induced by `T : Y → X`.
 pub fn gt_fmap(
     t: &PointMap,
-    basis_m: &LbBasis,
-    basis_n: &LbBasis,
-    k_m: usize,
-    k_n: usize,
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
+    k_x: usize,
+    k_y: usize,
 ) -> FunctionalMap {
-    let phi_m = basis_m.truncated(k_m);
-    let pulled = Mat::<f64>::from_fn(t.n_source(), k_m, |y, j| phi_m[(t.target[y] as usize, j)]);
-    FunctionalMap::new(basis_n.project(pulled.as_ref(), k_n))
+    let phi_x = basis_x.truncated(k_x);
+    let pulled = Mat::<f64>::from_fn(t.n_source(), k_x, |y, j| phi_x[(t.target[y] as usize, j)]);
+    FunctionalMap::new(basis_y.project(pulled.as_ref(), k_y))
 }
 
 /// Mean Euclidean distance on `mesh` between `found[y]` and `truth[y]`.
