@@ -8,16 +8,16 @@ use crate::protocol::report::{peak_memory_bytes, write_report, Report};
 use crate::protocol::CommonArgs;
 use anyhow::{Context, Result};
 use clap::Parser;
-use consistency::figures::{write_highlight_figures, FigureOptions};
 use consistency::{
     cycle_report, highlight_deformations, shape_difference_modes, CollectionShape, EpsilonRule,
-    HighlightOptions, InnerProduct, ShapeCollection,
+    HighlightOptions, Highlights, InnerProduct, ShapeCollection,
 };
 use serde_json::json;
 use spectral_basis::{BasisCache, BasisOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+use viz::highlight::{spectrum_plot, FigureIndex, FigureOptions, HighlightFigures};
 
 #[derive(Parser, Debug)]
 #[command(about = "Algorithm 1: jointly deformed regions across a collection (Figures 4, 6, 7)")]
@@ -111,6 +111,23 @@ fn options(args: &Args) -> HighlightOptions {
     };
     o.n_functions = args.n_functions;
     o
+}
+
+/// Draws Algorithm 1's highlight functions on `col` into `dir`
+/// (`viz::highlight`).
+fn write_highlight_figures(
+    col: &ShapeCollection,
+    h: &Highlights,
+    dir: &Path,
+    opts: &FigureOptions,
+) -> Result<FigureIndex> {
+    let figs = HighlightFigures {
+        shapes: col.named_meshes()?,
+        functions: h.vertex_fields(col),
+        compact: h.compact_views(col),
+        spectrum: spectrum_plot(&h.wc_spectrum, &h.scores, h.epsilon, h.k, col.m),
+    };
+    Ok(viz::highlight::write_highlight_figures(&figs, dir, opts)?)
 }
 
 /// The synthetic Figure 4 experiment; returns its JSON summary.

@@ -1,6 +1,6 @@
-//! Speed of Algorithm 1 (10 and 50 shapes, m = 60) and of the renderer
-//! (7k-vertex mesh, 512 × 512). Run:
-//! `cargo bench -p consistency --bench algorithm1`.
+//! Speed of Algorithm 1 (10 and 50 shapes, m = 60). Run:
+//! `cargo bench -p consistency --bench algorithm1` (the renderer's bench
+//! is `cargo bench -p viz --bench render`).
 
 use consistency::{highlight_deformations, CollectionShape, HighlightOptions, ShapeCollection};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -46,16 +46,6 @@ fn bench(c: &mut Criterion) {
         });
     }
     g.finish();
-
-    // ~7k vertices: icosphere level 5 has 10 242; level 4 + 1 subdivision of a
-    // grid is not available, so use level 5 (an upper bound for 7k).
-    let mesh = mesh_gen::icosphere(5);
-    let field: Vec<f64> = mesh.positions.iter().map(|p| p[0] * p[1]).collect();
-    c.bench_function("render_10k_vertices_512", |b| {
-        b.iter(|| {
-            black_box(viz::render::render_mesh(&mesh, Some(&field), &Default::default()).unwrap())
-        })
-    });
 }
 
 criterion_group!(benches, bench);

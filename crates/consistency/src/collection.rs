@@ -198,6 +198,23 @@ impl ShapeCollection {
     pub fn eigenvalues(&self, i: usize) -> &[f64] {
         &self.shapes[i].basis.eigenvalues[..self.m]
     }
+
+    /// Every shape's name and mesh, in order (what pictures need).
+    ///
+    /// # Errors
+    /// [`ConsistencyError::MissingMesh`] for the first shape without a mesh.
+    pub fn named_meshes(&self) -> Result<Vec<(&str, &mesh_io::TriMesh)>, ConsistencyError> {
+        self.shapes
+            .iter()
+            .enumerate()
+            .map(|(i, s)| {
+                s.mesh
+                    .as_ref()
+                    .map(|m| (s.name.as_str(), m))
+                    .ok_or(ConsistencyError::MissingMesh(i))
+            })
+            .collect()
+    }
 }
 
 /// `C_ij = Φ_jᵀ A_j Π Φ_i` for `T: S_j → S_i` given as `target[y] = x`

@@ -128,6 +128,23 @@ impl Highlights {
         }
         acc
     }
+
+    /// `vertex_fields(col)[t][i]` = [`Self::vertex_values`]`(col, t, i)`:
+    /// every returned function on every shape.
+    pub fn vertex_fields(&self, col: &ShapeCollection) -> Vec<Vec<Vec<f64>>> {
+        (0..self.coefficients.len())
+            .map(|t| {
+                (0..col.len())
+                    .map(|i| self.vertex_values(col, t, i))
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// [`Self::compact_view`] on every shape of `col`.
+    pub fn compact_views(&self, col: &ShapeCollection) -> Vec<Vec<f64>> {
+        (0..col.len()).map(|i| self.compact_view(col, i)).collect()
+    }
 }
 
 /// Eigen-decomposition of a symmetric matrix (ascending values,

@@ -10,7 +10,12 @@
 //!   (`nm` coefficients), unit Euclidean norm (= unit L² norm in the
 //!   A-orthonormal bases).
 //!
-//! Not for: estimating the maps (use `fmap-core` / `coupled-solve`).
+//! Not for: estimating the maps (use `fmap-core` / `coupled-solve`);
+//! reading files or drawing pictures: the crate computes only. Its callers
+//! load the collections (`adjmap highlight`'s manifest loader in
+//! `adjmap-cli`, `cargo xtask bench-consistency`) and draw the highlight
+//! functions with `viz::highlight` from [`Highlights::vertex_fields`] and
+//! [`Highlights::compact_views`].
 //!
 //! ```
 //! use consistency::{CollectionShape, ShapeCollection, highlight_deformations, HighlightOptions};
@@ -30,7 +35,6 @@
 
 pub mod collection;
 pub mod cycle;
-pub mod figures;
 pub mod highlight;
 pub mod latent;
 pub mod manifest;
@@ -96,10 +100,7 @@ pub enum ConsistencyError {
     /// A shape needed for pictures has no mesh.
     #[error("shape {0} has no mesh to render")]
     MissingMesh(usize),
-    /// Rendering or encoding a figure failed.
-    #[error("figure: {0}")]
-    Figure(String),
-    /// Reading or writing a file failed.
+    /// A manifest is malformed ([`manifest::parse_manifest`]); names the file.
     #[error("{}: {message}", path.display())]
     Io {
         /// The file.

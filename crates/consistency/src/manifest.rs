@@ -1,4 +1,6 @@
-//! Loading a shape collection from a small JSON manifest.
+//! The JSON manifest of a shape collection (parsed and checked here; read
+//! and loaded by its caller, `adjmap highlight`) and the maps from `.vts`
+//! ground truth.
 //!
 //! ```json
 //! {
@@ -19,16 +21,14 @@
 //! common index space (`A.vts[k] ↔ B.vts[k]`, TOSCA_r / SCAPE_a style).
 //! With `.vts` ground truth the maps are fitted by area-weighted least
 //! squares on the listed pairs only
-//! ([`ShapeCollection::from_correspondences`]); no dense pointwise map is
+//! ([`ShapeCollection::from_correspondences`](crate::ShapeCollection::from_correspondences)); no dense pointwise map is
 //! invented for the unlisted vertices ([`dense_map_from_vts`] is kept for
 //! comparison).
 
-use crate::collection::{CollectionShape, ShapeCollection};
 use crate::highlight::{EpsilonRule, HighlightOptions};
 use crate::quadratic::InnerProduct;
 use crate::ConsistencyError;
 use serde::Deserialize;
-use spectral_basis::{BasisCache, BasisOptions};
 use std::path::{Path, PathBuf};
 
 /// Ground truth of a manifest.
@@ -107,21 +107,13 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> ConsistencyError {
 /// Largest reduced basis size `m` a manifest may ask for.
 pub const MAX_M: usize = 500;
 
-/// Reads and parses a manifest.
-///
-/// # Errors
-/// [`ConsistencyError::Io`] naming the file for unreadable or malformed JSON,
-/// fewer than 2 shapes, `m` outside `3..=MAX_M`, `n_functions` outside `1..=m`.
-pub fn read_manifest(path: &Path) -> Result<CollectionManifest, ConsistencyError> {
-    let data = mesh_io::read_input(path).map_err(|e| io_err(path, e))?;
-    parse_manifest(&data, path)
-}
-
 /// Parses and checks a manifest's bytes; `path` is only used in messages
 /// (the file is not opened and the shapes are not looked up).
 ///
 /// # Errors
-/// As [`read_manifest`], without the I/O errors.
+/// [`ConsistencyError::Io`] naming `path` for malformed JSON, fewer than 2
+/// shapes, `m` outside `3..=MAX_M`, `n_functions` outside `1..=m`, or a
+/// `.vts` list whose length is not the number of shapes.
 pub fn parse_manifest(data: &[u8], path: &Path) -> Result<CollectionManifest, ConsistencyError> {
     let m: CollectionManifest = serde_json::from_slice(data).map_err(|e| io_err(path, e))?;
     if m.shapes.len() < 2 {
@@ -162,80 +154,9 @@ pub fn parse_manifest(data: &[u8], path: &Path) -> Result<CollectionManifest, Co
     Ok(m)
 }
 
-/// Loads the meshes, computes (or reads from `cache`) their bases with `m`
-/// eigenpairs, and builds the collection's maps from the ground truth.
-///
-/// # Errors
-/// Mesh and `.vts` reading errors (naming the file), eigensolver errors,
-/// and size mismatches.
-pub fn load_collection(
-    manifest_path: &Path,
-    manifest: &CollectionManifest,
-    cache: Option<&BasisCache>,
-) -> Result<ShapeCollection, ConsistencyError> {
-    let dir = manifest_path.parent().unwrap_or(Path::new("."));
-    if manifest.shapes.len() < 2 {
-        return Err(io_err(
-            manifest_path,
-            format!(
-                "{} shape(s); a collection needs at least 2",
-                manifest.shapes.len()
-            ),
-        ));
-    }
-    let opts = BasisOptions::default();
-    let mut shapes = Vec::new();
-    for p in &manifest.shapes {
-        let path = dir.join(p);
-        let mesh = mesh_io::read_mesh(&path).map_err(|e| io_err(&path, e))?;
-        let (basis, _report) = match cache {
-            Some(c) => c.get_or_compute(&mesh, manifest.m, &opts),
-            None => spectral_basis::compute_basis(&mesh, manifest.m, &opts),
-        }
-        .map_err(|e| io_err(&path, e))?;
-        let name = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        shapes.push(CollectionShape {
-            name,
-            basis,
-            mesh: Some(mesh),
-        });
-    }
-    match &manifest.correspondence {
-        Correspondence::Identity => {
-            let n0 = shapes[0].basis.n_vertices();
-            if let Some(bad) = shapes.iter().find(|s| s.basis.n_vertices() != n0) {
-                return Err(io_err(
-                    &dir.join(&bad.name),
-                    format!(
-                        "identity correspondence needs equal vertex counts ({} vs {n0})",
-                        bad.basis.n_vertices()
-                    ),
-                ));
-            }
-            let id: Vec<u32> = (0..n0 as u32).collect();
-            ShapeCollection::from_pointwise(shapes, manifest.m, |_, _| id.clone())
-        }
-        Correspondence::Vts(files) => {
-            let mut vts = Vec::new();
-            for (f, s) in files.iter().zip(&shapes) {
-                let path = dir.join(f);
-                let n = s.basis.n_vertices();
-                vts.push(mesh_io::read_vts(&path, Some(n)).map_err(|e| io_err(&path, e))?);
-            }
-            ShapeCollection::from_correspondences(shapes, manifest.m, MAX_FIT_CONDITION, |i, j| {
-                vts_pairs(&vts[i], &vts[j])
-            })
-            .map(|(col, _report)| col)
-        }
-    }
-}
-
 /// Largest admitted condition number of the least-squares Gram matrix when
 /// fitting maps from `.vts` pairs (see
-/// [`ShapeCollection::from_correspondences`]); the TOSCA_r horses give ≈ 4.
+/// [`ShapeCollection::from_correspondences`](crate::ShapeCollection::from_correspondences)); the TOSCA_r horses give ≈ 4.
 pub const MAX_FIT_CONDITION: f64 = 1e6;
 
 /// Corresponded vertex pairs `(x ∈ A, y ∈ B)` from two `.vts` lists into a

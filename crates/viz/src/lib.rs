@@ -22,6 +22,7 @@
 #![warn(missing_docs)]
 
 pub mod colormap;
+pub mod highlight;
 pub mod image;
 pub mod plot;
 pub mod render;
@@ -77,5 +78,13 @@ pub enum VizError {
         path: PathBuf,
         /// The underlying error.
         source: std::io::Error,
+    },
+    /// Writing a mesh file (a coloured PLY) failed.
+    #[error("{}: {source}", path.display())]
+    Mesh {
+        /// The file being written.
+        path: PathBuf,
+        /// The underlying error.
+        source: mesh_io::MeshIoError,
     },
 }
