@@ -197,18 +197,20 @@ pub fn proc_status_bytes(key: &str) -> Option<u64> {
     Some(kb * 1024)
 }
 
-fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+/// [`mesh_io::write_bytes_atomic`] (the workspace's one atomic writer) with
+/// the file named in the error; not a writer of its own.
+fn write_file(path: &Path, bytes: &[u8]) -> Result<()> {
     mesh_io::write_bytes_atomic(path, bytes).with_context(|| format!("writing {}", path.display()))
 }
 
 /// Writes `report.json`, `report.md`, `curves.svg` and `curves.png` into `out`.
 pub fn write_report(report: &Report, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    write_atomic(
+    write_file(
         &out.join("report.json"),
         serde_json::to_string_pretty(report)?.as_bytes(),
     )?;
-    write_atomic(&out.join("report.md"), markdown(report).as_bytes())?;
+    write_file(&out.join("report.md"), markdown(report).as_bytes())?;
     let plot = LinePlot {
         title: format!(
             "{} on {} ({} pairs)",
@@ -228,7 +230,7 @@ pub fn write_report(report: &Report, out: &Path) -> Result<()> {
             })
             .collect(),
     };
-    write_atomic(&out.join("curves.svg"), plot.to_svg(720, 480).as_bytes())?;
+    write_file(&out.join("curves.svg"), plot.to_svg(720, 480).as_bytes())?;
     plot.to_image(720, 480)
         .save_png(&out.join("curves.png"))
         .with_context(|| format!("writing {}", out.join("curves.png").display()))?;
