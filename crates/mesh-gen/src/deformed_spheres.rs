@@ -36,6 +36,7 @@
 //! assert_eq!(p.generate()[3].n_vertices(), 2 + 8 * 16);
 //! ```
 
+use crate::vec3::{dot, norm};
 use mesh_io::TriMesh;
 use std::io::Write;
 use std::path::Path;
@@ -151,8 +152,10 @@ pub fn write_fixtures(dir: &Path) -> std::io::Result<Vec<std::path::PathBuf>> {
     Ok(paths)
 }
 
+/// `d / |d|` by division (not `vec3::normalized`'s multiplication by
+/// `1/|d|`, which rounds differently; the deformed-sphere set is fixed).
 fn normalized(d: [f64; 3]) -> [f64; 3] {
-    let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    let n = norm(d);
     [d[0] / n, d[1] / n, d[2] / n]
 }
 
@@ -160,7 +163,7 @@ fn deform(base: &TriMesh, p: &DeformedSphereParams, h1: f64, h2: f64) -> TriMesh
     let d1 = normalized(p.directions[0]);
     let d2 = normalized(p.directions[1]);
     let bump = |x: [f64; 3], d: [f64; 3]| {
-        let c = (x[0] * d[0] + x[1] * d[1] + x[2] * d[2]).clamp(-1.0, 1.0);
+        let c = dot(x, d).clamp(-1.0, 1.0);
         let theta = c.acos();
         (-theta * theta / (2.0 * p.width * p.width)).exp()
     };
