@@ -10,7 +10,8 @@
 //! samples with exact geodesics (0 = all; env `PAIRS=a:b,c:d` selects pairs) and prints one JSON line per pair
 //! and method plus a summary per method. Skips when the data is missing.
 
-use coupled_solve::joint::{default_fits, match_shapes_adjoint, AdjointFitOptions};
+use coupled_solve::joint::{default_fits, match_shapes_adjoint};
+use coupled_solve::Coupling;
 use fmap_core::eval::{evaluate, EvalInput, EvalParams, EvalSampling, GroundTruth};
 use fmap_core::geodesic::Metric;
 use fmap_core::pipeline::{match_shapes, PipelineOptions};
@@ -18,7 +19,7 @@ use spectral_basis::{compute_basis, BasisOptions};
 use std::path::PathBuf;
 use std::time::Instant;
 
-fn label(s: &Option<Vec<AdjointFitOptions>>) -> String {
+fn label(s: &Option<Vec<Coupling>>) -> String {
     match s {
         None => "pipeline".into(),
         Some(l) => l
@@ -34,14 +35,14 @@ fn main() {
     let n_pairs: usize = args.first().and_then(|s| s.parse().ok()).unwrap_or(5);
     let samples: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(300);
     // None = fmap-core pipeline; Some(list) = adjoint pipeline over the list.
-    let mut settings: Vec<Option<Vec<AdjointFitOptions>>> = vec![None, Some(default_fits())];
+    let mut settings: Vec<Option<Vec<Coupling>>> = vec![None, Some(default_fits())];
     for s in args.iter().skip(2) {
         // `b1,g1;b2,g2` = one multi-start setting
         let list = s
             .split(';')
             .map(|bg| {
                 let mut it = bg.split(',').map(|x| x.parse::<f64>().expect("beta,gamma"));
-                AdjointFitOptions::with_weights(it.next().unwrap(), it.next().unwrap_or(0.0))
+                Coupling::new(it.next().unwrap(), it.next().unwrap_or(0.0))
             })
             .collect();
         settings.push(Some(list));

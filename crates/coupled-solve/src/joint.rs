@@ -30,7 +30,9 @@
 //! (`O((2k²)³/3)`, memory `8·(2k²)²` bytes: 5 MB and ≈ 25 ms at `k = 20`).
 //! The relative optimality residual `‖∇E‖/‖∇E(x₀)‖` (`x₀`: free entries
 //! zero) is recomputed matrix-free at the solution and must be at most
-//! [`AdjointFitOptions::residual_tol`].
+//! the estimate options' `residual_tol` (fmap-core's `EstimateOptions`,
+//! default `1e-8`). The coupling weights are a [`Coupling`], the type the
+//! raw estimators' presets use too ([`crate::Weights::coupling`]).
 
 use crate::dense::DenseSystem;
 use crate::problem::{CoupledProblem, Coupling};
@@ -39,46 +41,7 @@ use faer::MatRef;
 use fmap_core::pipeline::{match_shapes_with, FitRequest, MatchResult, PipelineOptions};
 use fmap_core::{FmapError, FmapProblem, FunctionalMap};
 use mesh_io::TriMesh;
-use serde::Serialize;
 use spectral_basis::LbBasis;
-
-/// Weights and guarantee of [`solve_adjoint_fit`].
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-#[non_exhaustive]
-pub struct AdjointFitOptions {
-    /// `β`: area-adjoint coupling `½β‖P̃ − Q̃ᵀ‖²` (per entry). Default 1e-2.
-    pub beta: f64,
-    /// `γ`: conformal-adjoint coupling `½γ‖Δ̂_Y P̃ − Q̃ᵀΔ̂_X‖²`. Default 1e-2.
-    pub gamma: f64,
-    /// Required relative optimality residual. Default 1e-8.
-    pub residual_tol: f64,
-}
-
-impl Default for AdjointFitOptions {
-    fn default() -> Self {
-        Self {
-            beta: 1e-2,
-            gamma: 1e-2,
-            residual_tol: 1e-8,
-        }
-    }
-}
-
-impl AdjointFitOptions {
-    /// Options with the given coupling weights (default tolerance).
-    pub fn with_weights(beta: f64, gamma: f64) -> Self {
-        Self {
-            beta,
-            gamma,
-            ..Self::default()
-        }
-    }
-
-    /// The coupling weights `(β, γ)`.
-    pub fn coupling(&self) -> Coupling {
-        Coupling::new(self.beta, self.gamma)
-    }
-}
 
 /// Result of [`solve_adjoint_fit`].
 #[derive(Clone, Debug)]
@@ -104,11 +67,11 @@ pub fn joint_energy(
     forward: &FmapProblem,
     reverse: &FmapProblem,
     estimate: &fmap_core::EstimateOptions,
-    o: &AdjointFitOptions,
+    coupling: &Coupling,
     c_xy: MatRef<'_, f64>,
     c_yx: MatRef<'_, f64>,
 ) -> Result<f64, CoupledError> {
-    CoupledProblem::new(forward, reverse, estimate)?.energy(&o.coupling(), c_xy, c_yx)
+    CoupledProblem::new(forward, reverse, estimate)?.energy(coupling, c_xy, c_yx)
 }
 
 /// Exact minimiser of the adjoint-coupled energy of the module docs for the
@@ -132,9 +95,9 @@ pub fn solve_adjoint_fit(
     forward: &FmapProblem,
     reverse: &FmapProblem,
     estimate: &fmap_core::EstimateOptions,
-    o: &AdjointFitOptions,
+    coupling: &Coupling,
 ) -> Result<AdjointFit, CoupledError> {
-    let mut fits = solve_adjoint_fits(forward, reverse, estimate, std::slice::from_ref(o))?;
+    let mut fits = solve_adjoint_fits(forward, reverse, estimate, std::slice::from_ref(coupling))?;
     Ok(fits.remove(0))
 }
 
@@ -151,23 +114,23 @@ pub fn solve_adjoint_fits(
     forward: &FmapProblem,
     reverse: &FmapProblem,
     estimate: &fmap_core::EstimateOptions,
-    fits: &[AdjointFitOptions],
+    fits: &[Coupling],
 ) -> Result<Vec<AdjointFit>, CoupledError> {
     let problem = CoupledProblem::new(forward, reverse, estimate)?;
     let sys = DenseSystem::new(&problem)?;
+    let tol = estimate.residual_tol;
     fits.iter()
-        .map(|o| {
-            let coupling = o.coupling();
-            let (p, q, relative_residual) = sys.solve(&coupling)?;
-            if relative_residual.is_nan() || relative_residual > o.residual_tol {
+        .map(|coupling| {
+            let (p, q, relative_residual) = sys.solve(coupling)?;
+            if relative_residual.is_nan() || relative_residual > tol {
                 return Err(CoupledError::NotConverged {
                     solver: "adjoint-coupled fit (dense Cholesky)",
                     residual: relative_residual,
-                    tol: o.residual_tol,
+                    tol,
                     iterations: 0,
                 });
             }
-            let energy = problem.energy_solver_units(&coupling, p.as_ref(), q.as_ref());
+            let energy = problem.energy_solver_units(coupling, p.as_ref(), q.as_ref());
             let (sf, sr) = (
                 problem.forward().output_scale(),
                 problem.reverse().output_scale(),
@@ -188,11 +151,11 @@ pub fn solve_adjoint_fits(
 /// per pair by the pipeline's orientation score; on FAUST_r the strongly
 /// coupled start is the one that escapes the partial-symmetry solutions
 /// (docs/BENCHMARKS.md, "Adjoint-coupled pipeline").
-pub fn default_fits() -> Vec<AdjointFitOptions> {
+pub fn default_fits() -> Vec<Coupling> {
     vec![
-        AdjointFitOptions::with_weights(0.0, 0.0),
-        AdjointFitOptions::with_weights(0.1, 0.1),
-        AdjointFitOptions::with_weights(10.0, 1.0),
+        Coupling::new(0.0, 0.0),
+        Coupling::new(0.1, 0.1),
+        Coupling::new(10.0, 1.0),
     ]
 }
 
@@ -234,7 +197,7 @@ pub fn match_shapes_adjoint(
     mesh_y: &TriMesh,
     basis_y: &LbBasis,
     opts: &PipelineOptions,
-    fits: &[AdjointFitOptions],
+    fits: &[Coupling],
 ) -> Result<MatchResult, CoupledError> {
     // fmap-core's pipeline takes a fit returning `FmapError`; a coupled-solve
     // failure is kept aside and returned as itself.

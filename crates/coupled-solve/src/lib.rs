@@ -49,7 +49,8 @@
 //! `(α, β, γ) = (0.01, 5000, 1.13)` raw; [`Params::authors_code`] is
 //! `β = 500, γ = 4.54e-7` raw. The pipeline's fit takes fmap-core's
 //! normalisation ([`fmap_core::estimate::WeightPreset`]) and the coupling
-//! settings of [`joint::default_fits`].
+//! settings of [`joint::default_fits`]. Both paths' coupling weights are one
+//! type, [`Coupling`] ([`Weights::coupling`] for the presets).
 //!
 //! # Scope
 //! Estimation of reduced-basis maps from given spectral descriptors. Not for:
@@ -97,7 +98,6 @@ pub use ergb16::{ergb16_energy, solve_ergb16, Ergb16Output};
 pub use error::CoupledError;
 pub use joint::{
     joint_energy, match_shapes_adjoint, solve_adjoint_fit, solve_adjoint_fits, AdjointFit,
-    AdjointFitOptions,
 };
 pub use params::{Effective, Ergb16Solver, Method, Params, Weighting, Weights};
 pub use pcg::PcgSystem;

@@ -65,6 +65,13 @@ pub struct Weights {
     pub mu: f64,
 }
 
+impl Weights {
+    /// The adjoint coupling `(β, γ)` of these weights.
+    pub fn coupling(&self) -> crate::Coupling {
+        crate::Coupling::new(self.beta, self.gamma)
+    }
+}
+
 /// Parameters of [`crate::estimate_pair`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 #[non_exhaustive]

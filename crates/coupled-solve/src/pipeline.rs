@@ -5,7 +5,7 @@
 
 use crate::ergb16::solve_ergb16;
 use crate::params::{Effective, Method, Params};
-use crate::problem::{raw_options, raw_problem, CoupledProblem, Coupling, PairData};
+use crate::problem::{raw_options, raw_problem, CoupledProblem, PairData};
 use crate::solve::{solve_coupled, Backend, SolveOptions};
 use crate::CoupledError;
 use faer::{Mat, MatRef};
@@ -165,7 +165,7 @@ pub fn estimate_pair(
         }
         Method::Adjoint => {
             let problem = CoupledProblem::from_pair(&data, &eff)?;
-            let coupling = Coupling::new(eff.weights.beta, eff.weights.gamma);
+            let coupling = eff.weights.coupling();
             let opts = SolveOptions {
                 backend: Backend::Pcg,
                 tol: params.tol,

@@ -4,7 +4,8 @@
 mod common;
 
 use common::synthetic;
-use coupled_solve::joint::{joint_energy, solve_adjoint_fit, AdjointFitOptions};
+use coupled_solve::joint::{joint_energy, solve_adjoint_fit};
+use coupled_solve::Coupling;
 use faer::Mat;
 use fmap_core::{EstimateOptions, FmapProblem, FmapSolver};
 use proptest::prelude::*;
@@ -67,7 +68,7 @@ proptest! {
     fn zero_coupling_gives_the_two_fmap_core_solutions(seed in 0u64..100_000, k in 3usize..9, ops in 0usize..3) {
         let (fwd, rev) = problems(k, 2 * k, ops, seed);
         let est = EstimateOptions::default();
-        let fit = solve_adjoint_fit(&fwd, &rev, &est, &AdjointFitOptions::with_weights(0.0, 0.0)).unwrap();
+        let fit = solve_adjoint_fit(&fwd, &rev, &est, &Coupling::new(0.0, 0.0)).unwrap();
         let a = FmapSolver::new(&fwd, &est).unwrap().solve().unwrap().map.c;
         let b = FmapSolver::new(&rev, &est).unwrap().solve().unwrap().map.c;
         prop_assert!(rel(&fit.c_xy.c, &a) < 1e-7, "forward {}", rel(&fit.c_xy.c, &a));
@@ -80,7 +81,7 @@ proptest! {
     fn the_fit_is_the_minimiser(seed in 0u64..100_000, k in 3usize..8, beta in 0.0f64..2.0, gamma in 0.0f64..2.0) {
         let (fwd, rev) = problems(k, k + 3, 2, seed);
         let est = EstimateOptions::default();
-        let o = AdjointFitOptions::with_weights(beta, gamma);
+        let o = Coupling::new(beta, gamma);
         let fit = solve_adjoint_fit(&fwd, &rev, &est, &o).unwrap();
         prop_assert!(fit.relative_residual <= 1e-8);
         let e0 = joint_energy(&fwd, &rev, &est, &o, fit.c_xy.c.as_ref(), fit.c_yx.c.as_ref()).unwrap();
@@ -105,13 +106,7 @@ fn beta_pulls_each_map_towards_the_adjoint_of_the_other() {
     let est = EstimateOptions::default();
     let s = (fwd.area_y / fwd.area_x).sqrt();
     let gap = |beta: f64| {
-        let f = solve_adjoint_fit(
-            &fwd,
-            &rev,
-            &est,
-            &AdjointFitOptions::with_weights(beta, 0.0),
-        )
-        .unwrap();
+        let f = solve_adjoint_fit(&fwd, &rev, &est, &Coupling::new(beta, 0.0)).unwrap();
         let p = &f.c_xy.c * faer::Scale(1.0 / s);
         let q = &f.c_yx.c * faer::Scale(s);
         (&p - q.transpose()).norm_l2()
@@ -123,24 +118,26 @@ fn beta_pulls_each_map_towards_the_adjoint_of_the_other() {
 
 #[test]
 fn bad_weights_and_sizes_are_typed_errors() {
+    use coupled_solve::CoupledError;
     let (fwd, rev) = problems(4, 6, 0, 1);
     let est = EstimateOptions::default();
-    assert!(solve_adjoint_fit(
-        &fwd,
-        &rev,
-        &est,
-        &AdjointFitOptions::with_weights(-1.0, 0.0)
-    )
-    .is_err());
-    assert!(solve_adjoint_fit(
-        &fwd,
-        &rev,
-        &est,
-        &AdjointFitOptions::with_weights(f64::NAN, 0.0)
-    )
-    .is_err());
+    for bad in [-1.0, f64::NAN, f64::INFINITY] {
+        let r = solve_adjoint_fit(&fwd, &rev, &est, &Coupling::new(bad, 0.0));
+        assert!(
+            matches!(r, Err(CoupledError::InvalidWeight { name: "beta", .. })),
+            "{bad}: {r:?}"
+        );
+        let r = solve_adjoint_fit(&fwd, &rev, &est, &Coupling::new(0.0, bad));
+        assert!(matches!(
+            r,
+            Err(CoupledError::InvalidWeight { name: "gamma", .. })
+        ));
+    }
     let (other, _) = problems(5, 6, 0, 1);
-    assert!(solve_adjoint_fit(&fwd, &other, &est, &AdjointFitOptions::default()).is_err());
+    assert!(matches!(
+        solve_adjoint_fit(&fwd, &other, &est, &Coupling::none()),
+        Err(CoupledError::DimensionMismatch { .. })
+    ));
 }
 
 /// The adjoint pipeline's `(β, γ) = (0, 0)` start is fmap-core's own fit, so
