@@ -36,25 +36,18 @@
 
 use crate::dense::DenseSystem;
 use crate::problem::{CoupledProblem, Coupling};
+use crate::solve::{finish, Backend, CoupledSolution, SolveOptions};
 use crate::CoupledError;
 use faer::MatRef;
 use fmap_core::pipeline::{match_shapes_with, FitRequest, MatchResult, PipelineOptions};
-use fmap_core::{FmapError, FmapProblem, FunctionalMap};
+use fmap_core::{FmapError, FmapProblem};
 use mesh_io::TriMesh;
 use spectral_basis::LbBasis;
 
-/// Result of [`solve_adjoint_fit`].
-#[derive(Clone, Debug)]
-pub struct AdjointFit {
-    /// `C_{X,Y}` (`k_Y × k_X`), in output units.
-    pub c_xy: FunctionalMap,
-    /// `C_{Y,X}` (`k_X × k_Y`), in output units.
-    pub c_yx: FunctionalMap,
-    /// Achieved relative optimality residual.
-    pub relative_residual: f64,
-    /// Energy `E(P̃, Q̃)` at the solution (solver units).
-    pub energy: f64,
-}
+/// Result of [`solve_adjoint_fit`]: the [`CoupledSolution`] of the dense
+/// backend (`C_{X,Y}`, `C_{Y,X}` in output units, residual, energy in
+/// solver units).
+pub type AdjointFit = CoupledSolution;
 
 /// The coupled energy `E(P̃, Q̃)` of the module docs (without the ridge) at
 /// `C_{X,Y}` (`k_Y × k_X`) and `C_{Y,X}` (`k_X × k_Y`) given in output
@@ -118,29 +111,16 @@ pub fn solve_adjoint_fits(
 ) -> Result<Vec<AdjointFit>, CoupledError> {
     let problem = CoupledProblem::new(forward, reverse, estimate)?;
     let sys = DenseSystem::new(&problem)?;
-    let tol = estimate.residual_tol;
+    let opts = SolveOptions {
+        backend: Backend::Dense,
+        tol: estimate.residual_tol,
+        accept_tol: estimate.residual_tol,
+        ..SolveOptions::default()
+    };
     fits.iter()
         .map(|coupling| {
-            let (p, q, relative_residual) = sys.solve(coupling)?;
-            if relative_residual.is_nan() || relative_residual > tol {
-                return Err(CoupledError::NotConverged {
-                    solver: "adjoint-coupled fit (dense Cholesky)",
-                    residual: relative_residual,
-                    tol,
-                    iterations: 0,
-                });
-            }
-            let energy = problem.energy_solver_units(coupling, p.as_ref(), q.as_ref());
-            let (sf, sr) = (
-                problem.forward().output_scale(),
-                problem.reverse().output_scale(),
-            );
-            Ok(AdjointFit {
-                c_xy: FunctionalMap::new(p * faer::Scale(sf)),
-                c_yx: FunctionalMap::new(q * faer::Scale(sr)),
-                relative_residual,
-                energy,
-            })
+            let (p, q, residual) = sys.solve(coupling)?;
+            finish(&problem, coupling, &opts, Backend::Dense, p, q, 0, residual)
         })
         .collect()
 }

@@ -5,6 +5,7 @@ use crate::dense::DenseSystem;
 use crate::pcg::PcgSystem;
 use crate::problem::{CoupledProblem, Coupling};
 use crate::CoupledError;
+use faer::Mat;
 use fmap_core::FunctionalMap;
 use serde::Serialize;
 
@@ -110,6 +111,26 @@ pub fn solve_coupled(
             (p, q, 0, res)
         }
     };
+    finish(problem, coupling, opts, backend, p, q, iterations, residual)
+}
+
+/// The checked [`CoupledSolution`] of `(p, q)` (solver units) with the
+/// recomputed `residual`: [`CoupledError::NotConverged`] above
+/// `max(tol, accept_tol)`, else the maps in output units and the energy.
+/// Shared by [`solve_coupled`] and the pipeline fit
+/// ([`crate::solve_adjoint_fits`], one dense assembly for several
+/// couplings).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn finish(
+    problem: &CoupledProblem,
+    coupling: &Coupling,
+    opts: &SolveOptions,
+    backend: Backend,
+    p: Mat<f64>,
+    q: Mat<f64>,
+    iterations: usize,
+    residual: f64,
+) -> Result<CoupledSolution, CoupledError> {
     let accept = opts.tol.max(opts.accept_tol);
     if residual.is_nan() || residual > accept {
         return Err(CoupledError::NotConverged {
