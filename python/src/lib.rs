@@ -542,14 +542,16 @@ fn read_mesh(py: Python<'_>, path: PathBuf) -> PyResult<Mesh> {
 }
 
 /// The surface the pipeline's orientation stages use: the mesh, or for a
-/// point cloud its oriented proxy triangulation.
-fn surface(m: &TriMesh) -> PyResult<(TriMesh, ShapeKind)> {
+/// point cloud its oriented proxy triangulation, with the proxy's
+/// orientation warning if due (`adjmap_pipeline::cloud_orientation_warning`).
+fn surface(m: &TriMesh) -> PyResult<(TriMesh, ShapeKind, Option<String>)> {
     if m.n_faces() > 0 {
-        return Ok((m.clone(), ShapeKind::Mesh));
+        return Ok((m.clone(), ShapeKind::Mesh, None));
     }
-    let (s, _) =
+    let (s, rep) =
         dec_operators::point_cloud_surface(&m.positions, &Default::default()).map_err(err)?;
-    Ok((s, ShapeKind::PointCloud))
+    let w = adjmap_pipeline::cloud_orientation_warning(&rep);
+    Ok((s, ShapeKind::PointCloud, w))
 }
 
 /// The library options for `match`'s strings (`adjmap match`'s option
@@ -649,9 +651,15 @@ fn _match<'py>(
     let (bs, bt) = (&basis_src.inner, &basis_tgt.inner);
     let r = run(py, threads, move |par| {
         o.par = par;
-        let (s, _) = surface(ms)?;
-        let (t, _) = surface(mt)?;
-        adjmap_pipeline::match_shapes(&s, bs, &t, bt, &o).map_err(err)
+        let (s, _, ws) = surface(ms)?;
+        let (t, _, wt) = surface(mt)?;
+        let mut r = adjmap_pipeline::match_shapes(&s, bs, &t, bt, &o).map_err(err)?;
+        let cloud = [("src", ws), ("tgt", wt)];
+        let cloud = cloud
+            .into_iter()
+            .filter_map(|(n, w)| w.map(|w| format!("{n}: {w}")));
+        r.warnings.splice(0..0, cloud);
+        Ok(r)
     })?;
     let d = PyDict::new(py);
     let to_i64 = |m: &PointMap| m.target.iter().map(|&x| x as i64).collect::<Vec<_>>();
@@ -740,8 +748,8 @@ fn _evaluate(
     };
     let (ms, mt) = (&src.inner, &tgt.inner);
     run(py, threads, move |par| {
-        let (s, _) = surface(ms)?;
-        let (t, kind) = surface(mt)?;
+        let (s, _, _) = surface(ms)?;
+        let (t, kind, _) = surface(mt)?;
         let input = EvalInput {
             mesh_x: &t,
             mesh_y: &s,

@@ -224,30 +224,7 @@ pub fn load_shape(
 /// Laplacian's local triangulations).
 pub const CLOUD_NEIGHBORS: usize = 30;
 
-/// Fraction of a cloud proxy's triangles wound in opposite directions by
-/// two stars (`n_orientation_conflicts / n_faces`) above which `adjmap`
-/// warns that the proxy's orientation, which the orientation term and the
-/// flip check read, is unreliable. Chosen on FAUST_r tr_reg_000–019 (the
-/// training subjects) and the generated FAUST-style fixture
-/// (`docs/reports/clouds/cloud-orientation-*.jsonl`): the fixture clouds
-/// have 0.4 % conflicts and 0.5 % reversed vertices, the FAUST_r clouds
-/// 1.8–4.9 % conflicts and 8.7–23.3 % reversed vertices in regions of up to
-/// 600 (docs/BENCHMARKS.md, "Where the real-shape cloud failure comes
-/// from").
-pub const CLOUD_CONFLICT_WARNING: f64 = 0.01;
-
-/// The warning of [`CLOUD_CONFLICT_WARNING`] for a proxy report, if due.
-pub fn cloud_orientation_warning(rep: &dec_operators::PointCloudSurfaceReport) -> Option<String> {
-    let fraction = rep.n_orientation_conflicts as f64 / rep.n_faces.max(1) as f64;
-    (fraction > CLOUD_CONFLICT_WARNING).then(|| {
-        format!(
-            "the proxy triangulation's orientation is inconsistent in places ({} of {} triangles wound both ways, {:.1} %): orientation-aware matching may reverse whole regions of this cloud (docs/BENCHMARKS.md, point clouds)",
-            rep.n_orientation_conflicts,
-            rep.n_faces,
-            100.0 * fraction
-        )
-    })
-}
+use adjmap_pipeline::cloud_orientation_warning;
 
 /// The point-cloud branch of [`load_shape`].
 fn load_cloud(
@@ -537,26 +514,4 @@ pub fn ground_truth(gt: &GtArgs, n_src: usize, n_tgt: usize) -> Result<Option<Gr
 pub fn read_landmarks(path: &Path, n_src: usize, n_tgt: usize) -> Result<Vec<(u32, u32)>> {
     mesh_io::read_landmarks(path, n_src, n_tgt, crate::limits::MAX_LANDMARKS)
         .context("cannot read landmarks")
-}
-
-#[cfg(test)]
-mod cloud_warning_tests {
-    use super::*;
-
-    fn report(faces: usize, conflicts: usize) -> dec_operators::PointCloudSurfaceReport {
-        let mut r = dec_operators::PointCloudSurfaceReport::default();
-        r.n_faces = faces;
-        r.n_orientation_conflicts = conflicts;
-        r
-    }
-
-    #[test]
-    fn warns_above_one_percent_conflicts_only() {
-        // the fixture humanoid's level (48 of 11 765) stays quiet, FAUST_r's
-        // lowest (236 of 12 948) warns
-        assert!(cloud_orientation_warning(&report(11_765, 48)).is_none());
-        let w = cloud_orientation_warning(&report(12_948, 236)).expect("warning");
-        assert!(w.contains("236 of 12948"), "{w}");
-        assert!(cloud_orientation_warning(&report(0, 0)).is_none());
-    }
 }

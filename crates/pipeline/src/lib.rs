@@ -43,6 +43,7 @@
 //! assert!(r.diagnostics.coverage > 0.3);
 //! ```
 
+mod cloud_orientation;
 mod error;
 mod evaluate;
 mod laplacian_choice;
@@ -50,6 +51,7 @@ mod options;
 mod report;
 mod run;
 
+pub use cloud_orientation::{cloud_orientation_warning, CLOUD_CONFLICT_WARNING};
 pub use error::PipelineError;
 pub use evaluate::{eval_params, evaluate, ShapeKind};
 pub use laplacian_choice::{auto_laplacian, AutoLaplacian, NON_MANIFOLD_TOLERANCE};
