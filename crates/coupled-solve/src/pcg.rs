@@ -293,6 +293,9 @@ impl PcgSystem {
     /// `a∘P + b∘Q = (a + b)∘P − b∘(P − Q)` so that a large `β` does not
     /// amplify the rounding of `P` and `Q` (for `P ≈ Q`, `P − Q` is exact).
     /// O(k₁k₂(k₁ + k₂)).
+    ///
+    /// # Panics
+    /// If `p` or `q` is not `k₂ × k₁` (a caller bug).
     pub fn apply(&self, p: MatRef<'_, f64>, q: MatRef<'_, f64>) -> (Mat<f64>, Mat<f64>) {
         let mut ap = Mat::<f64>::zeros(p.nrows(), p.ncols());
         let mut aq = Mat::<f64>::zeros(q.nrows(), q.ncols());
@@ -398,7 +401,10 @@ impl PcgSystem {
         }
     }
 
-    /// Relative optimality residual `‖𝒜(P,Q) − (R,R)‖ / ‖(R,R)‖`.
+    /// Relative optimality residual `‖𝒜(P,Q) − (R_P,R_Q)‖ / ‖(R_P,R_Q)‖`.
+    ///
+    /// # Panics
+    /// As [`Self::apply`].
     pub fn relative_residual(&self, p: MatRef<'_, f64>, q: MatRef<'_, f64>) -> f64 {
         let (ap, aq) = self.apply(p, q);
         let num = ((&ap - &self.r).norm_l2().powi(2) + (&aq - &self.rq).norm_l2().powi(2)).sqrt();
