@@ -75,6 +75,7 @@
 
 pub mod areas;
 pub mod assembly;
+pub mod cloud_orientation;
 pub mod cotan_laplacian;
 pub mod dense_evd;
 pub mod dirichlet;

@@ -1,8 +1,8 @@
 //! A consistently oriented triangle mesh on the points of a point cloud:
 //! the local Delaunay stars of [`point_cloud_laplacian`](fn@crate::point_cloud_laplacian),
-//! each wound about a normal field made consistent by Hoppe's propagation
-//! (Hoppe et al. 1992, "Surface reconstruction from unorganized points",
-//! §3.3), duplicates removed.
+//! each wound about a normal field made consistent by a global sign
+//! synchronisation ([`cloud_orientation`](crate::cloud_orientation), started
+//! from Hoppe et al. 1992's propagation), duplicates removed.
 //!
 //! It is a *proxy*, not a reconstruction: triangles of neighbouring stars
 //! may overlap or leave gaps, edges may be non-manifold. What it gives the
@@ -11,14 +11,16 @@
 //! geometry of the samples with one orientation, on the points themselves
 //! (vertex `i` = point `i`, file order).
 
-use std::cmp::Ordering;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::HashMap;
 
 use mesh_io::mesh::{cross, dot, sub};
 use mesh_io::TriMesh;
 
+use crate::cloud_orientation::oriented_star_signs;
 use crate::point_cloud_laplacian::{local_triangulations, PointCloudLaplacianOptions};
 use crate::DecError;
+
+pub use crate::cloud_orientation::ORIENTATION_NEIGHBORS;
 
 /// Diagnostics of [`point_cloud_surface`](fn@point_cloud_surface).
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -41,11 +43,12 @@ pub struct PointCloudSurfaceReport {
 /// The oriented proxy mesh of a point cloud (`n` points → `n` vertices,
 /// file order) and its report.
 ///
-/// Orientation: PCA normals (as in the point-cloud Laplacian) are made
-/// consistent along a minimum spanning tree of the symmetrised k-NN graph
-/// of the [`ORIENTATION_NEIGHBORS`] nearest neighbours, weighted by
-/// `1 − |nᵢ·nⱼ|` (Hoppe's propagation, rooted in each component at its
-/// point of largest `x`, ties by smallest index); then each component is
+/// Orientation: the PCA normals of the stars (as in the point-cloud
+/// Laplacian) get one sign each from [`cloud_orientation`](crate::cloud_orientation):
+/// Hoppe's propagation along a minimum spanning tree of the
+/// [`ORIENTATION_NEIGHBORS`]-nearest-neighbour graph as the start, then a
+/// global synchronisation of the stars' shared triangles with a centroid
+/// prior (one sparse Cholesky) and single-point flips; then each component is
 /// turned so that its triangles enclose a positive signed volume about
 /// its centroid, so a closed sampled surface comes out with outward
 /// normals, like a mesh with the right-hand rule. Every local star
@@ -84,15 +87,16 @@ pub struct PointCloudSurfaceReport {
 ///
 /// # Performance
 /// The local triangulations (`O(n·(k log n + k log k))`), then Prim's
-/// algorithm on the `≤ 2nk` graph edges (`O(nk log(nk))`) and one hash of
-/// the `≈ 6n` star triangles.
+/// algorithm on the `≤ 2nk` graph edges (`O(nk log(nk))`), one sort and
+/// one hash of the `≈ 6n` star triangles and one sparse Cholesky of an
+/// `n × n` matrix with `≈ 7n` non-zeros in its lower triangle.
 pub fn point_cloud_surface(
     points: &[[f64; 3]],
     opts: &PointCloudLaplacianOptions,
 ) -> Result<(TriMesh, PointCloudSurfaceReport), DecError> {
     let local = local_triangulations(points, opts.n_neighbors)?;
     let n = points.len();
-    let (mut flip, comp) = consistent_signs(points, &local.normals, &local.neighbors);
+    let (mut flip, comp) = oriented_star_signs(points, &local);
     let n_components = comp.iter().copied().max().map_or(0, |c| c + 1);
     // The global sign per component: positive signed volume about the
     // component's centroid (outward for a closed surface).
@@ -151,7 +155,7 @@ pub fn point_cloud_surface(
 
 /// The sorted corners of `f` and whether `f` is an even permutation of them
 /// (the same winding as the sorted order).
-fn canonical(f: [u32; 3]) -> ([u32; 3], bool) {
+pub(crate) fn canonical(f: [u32; 3]) -> ([u32; 3], bool) {
     // rotate so the smallest corner comes first; the winding is then
     // given by whether the other two are increasing
     let m = (0..3).min_by_key(|&i| f[i]).unwrap_or(0);
@@ -161,115 +165,4 @@ fn canonical(f: [u32; 3]) -> ([u32; 3], bool) {
     } else {
         ([r[0], r[2], r[1]], false)
     }
-}
-
-/// A heap entry of Prim's algorithm: `(weight, vertex, parent)`, popped
-/// smallest weight first, ties by vertex then parent index.
-#[derive(PartialEq)]
-struct Edge(f64, u32, u32);
-impl Eq for Edge {}
-impl PartialOrd for Edge {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Edge {
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.0.total_cmp(&self.0)
-            .then(o.1.cmp(&self.1))
-            .then(o.2.cmp(&self.2))
-    }
-}
-
-/// Neighbours per point of the graph along which normals are propagated:
-/// the nearest ones only, so that the graph does not jump across thin parts
-/// (two sides of a limb), where a wide neighbourhood's normals disagree.
-/// Chosen on the FAUST-style fixture humanoid (`mesh_gen`, not on real data):
-/// 30 (the triangulation's) flips limbs, 8–12 do not.
-pub const ORIENTATION_NEIGHBORS: usize = 10;
-
-/// Per point, whether its PCA normal must be negated for a consistent
-/// orientation (Hoppe's MST propagation, see [`point_cloud_surface`](fn@point_cloud_surface)),
-/// and the component of every point in the symmetrised graph of the
-/// [`ORIENTATION_NEIGHBORS`] nearest neighbours.
-fn consistent_signs(
-    points: &[[f64; 3]],
-    normals: &[Option<[f64; 3]>],
-    neighbors: &[Vec<u32>],
-) -> (Vec<bool>, Vec<usize>) {
-    let n = points.len();
-    let near = |nb: &[u32]| nb[..nb.len().min(ORIENTATION_NEIGHBORS)].to_vec();
-    let mut adj: Vec<Vec<u32>> = neighbors.iter().map(|nb| near(nb)).collect();
-    for (i, nb) in neighbors.iter().enumerate() {
-        for &j in &nb[..nb.len().min(ORIENTATION_NEIGHBORS)] {
-            adj[j as usize].push(i as u32);
-        }
-    }
-    for a in &mut adj {
-        a.sort_unstable();
-        a.dedup();
-    }
-    // components, each with its root: the point of largest x
-    let mut comp = vec![usize::MAX; n];
-    let mut roots = Vec::new();
-    let mut stack = Vec::new();
-    for s in 0..n {
-        if comp[s] != usize::MAX {
-            continue;
-        }
-        let c = roots.len();
-        let mut root = s;
-        comp[s] = c;
-        stack.push(s);
-        while let Some(v) = stack.pop() {
-            if points[v][0] > points[root][0] || (points[v][0] == points[root][0] && v < root) {
-                root = v;
-            }
-            for &u in &adj[v] {
-                if comp[u as usize] == usize::MAX {
-                    comp[u as usize] = c;
-                    stack.push(u as usize);
-                }
-            }
-        }
-        roots.push(root);
-    }
-    let weight = |i: usize, j: usize| match (normals[i], normals[j]) {
-        (Some(a), Some(b)) => 1.0 - dot(a, b).abs(),
-        _ => 1.0,
-    };
-    // oriented normal of the tree so far (None: no normal to propagate)
-    let mut oriented: Vec<Option<[f64; 3]>> = vec![None; n];
-    let mut flip = vec![false; n];
-    let mut done = vec![false; n];
-    let mut heap = BinaryHeap::new();
-    for &root in &roots {
-        if let Some(nr) = normals[root] {
-            flip[root] = nr[0] < 0.0;
-            oriented[root] = Some(if flip[root] { nr.map(|c| -c) } else { nr });
-        }
-        heap.push(Edge(0.0, root as u32, root as u32));
-        while let Some(Edge(_, v, p)) = heap.pop() {
-            let v = v as usize;
-            if done[v] {
-                continue;
-            }
-            done[v] = true;
-            if v != p as usize {
-                if let Some(nv) = normals[v] {
-                    // agree with the nearest oriented ancestor's normal
-                    flip[v] = oriented[p as usize].is_some_and(|np| dot(np, nv) < 0.0);
-                    oriented[v] = Some(if flip[v] { nv.map(|c| -c) } else { nv });
-                } else {
-                    oriented[v] = oriented[p as usize];
-                }
-            }
-            for &u in &adj[v] {
-                if !done[u as usize] {
-                    heap.push(Edge(weight(v, u as usize), u, v as u32));
-                }
-            }
-        }
-    }
-    (flip, comp)
 }
