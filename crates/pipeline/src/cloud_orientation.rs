@@ -6,12 +6,18 @@
 /// two stars (`n_orientation_conflicts / n_faces`) above which `adjmap`
 /// and the Python package warn that the proxy's orientation, which the orientation term and the
 /// flip check read, is unreliable. Chosen on FAUST_r tr_reg_000–019 (the
-/// training subjects) and the generated FAUST-style fixture
-/// (`docs/reports/clouds/cloud-orientation-*.jsonl`): the fixture clouds
-/// have 0.4 % conflicts and 0.5 % reversed vertices, the FAUST_r clouds
-/// 1.8–4.9 % conflicts and 8.7–23.3 % reversed vertices in regions of up to
-/// 600 (docs/BENCHMARKS.md, "Where the real-shape cloud failure comes
-/// from").
+/// training subjects) and the generated FAUST-style fixture with the
+/// earlier orientation, Hoppe's tree alone
+/// (`docs/reports/clouds/cloud-orientation-*-hoppe.jsonl`): the fixture
+/// clouds had 0.4 % conflicts and 0.5 % reversed vertices, the FAUST_r
+/// clouds 1.8–4.9 % conflicts and 8.7–23.3 % reversed vertices in regions
+/// of up to 600. With the synchronised orientation of
+/// `dec_operators::cloud_orientation` (reports without `-hoppe`) those
+/// clouds have 0.5–0.9 % conflicts and none warns; of the held-out
+/// FAUST_r tr_reg_020–039 (0.6–1.03 %) only tr_reg_023 warns (1.03 %),
+/// and SCAPE_a mesh052–056 (0.1–0.3 %) do not. The rule was not re-tuned:
+/// it now flags the rare cloud whose proxy is still inconsistent, not the
+/// usual one (docs/BENCHMARKS.md, point clouds).
 pub const CLOUD_CONFLICT_WARNING: f64 = 0.01;
 
 /// The warning of [`CLOUD_CONFLICT_WARNING`] for a proxy report, if due.
