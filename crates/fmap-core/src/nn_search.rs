@@ -12,8 +12,25 @@
 //!   (1 MiB, stays in cache), then a vectorised argmin per column with a
 //!   running best across tiles. Memory `O(tile)` per thread.
 //!
-//! [`NnBackend::Auto`] uses the k-d tree for `d ≤` [`KD_TREE_MAX_DIM`] and
-//! the brute force above. The crossover was MEASURED on this machine
+//! - a cluster-pruned search ([`NnBackend::Clustered`]) for large `n`:
+//!   the points are split into `≈ √n` clusters (strided centres, every
+//!   point in its nearest centre's cluster, radius `R_j` measured); the
+//!   queries are grouped by their nearest centre, and each group is
+//!   compared (one GEMM per cluster, as the brute force's tiles) with its
+//!   home cluster, then only with the clusters whose lower bound
+//!   `‖q − c_j‖ − R_j` (triangle inequality, with a rounding slack) does
+//!   not exceed some query's best distance so far. Exact like the others
+//!   (the same indices as the brute force on the tests' data and on the
+//!   TOSCA cat0 → cat6 map, byte for byte); how many clusters a group
+//!   visits depends on the data: on spectral embeddings of a surface a
+//!   fraction, so ZoomOut's final full-resolution search on a 172k-vertex
+//!   FAUST pair went from 72 s to 11.8 s (2 threads, docs/BENCHMARKS.md);
+//!   on data with no structure it degrades to the brute force plus the
+//!   clustering. Memory: a second copy of the points (`n·d` values).
+//!
+//! [`NnBackend::Auto`] uses the k-d tree for `d ≤` [`KD_TREE_MAX_DIM`], the
+//! brute force above, and the clustered search from [`CLUSTER_MIN_POINTS`]
+//! points on. The crossover was MEASURED on this machine
 //! (`cargo bench -p fmap-core --bench nn_crossover`, release, 1 thread,
 //! rows of real LB embeddings of two FAUST_r shapes; see the constant).
 //!
@@ -50,6 +67,18 @@ pub const BRUTE_QUERY_BLOCK: usize = 128;
 /// Points per brute-force tile: each GEMM writes a
 /// `BRUTE_POINT_TILE × BRUTE_QUERY_BLOCK` tile (1 MiB, cache-resident).
 pub const BRUTE_POINT_TILE: usize = 1024;
+
+/// Smallest number of indexed points from which [`NnBackend::Auto`] uses
+/// the clustered search in `d > KD_TREE_MAX_DIM` dimensions. Below it the
+/// brute force is kept, so the meshes of the benchmarks up to SCAPE's
+/// 12.5k vertices (and the 1 000 ZoomOut samples) go the same way as
+/// before the clustered search existed. Above it, measured with
+/// `cargo xtask bench-scale --data ../shared/data/FAUST --subdivide M
+/// --threads 2` (the ZoomOut column, which ends with the full-resolution
+/// search at `d = 100`): 27.5k vertices 2.21 → 1.41 s, 62k 9.67 → 3.12 s,
+/// 110k 29.6 → 6.7 s, 172k 72.0 → 11.8 s, the same error and ZoomOut
+/// residual at every size. Not tuned further.
+pub const CLUSTER_MIN_POINTS: usize = 20_000;
 
 /// `min_i (g_i + s_i)` and its lowest index, in 8 independent lanes so the
 /// loop vectorises.
@@ -95,6 +124,8 @@ pub enum NnBackend {
     KdTree,
     /// Force the blocked GEMM brute force.
     BruteForce,
+    /// Force the cluster-pruned search (any `d ≥ 1`; build `O(n^{3/2} d)`).
+    Clustered,
 }
 
 macro_rules! kd_variants {
@@ -163,12 +194,155 @@ kd_variants!(
 enum Inner {
     Kd(KdAny),
     Brute { sq_norms: Vec<f64> },
+    Clustered(Clusters),
+}
+
+/// The clusters of [`NnBackend::Clustered`].
+struct Clusters {
+    /// Cluster centres (`K × d`), points of the index.
+    centers: Mat<f64>,
+    /// Radius per cluster: the largest member distance to its centre
+    /// (computed as `‖p − c‖`, enlarged by `1e-12` relative).
+    radius: Vec<f64>,
+    /// Members of each cluster (`n_j × d`), original indices increasing.
+    members: Vec<Mat<f64>>,
+    /// `‖p‖²` of the members.
+    member_sq: Vec<Vec<f64>>,
+    /// Original indices of the members.
+    member_idx: Vec<Vec<u32>>,
+    /// Largest `‖p‖²` (for the rounding slack).
+    max_sq: f64,
+}
+
+impl Clusters {
+    /// `O(n·K·d)` for the assignment (the brute force against the
+    /// centres), `K = ⌈√n⌉`.
+    fn new(points: MatRef<'_, f64>) -> Self {
+        let (n, d) = (points.nrows(), points.ncols());
+        let k = ((n as f64).sqrt().ceil() as usize).clamp(1, n);
+        // strided centres: deterministic, spread along the input order
+        let picks: Vec<usize> = (0..k).map(|j| j * n / k).collect();
+        let centers = Mat::<f64>::from_fn(k, d, |j, c| points[(picks[j], c)]);
+        let assign =
+            NnIndex::new(centers.as_ref(), NnBackend::BruteForce).nearest(points, Par::Seq);
+        let mut member_idx: Vec<Vec<u32>> = vec![Vec::new(); k];
+        for (i, &a) in assign.iter().enumerate() {
+            member_idx[a as usize].push(i as u32);
+        }
+        let mut radius = vec![0.0f64; k];
+        let mut members = Vec::with_capacity(k);
+        let mut member_sq = Vec::with_capacity(k);
+        for (j, idx) in member_idx.iter().enumerate() {
+            let m = Mat::<f64>::from_fn(idx.len(), d, |r, c| points[(idx[r] as usize, c)]);
+            for r in 0..idx.len() {
+                let r2: f64 = (0..d).map(|c| (m[(r, c)] - centers[(j, c)]).powi(2)).sum();
+                radius[j] = radius[j].max(r2.sqrt() * (1.0 + 1e-12));
+            }
+            member_sq.push(row_sq_norms(m.as_ref()));
+            members.push(m);
+        }
+        let max_sq = member_sq.iter().flatten().copied().fold(0.0, f64::max);
+        Self {
+            centers,
+            radius,
+            members,
+            member_sq,
+            member_idx,
+            max_sq,
+        }
+    }
+
+    /// Nearest points of the queries `qg` (`g × d`, all with cluster `home`
+    /// as their nearest centre): cluster `home` first, then every cluster
+    /// whose lower bound `‖q − c_j‖ − R_j` does not exceed some query's best
+    /// distance so far (plus a rounding slack), each as one GEMM against
+    /// the whole group. Returns `(v, index)` per query with
+    /// `v = ‖p‖² − 2p·q` (lowest index on ties).
+    fn group(&self, home: usize, qg: MatRef<'_, f64>) -> Vec<(f64, u32)> {
+        let (g, k) = (qg.nrows(), self.centers.nrows());
+        let qn = row_sq_norms(qg);
+        let slack: Vec<f64> = qn.iter().map(|&v| 1e-10 * (v + self.max_sq)).collect();
+        // distances to every centre (difference form is not needed: the
+        // slack covers the expansion's rounding)
+        let csq = row_sq_norms(self.centers.as_ref());
+        let mut cd = Mat::<f64>::zeros(k, g);
+        matmul(
+            cd.as_mut(),
+            Accum::Replace,
+            self.centers.as_ref(),
+            qg.transpose(),
+            -2.0,
+            Par::Seq,
+        );
+        let mut lb = Mat::<f64>::zeros(k, g);
+        for q in 0..g {
+            for j in 0..k {
+                let d2 = (cd[(j, q)] + csq[j] + qn[q]).max(0.0);
+                lb[(j, q)] = (d2 - slack[q]).max(0.0).sqrt() - self.radius[j];
+            }
+        }
+        let mut best = vec![(f64::INFINITY, u32::MAX); g];
+        let mut tile = Mat::<f64>::zeros(0, 0);
+        self.scan(home, qg, &mut best, &mut tile);
+        // the other clusters by their smallest bound over the group
+        let mut order: Vec<(f64, usize)> = (0..k)
+            .filter(|&j| j != home)
+            .map(|j| ((0..g).map(|q| lb[(j, q)]).fold(f64::INFINITY, f64::min), j))
+            .collect();
+        order.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        for &(_, j) in &order {
+            let needed = (0..g).any(|q| {
+                let lo = lb[(j, q)];
+                lo <= 0.0 || lo * lo <= best[q].0 + qn[q] + slack[q]
+            });
+            if needed {
+                self.scan(j, qg, &mut best, &mut tile);
+            }
+        }
+        best
+    }
+
+    /// One GEMM of cluster `j`'s members against the group, then the best
+    /// `(v, index)` per query updated (lowest index on ties).
+    fn scan(&self, j: usize, qg: MatRef<'_, f64>, best: &mut [(f64, u32)], tile: &mut Mat<f64>) {
+        let m = &self.members[j];
+        if m.nrows() == 0 {
+            return;
+        }
+        if tile.nrows() < m.nrows() || tile.ncols() < qg.nrows() {
+            *tile = Mat::zeros(m.nrows().max(tile.nrows()), qg.nrows().max(tile.ncols()));
+        }
+        let mut t = tile.as_mut().submatrix_mut(0, 0, m.nrows(), qg.nrows());
+        matmul(
+            t.as_mut(),
+            Accum::Replace,
+            m.as_ref(),
+            qg.transpose(),
+            -2.0,
+            Par::Seq,
+        );
+        let sq = &self.member_sq[j];
+        let idx = &self.member_idx[j];
+        for (q, bq) in best.iter_mut().enumerate() {
+            let col = t
+                .as_ref()
+                .col(q)
+                .try_as_col_major()
+                .expect("contiguous column");
+            let (v, i) = argmin_lanes(col.as_slice(), sq);
+            let i = idx[i];
+            if v < bq.0 || (v == bq.0 && i < bq.1) {
+                *bq = (v, i);
+            }
+        }
+    }
 }
 
 /// An exact nearest-neighbour index over the `n` rows of an `n × d` matrix.
 ///
 /// Built once ([`NnIndex::new`], cost `O(n log n)` for the tree, `O(n·d)`
-/// for brute force), queried with [`NnIndex::nearest`].
+/// for brute force, `O(n^{3/2} d)` for the clustered search), queried with
+/// [`NnIndex::nearest`].
 pub struct NnIndex {
     points: Mat<f64>,
     inner: Inner,
@@ -200,9 +374,16 @@ impl NnIndex {
         let use_kd = match backend {
             NnBackend::Auto => (1..=KD_TREE_MAX_DIM).contains(&d),
             NnBackend::KdTree => (1..=10).contains(&d),
-            NnBackend::BruteForce => false,
+            NnBackend::BruteForce | NnBackend::Clustered => false,
         };
-        let inner = if use_kd {
+        let clustered = match backend {
+            NnBackend::Auto => !use_kd && points.nrows() >= CLUSTER_MIN_POINTS,
+            NnBackend::Clustered => d > 0,
+            NnBackend::KdTree | NnBackend::BruteForce => false,
+        };
+        let inner = if clustered {
+            Inner::Clustered(Clusters::new(points))
+        } else if use_kd {
             match KdAny::build(points) {
                 Some(t) => Inner::Kd(t),
                 None => Inner::Brute {
@@ -225,6 +406,7 @@ impl NnIndex {
         match self.inner {
             Inner::Kd(_) => NnBackend::KdTree,
             Inner::Brute { .. } => NnBackend::BruteForce,
+            Inner::Clustered(_) => NnBackend::Clustered,
         }
     }
 
@@ -251,8 +433,10 @@ impl NnIndex {
     ///
     /// # Performance
     /// Tree: `O(m log n)` expected. Brute force: `O(m·n·d)` flops in GEMMs.
-    /// `par` splits the queries into blocks processed by rayon; each block
-    /// runs single-threaded.
+    /// Clustered: `O(m·√n·d)` for the centres plus one `n_j × d × g` GEMM
+    /// per visited cluster and query group. `par` splits the queries into
+    /// blocks (the clustered search: groups) processed by rayon; each runs
+    /// single-threaded, so the result is the same for every thread count.
     pub fn nearest(&self, queries: MatRef<'_, f64>, par: Par) -> Vec<u32> {
         self.nearest_with_dist(queries, par).0
     }
@@ -296,6 +480,38 @@ impl NnIndex {
                         .zip(dist.chunks_mut(CH))
                         .enumerate()
                         .for_each(|(c, pair)| work((c * CH, pair)));
+                }
+            }
+            Inner::Clustered(cl) => {
+                // every query's nearest centre, then one group per centre
+                let home =
+                    NnIndex::new(cl.centers.as_ref(), NnBackend::BruteForce).nearest(queries, par);
+                let k = cl.centers.nrows();
+                let mut groups: Vec<Vec<u32>> = vec![Vec::new(); k];
+                for (q, &h) in home.iter().enumerate() {
+                    groups[h as usize].push(q as u32);
+                }
+                let d = self.dim();
+                let run = |j: usize| -> Vec<(f64, u32)> {
+                    let qs = &groups[j];
+                    if qs.is_empty() {
+                        return Vec::new();
+                    }
+                    let qg = Mat::<f64>::from_fn(qs.len(), d, |r, c| queries[(qs[r] as usize, c)]);
+                    cl.group(j, qg.as_ref())
+                };
+                let results: Vec<Vec<(f64, u32)>> = if parallel {
+                    (0..k).into_par_iter().map(run).collect()
+                } else {
+                    (0..k).map(run).collect()
+                };
+                for (qs, res) in groups.iter().zip(&results) {
+                    for (&q, &(v, i)) in qs.iter().zip(res) {
+                        let q = q as usize;
+                        let qn: f64 = (0..d).map(|c| queries[(q, c)] * queries[(q, c)]).sum();
+                        idx[q] = if i == u32::MAX { 0 } else { i };
+                        dist[q] = (v + qn).max(0.0);
+                    }
                 }
             }
             Inner::Brute { sq_norms } => {
