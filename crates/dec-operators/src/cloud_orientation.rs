@@ -139,7 +139,7 @@ fn relations(local: &LocalTriangulations) -> Vec<(u32, u32, f64)> {
     let mut rel: Vec<(u32, u32, f64)> = Vec::new();
     for group in tri.chunk_by(|a, b| a.0 == b.0) {
         for (a, ta) in group.iter().enumerate() {
-            for tb in &group[a + 1..] {
+            for tb in group[a + 1..].iter().filter(|tb| tb.2 != ta.2) {
                 let sign = if ta.1 == tb.1 { 1.0 } else { -1.0 };
                 rel.push((ta.2.min(tb.2), ta.2.max(tb.2), sign));
             }
