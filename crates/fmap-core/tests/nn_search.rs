@@ -117,7 +117,7 @@ fn exact_ties_pick_lowest_index() {
 }
 
 #[test]
-fn auto_picks_tree_in_low_dims_only() {
+fn auto_picks_the_backend_by_dimension_and_size() {
     let low = random_mat(10, 3, 1);
     let high = random_mat(10, 30, 1);
     assert_eq!(
@@ -130,6 +130,23 @@ fn auto_picks_tree_in_low_dims_only() {
     );
     assert_eq!(
         NnIndex::new(high.as_ref(), NnBackend::KdTree).backend(),
+        NnBackend::BruteForce
+    );
+    // from CLUSTER_MIN_POINTS points on, the clustered search above 7 dims
+    let n = fmap_core::nn_search::CLUSTER_MIN_POINTS;
+    let large = random_mat(n, 30, 2);
+    let large_low = random_mat(n, 3, 3);
+    let below = random_mat(n - 1, 30, 4);
+    assert_eq!(
+        NnIndex::new(large.as_ref(), NnBackend::Auto).backend(),
+        NnBackend::Clustered
+    );
+    assert_eq!(
+        NnIndex::new(large_low.as_ref(), NnBackend::Auto).backend(),
+        NnBackend::KdTree
+    );
+    assert_eq!(
+        NnIndex::new(below.as_ref(), NnBackend::Auto).backend(),
         NnBackend::BruteForce
     );
 }
@@ -207,25 +224,6 @@ fn clustered_search_is_exact_on_near_ties_and_blobs() {
             "{exact} vs {dd}"
         );
     }
-}
-
-#[test]
-fn auto_clusters_large_indexes_only() {
-    let small = random_mat(100, 30, 1);
-    let large = random_mat(fmap_core::nn_search::CLUSTER_MIN_POINTS, 30, 2);
-    let large_low = random_mat(fmap_core::nn_search::CLUSTER_MIN_POINTS, 3, 3);
-    assert_eq!(
-        NnIndex::new(small.as_ref(), NnBackend::Auto).backend(),
-        NnBackend::BruteForce
-    );
-    assert_eq!(
-        NnIndex::new(large.as_ref(), NnBackend::Auto).backend(),
-        NnBackend::Clustered
-    );
-    assert_eq!(
-        NnIndex::new(large_low.as_ref(), NnBackend::Auto).backend(),
-        NnBackend::KdTree
-    );
 }
 
 /// Smooth "spectral-like" rows (products of sines of a random 3-D cloud:
