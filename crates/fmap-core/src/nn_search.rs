@@ -80,6 +80,10 @@ pub const BRUTE_POINT_TILE: usize = 1024;
 /// residual at every size. Not tuned further.
 pub const CLUSTER_MIN_POINTS: usize = 20_000;
 
+/// Largest query group of the clustered search (its scratch is
+/// `2·K·g` values, `K ≈ √n` clusters).
+const CLUSTER_GROUP_MAX: usize = 2048;
+
 /// `min_i (g_i + s_i)` and its lowest index, in 8 independent lanes so the
 /// loop vectorises.
 fn argmin_lanes(g: &[f64], s: &[f64]) -> (f64, usize) {
@@ -491,21 +495,24 @@ impl NnIndex {
                 for (q, &h) in home.iter().enumerate() {
                     groups[h as usize].push(q as u32);
                 }
+                // groups of at most CLUSTER_GROUP_MAX queries (bounded
+                // K × g scratch even when many queries share a centre)
+                let chunks: Vec<(usize, &[u32])> = groups
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(j, qs)| qs.chunks(CLUSTER_GROUP_MAX).map(move |c| (j, c)))
+                    .collect();
                 let d = self.dim();
-                let run = |j: usize| -> Vec<(f64, u32)> {
-                    let qs = &groups[j];
-                    if qs.is_empty() {
-                        return Vec::new();
-                    }
+                let run = |&(j, qs): &(usize, &[u32])| -> Vec<(f64, u32)> {
                     let qg = Mat::<f64>::from_fn(qs.len(), d, |r, c| queries[(qs[r] as usize, c)]);
                     cl.group(j, qg.as_ref())
                 };
                 let results: Vec<Vec<(f64, u32)>> = if parallel {
-                    (0..k).into_par_iter().map(run).collect()
+                    chunks.par_iter().map(run).collect()
                 } else {
-                    (0..k).map(run).collect()
+                    chunks.iter().map(run).collect()
                 };
-                for (qs, res) in groups.iter().zip(&results) {
+                for (&(_, qs), res) in chunks.iter().zip(&results) {
                     for (&q, &(v, i)) in qs.iter().zip(res) {
                         let q = q as usize;
                         let qn: f64 = (0..d).map(|c| queries[(q, c)] * queries[(q, c)]).sum();

@@ -246,3 +246,17 @@ fn clustered_equals_brute_force_on_smooth_embeddings() {
     assert_eq!(idx.nearest(q.as_ref(), Par::Seq), brute);
     assert_eq!(idx.nearest(q.as_ref(), Par::rayon(2)), brute);
 }
+
+/// 5 000 queries at (almost) the same place share one centre: the group is
+/// split into bounded chunks and every query still gets the brute force's
+/// answer.
+#[test]
+fn clustered_search_splits_a_crowded_group() {
+    let pts = random_mat(3000, 12, 21);
+    let jitter = random_mat(5000, 12, 22);
+    let qs = Mat::<f64>::from_fn(5000, 12, |i, j| pts[(7, j)] + 1e-3 * jitter[(i, j)]);
+    let brute = NnIndex::new(pts.as_ref(), NnBackend::BruteForce).nearest(qs.as_ref(), Par::Seq);
+    let idx = NnIndex::new(pts.as_ref(), NnBackend::Clustered);
+    assert_eq!(idx.nearest(qs.as_ref(), Par::rayon(2)), brute);
+    assert!(brute.iter().all(|&i| i == 7));
+}
