@@ -203,8 +203,12 @@ enum Inner {
 
 /// The clusters of [`NnBackend::Clustered`].
 struct Clusters {
-    /// Cluster centres (`K × d`), points of the index.
-    centers: Mat<f64>,
+    /// `‖c_j‖²` per centre.
+    center_sq: Vec<f64>,
+    /// Brute-force index over the `K` centres (points of the index; it
+    /// assigns the points at build time and groups the queries at query
+    /// time; its rows are the centres `c_j`).
+    center_index: Box<NnIndex>,
     /// Radius per cluster: the largest member distance to its centre
     /// (computed as `‖p − c‖`, enlarged by `1e-12` relative).
     radius: Vec<f64>,
@@ -227,8 +231,8 @@ impl Clusters {
         // strided centres: deterministic, spread along the input order
         let picks: Vec<usize> = (0..k).map(|j| j * n / k).collect();
         let centers = Mat::<f64>::from_fn(k, d, |j, c| points[(picks[j], c)]);
-        let assign =
-            NnIndex::new(centers.as_ref(), NnBackend::BruteForce).nearest(points, Par::Seq);
+        let center_index = Box::new(NnIndex::new(centers.as_ref(), NnBackend::BruteForce));
+        let assign = center_index.nearest(points, Par::Seq);
         let mut member_idx: Vec<Vec<u32>> = vec![Vec::new(); k];
         for (i, &a) in assign.iter().enumerate() {
             member_idx[a as usize].push(i as u32);
@@ -247,7 +251,8 @@ impl Clusters {
         }
         let max_sq = member_sq.iter().flatten().copied().fold(0.0, f64::max);
         Self {
-            centers,
+            center_sq: row_sq_norms(centers.as_ref()),
+            center_index,
             radius,
             members,
             member_sq,
@@ -263,17 +268,16 @@ impl Clusters {
     /// the whole group. Returns `(v, index)` per query with
     /// `v = ‖p‖² − 2p·q` (lowest index on ties).
     fn group(&self, home: usize, qg: MatRef<'_, f64>) -> Vec<(f64, u32)> {
-        let (g, k) = (qg.nrows(), self.centers.nrows());
+        let (g, k) = (qg.nrows(), self.center_index.len());
         let qn = row_sq_norms(qg);
         let slack: Vec<f64> = qn.iter().map(|&v| 1e-10 * (v + self.max_sq)).collect();
         // distances to every centre (difference form is not needed: the
         // slack covers the expansion's rounding)
-        let csq = row_sq_norms(self.centers.as_ref());
         let mut cd = Mat::<f64>::zeros(k, g);
         matmul(
             cd.as_mut(),
             Accum::Replace,
-            self.centers.as_ref(),
+            self.center_index.points.as_ref(),
             qg.transpose(),
             -2.0,
             Par::Seq,
@@ -281,7 +285,7 @@ impl Clusters {
         let mut lb = Mat::<f64>::zeros(k, g);
         for q in 0..g {
             for j in 0..k {
-                let d2 = (cd[(j, q)] + csq[j] + qn[q]).max(0.0);
+                let d2 = (cd[(j, q)] + self.center_sq[j] + qn[q]).max(0.0);
                 lb[(j, q)] = (d2 - slack[q]).max(0.0).sqrt() - self.radius[j];
             }
         }
@@ -488,9 +492,8 @@ impl NnIndex {
             }
             Inner::Clustered(cl) => {
                 // every query's nearest centre, then one group per centre
-                let home =
-                    NnIndex::new(cl.centers.as_ref(), NnBackend::BruteForce).nearest(queries, par);
-                let k = cl.centers.nrows();
+                let home = cl.center_index.nearest(queries, par);
+                let k = cl.center_index.len();
                 let mut groups: Vec<Vec<u32>> = vec![Vec::new(); k];
                 for (q, &h) in home.iter().enumerate() {
                     groups[h as usize].push(q as u32);
