@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! cargo xtask bench-scale [--data DIR] [--src NAME --tgt NAME] [--subdivide M]
-//!     [--threads N] [--eval-samples S]
+//!     [--threads N] [--eval-samples S] [--save DIR]
 //! ```
 //! The pair (default `tr_reg_000 → tr_reg_001` of `--data`, or the built-in
 //! `fixtures/full/faust` pair 003 → 017) shares its connectivity, and both
@@ -55,6 +55,11 @@ struct Args {
     /// Exact-geodesic evaluation samples (0 = skip the evaluation).
     #[arg(long, default_value_t = 200)]
     eval_samples: usize,
+    /// Write the subdivided pair to DIR (`SRC.ply`, `TGT.ply`, binary PLY,
+    /// shared connectivity, so the identity is their ground truth) and stop
+    /// before the pipeline: inputs for `adjmap match` at scale.
+    #[arg(long, value_name = "DIR")]
+    save: Option<PathBuf>,
 }
 
 /// Largest subdivided mesh accepted (faces per mesh): ~2.4M vertices, ~17 GB.
@@ -114,6 +119,16 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
     let tgt = mesh_gen::subdivide(&tgt0, args.subdivide);
     let subdivide = t.elapsed().as_secs_f64();
     let n = src.n_vertices();
+    if let Some(dir) = &args.save {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        for (mesh, name) in [(&src, &src_name), (&tgt, &tgt_name)] {
+            let path = dir.join(format!("{name}.ply"));
+            mesh_io::write_ply(&path, mesh, mesh_io::PlyEncoding::BinaryLittleEndian)
+                .with_context(|| format!("writing {}", path.display()))?;
+            println!("{}", path.display());
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
     eprintln!(
         "bench-scale: {src_name} → {tgt_name}, M = {}, {n} vertices",
         args.subdivide

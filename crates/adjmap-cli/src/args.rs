@@ -35,9 +35,27 @@ pub struct Cli {
     /// No progress output on stderr.
     #[arg(long, short, global = true)]
     pub quiet: bool,
+    /// Progress of `adjmap match` on stderr: `bar` (stage, bar and time
+    /// left, redrawn; only on a terminal), `log` (one line per stage with
+    /// the time left, for job logs), `off`. `--quiet` and `--json` mean
+    /// `off`. The time left comes from a cost model rescaled by the
+    /// finished stages (docs/CLI.md).
+    #[arg(long, global = true, value_enum, default_value_t = ProgressArg::Bar)]
+    pub progress: ProgressArg,
     /// The subcommand.
     #[command(subcommand)]
     pub command: Command,
+}
+
+/// `--progress`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ProgressArg {
+    /// A redrawn bar (terminal only).
+    Bar,
+    /// One line per stage.
+    Log,
+    /// Nothing.
+    Off,
 }
 
 /// Subcommands.

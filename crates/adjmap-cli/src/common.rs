@@ -515,3 +515,25 @@ pub fn read_landmarks(path: &Path, n_src: usize, n_tgt: usize) -> Result<Vec<(u3
     mesh_io::read_landmarks(path, n_src, n_tgt, crate::limits::MAX_LANDMARKS)
         .context("cannot read landmarks")
 }
+
+/// The text line of a mean geodesic error: `mean geodesic error 0.0123
+/// (units of sqrt(area) of TGT)`, or, when some errors are only bounded
+/// (`fmap_core::eval::EvalReport::n_bounded`), the bracket they give: the
+/// report's mean is then its lower end.
+pub fn mean_error_text(
+    mean: f64,
+    upper: f64,
+    n_bounded: usize,
+    n_evaluated: usize,
+    exact_cutoff: f64,
+) -> String {
+    if n_bounded == 0 {
+        format!("mean geodesic error {mean:.4} (units of sqrt(area) of TGT)")
+    } else {
+        format!(
+            "mean geodesic error between {mean:.4} and {upper:.4} (units of sqrt(area) of TGT; \
+             {n_bounded} of {n_evaluated} errors are above the exact cutoff {exact_cutoff:.3} \
+             and only bounded)"
+        )
+    }
+}

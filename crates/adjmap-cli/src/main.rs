@@ -28,6 +28,7 @@ mod cmd;
 mod common;
 mod limits;
 mod output;
+mod progress;
 mod segment_colors;
 
 use clap::Parser;

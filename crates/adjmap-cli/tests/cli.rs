@@ -623,3 +623,100 @@ fn eval_with_symmetric_ground_truth_reports_flips() {
         .unwrap();
     assert!(!o.status.success());
 }
+
+/// The `(index, count, stage)` of every `--progress log` status line.
+fn progress_lines(stderr: &[u8]) -> Vec<(usize, usize, String)> {
+    String::from_utf8_lossy(stderr)
+        .lines()
+        .filter_map(|l| l.strip_prefix("adjmap match: ["))
+        .map(|l| {
+            let (pos, rest) = l.split_once("] ").expect("`[i/n] stage`");
+            let (i, n) = pos.split_once('/').expect("i/n");
+            let stage = rest.split(" · ").next().unwrap().to_string();
+            assert!(
+                rest.contains(" elapsed · ~") && rest.ends_with(" left"),
+                "{l}"
+            );
+            (i.parse().unwrap(), n.parse().unwrap(), stage)
+        })
+        .collect()
+}
+
+#[test]
+fn progress_log_names_every_stage_in_order_and_changes_no_output() {
+    let tmp = TempDir::new().unwrap();
+    let gt = identity_map(tmp.path(), N_TINY);
+    let run = |method: &str, refine: &str, progress: &str, json: bool| {
+        let out = tmp
+            .path()
+            .join(format!("{method}-{refine}-{progress}-{json}"));
+        let mut c = Command::cargo_bin("adjmap").expect("binary");
+        c.arg("--cache").arg(tmp.path().join("cache"));
+        c.arg("match")
+            .arg(fixture("faust/tr_reg_000.off"))
+            .arg(fixture("faust/tr_reg_001.off"))
+            .arg("-o")
+            .arg(&out);
+        small_match_args(&mut c);
+        c.args([
+            "--method",
+            method,
+            "--refine",
+            refine,
+            "--progress",
+            progress,
+        ]);
+        if json {
+            c.arg("--json");
+        }
+        let o = c.arg("--gt").arg(&gt).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (o, std::fs::read(out.join("map.map")).unwrap())
+    };
+    for (method, refine, stages) in [
+        (
+            "adjoint",
+            "zoomout",
+            &[
+                "basis",
+                "descriptors",
+                "sampling",
+                "fit",
+                "check",
+                "zoomout",
+                "diagnostics",
+                "write",
+                "eval",
+            ][..],
+        ),
+        (
+            "ergb16",
+            "icp",
+            &[
+                "basis",
+                "descriptors",
+                "fit",
+                "refine",
+                "diagnostics",
+                "write",
+                "eval",
+            ][..],
+        ),
+    ] {
+        let (o, map) = run(method, refine, "log", false);
+        let lines = progress_lines(&o.stderr);
+        let names: Vec<&str> = lines.iter().map(|l| l.2.as_str()).collect();
+        assert_eq!(names, stages, "{method}/{refine}");
+        // one plan: `load` is stage 1, every later stage is the next one
+        for (j, (i, n, _)) in lines.iter().enumerate() {
+            assert_eq!((*i, *n), (j + 2, stages.len() + 1), "{method}/{refine}");
+        }
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("adjmap match: done in "), "{err}");
+        // the display observes only: the same map without it, and
+        // `--json` prints no progress
+        let (quiet, map_off) = run(method, refine, "log", true);
+        assert!(progress_lines(&quiet.stderr).is_empty());
+        assert_eq!(map, map_off, "{method}/{refine}");
+    }
+}

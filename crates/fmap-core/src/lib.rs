@@ -63,6 +63,7 @@ pub mod map_orientation;
 pub mod nn_search;
 pub mod operators;
 pub mod pipeline;
+pub mod progress;
 pub mod refine;
 pub mod types;
 

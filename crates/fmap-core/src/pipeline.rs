@@ -23,6 +23,7 @@ use crate::descriptors::truncated_basis;
 use crate::error::FmapError;
 use crate::estimate::{EstimateOptions, FmapProblem, FmapSolver};
 use crate::operators::{orientation_operator, GradientScaling, OrientationSign};
+use crate::progress::stage;
 use crate::refine::{zoomout_refine, ZoomOutOptions};
 use crate::types::{FunctionalMap, PointMap};
 use faer::{Mat, MatRef, Par};
@@ -71,6 +72,9 @@ pub struct PipelineOptions {
     pub selection: Selection,
     /// Parallelism. Default `Par::Seq`.
     pub par: Par,
+    /// Told each stage as it starts ([`crate::progress::stage`]: descriptors,
+    /// sampling, fit, check, zoomout). Default none; never changes a result.
+    pub stages: crate::progress::StageHook,
 }
 
 /// How [`match_shapes_with`] chooses among its candidates.
@@ -138,6 +142,7 @@ impl Default for PipelineOptions {
             flip_check: true,
             selection: Selection::default(),
             par: Par::Seq,
+            stages: crate::progress::StageHook::none(),
         }
     }
 }
@@ -357,6 +362,7 @@ pub fn match_shapes_with(
     let to_input = (ay / ax).sqrt();
     let k = opts.k_init;
     let mut timings = PipelineTimings::default();
+    opts.stages.start(stage::DESCRIPTORS);
     let clock = Instant::now();
     let mut dopts = opts.descriptors.clone();
     dopts.par = opts.par;
@@ -408,6 +414,7 @@ pub fn match_shapes_with(
         .zip(orient_y.iter().cloned())
         .collect();
     timings.descriptors = clock.elapsed().as_secs_f64();
+    opts.stages.start(stage::SAMPLING);
     let clock = Instant::now();
     let mut zo = ZoomOutOptions::to_size(opts.k_final, opts.zoomout_step);
     zo.par = opts.par;
@@ -431,6 +438,7 @@ pub fn match_shapes_with(
     // parallel when `opts.par` allows (each check is sequential inside, so
     // the candidates do not depend on the thread count).
     let mut fitted: Vec<(bool, usize, FunctionalMap)> = Vec::new();
+    opts.stages.start(stage::FIT);
     for &reversing in reversals {
         let mut p = problem.clone();
         let mut r = reverse.clone();
@@ -463,6 +471,7 @@ pub fn match_shapes_with(
             fitted.push((reversing, fit_index, init));
         }
     }
+    opts.stages.start(stage::CHECK);
     let clock = Instant::now();
     let check = |init: &FunctionalMap| -> Result<Mat<f64>, FmapError> {
         let mut zo = zo_check.clone();
@@ -490,6 +499,7 @@ pub fn match_shapes_with(
         });
     }
     candidates.sort_by(|a, b| a.orientation_score.total_cmp(&b.orientation_score));
+    opts.stages.start(stage::ZOOMOUT);
     let clock = Instant::now();
     let out = match &opts.selection {
         Selection::OrientationScore => {

@@ -6,7 +6,7 @@
 use faer::Par;
 use fmap_core::eval::{
     accuracy_curve, evaluate, geodesic_error_bounds, geodesic_errors, EvalInput, EvalParams,
-    GroundTruth, FIRST_RADIUS,
+    GroundTruth, LandmarkRows, FIRST_RADIUS,
 };
 use fmap_core::geodesic::ExactGeodesic;
 use fmap_core::PointMap;
@@ -57,16 +57,46 @@ fn good_map_errors_are_all_exact() {
     assert_eq!(differ(&b.upper), 0);
 }
 
-#[test]
-fn random_map_errors_are_exact_below_the_cutoff_and_bracketed_above() {
+/// A random map of the tiny FAUST shape against every 8th vertex, with the
+/// exact errors `geodesic_errors` finds (exploring as far as they reach).
+struct RandomCase {
+    mesh: mesh_io::TriMesh,
+    solver: ExactGeodesic,
+    area: f64,
+    map: PointMap,
+    gt: GroundTruth,
+    exact: Vec<f64>,
+}
+
+fn random_case() -> RandomCase {
     let mesh = tiny_faust();
     let n = mesh.n_vertices();
     let solver = ExactGeodesic::new(&mesh).unwrap();
     let area = mesh.surface_area();
     let map = random_map(n, 3);
     let gt = sparse_identity(n);
-    let n = gt.len();
     let exact = geodesic_errors(&solver, area, &map, &gt, Par::Seq).unwrap();
+    RandomCase {
+        mesh,
+        solver,
+        area,
+        map,
+        gt,
+        exact,
+    }
+}
+
+#[test]
+fn random_map_errors_are_exact_below_the_cutoff_and_bracketed_above() {
+    let RandomCase {
+        mesh,
+        solver,
+        area,
+        map,
+        gt,
+        exact,
+    } = random_case();
+    let n = gt.len();
     let mut lm = None;
     let b =
         geodesic_error_bounds(&solver, &mesh, area, &map, &gt, 0.25, &mut lm, Par::Seq).unwrap();
@@ -92,6 +122,37 @@ fn random_map_errors_are_exact_below_the_cutoff_and_bracketed_above() {
     assert!(
         lo <= ex && ex <= hi && hi < 2.0 * lo,
         "[{lo}, {hi}] vs {ex}"
+    );
+}
+
+/// The rows of large meshes (edge-graph distances, `d_G ≥ d`) still
+/// bracket every bounded error: from below by the radius and the chord
+/// only, from above through the landmarks.
+#[test]
+fn edge_graph_landmark_rows_still_bracket_the_exact_errors() {
+    let c = random_case();
+    let bounds = |rows: LandmarkRows| {
+        let mut lm = Some(rows);
+        let (mesh, map) = (&c.mesh, &c.map);
+        geodesic_error_bounds(&c.solver, mesh, c.area, map, &c.gt, 0.25, &mut lm, Par::Seq).unwrap()
+    };
+    let graph_rows = LandmarkRows::edge_graph(&c.mesh, Par::Seq).unwrap();
+    assert!(!graph_rows.is_exact());
+    let g = bounds(graph_rows);
+    let x = bounds(LandmarkRows::new(&c.solver, &c.mesh, Par::Seq).unwrap());
+    assert!(g.n_bounded > 0 && g.n_bounded == x.n_bounded);
+    let tol = 1e-12;
+    let mut looser = 0;
+    for (k, &e) in c.exact.iter().enumerate() {
+        assert_eq!(g.exact[k], x.exact[k], "pair {k}");
+        assert!(g.lower[k] <= e + tol && e <= g.upper[k] + tol, "pair {k}");
+        // graph rows can only loosen the exact rows' bracket
+        assert!(g.lower[k] <= x.lower[k] + tol && g.upper[k] >= x.upper[k] - tol);
+        looser += usize::from(g.lower[k] < x.lower[k] - tol);
+    }
+    assert!(
+        looser > 0,
+        "the exact rows' lower bounds were never tighter"
     );
 }
 

@@ -58,6 +58,13 @@ pub trait DistanceSolver: Sync {
             .map(Some)
             .collect())
     }
+    /// Whether a full row costs far more than a Dijkstra (`O(n log n)`)
+    /// on large meshes: true for [`ExactGeodesic`] (window propagation,
+    /// ~`n^1.5`), false by default. Callers that only need upper bounds
+    /// from full rows may then take them from the edge graph.
+    fn expensive_full_rows(&self) -> bool {
+        false
+    }
 }
 
 impl DistanceSolver for ExactGeodesic {
@@ -81,6 +88,9 @@ impl DistanceSolver for ExactGeodesic {
         radius: f64,
     ) -> Result<Vec<Option<f64>>, GeodesicError> {
         self.distances_to_within(sources, targets, radius)
+    }
+    fn expensive_full_rows(&self) -> bool {
+        true
     }
 }
 

@@ -89,6 +89,10 @@ pub struct MatchOptions {
     /// Parallelism of the heavy stages (results are identical for every
     /// value).
     pub par: Par,
+    /// Told each stage of [`crate::match_shapes`] as it starts (the
+    /// `fmap_core::progress::stage` names, ending with `diagnostics`), for
+    /// progress displays. Default none; never changes a result.
+    pub stages: fmap_core::progress::StageHook,
 }
 
 impl Default for MatchOptions {
@@ -102,6 +106,7 @@ impl Default for MatchOptions {
             zoomout_samples: Some(1000),
             landmarks: Vec::new(),
             par: Par::Seq,
+            stages: fmap_core::progress::StageHook::none(),
         }
     }
 }

@@ -11,6 +11,7 @@ use fmap_core::convert::{fmap_to_pointwise, pointwise_to_fmap, Recovery};
 use fmap_core::eval;
 use fmap_core::map_orientation::{map_orientation, OrientationOptions};
 use fmap_core::pipeline::{DescriptorOptions, MatchResult, PipelineOptions};
+use fmap_core::progress::stage;
 use fmap_core::refine::{icp_refine, zoomout_refine, IcpOptions, ZoomOutOptions};
 use fmap_core::{FunctionalMap, PointMap};
 use mesh_io::TriMesh;
@@ -85,6 +86,7 @@ pub fn match_shapes(
         };
         o.zoomout_samples = opts.zoomout_samples;
         o.par = par;
+        o.stages = opts.stages.clone();
         let r = if opts.method == Method::Adjoint {
             coupled_solve::match_shapes_adjoint(
                 tgt,
@@ -112,16 +114,19 @@ pub fn match_shapes(
                 .ok_or_else(|| {
                     PipelineError::InvalidOption("the pipeline returned no candidate".into())
                 })?;
+            opts.stages.start(stage::REFINE);
             let t = Instant::now();
             let out = refine_small(opts.refine, c0, bx, by, par)?;
             stages.push(("refine", t.elapsed().as_secs_f64()));
             out
         }
     } else {
+        opts.stages.start(stage::DESCRIPTORS);
         let t = Instant::now();
         let (f, g) = coupled_solve::pair_descriptors(bx, by, k_init, &dopts)
             .map_err(PipelineError::Estimate)?;
         stages.push(("descriptors", t.elapsed().as_secs_f64()));
+        opts.stages.start(stage::FIT);
         let t = Instant::now();
         let p = Params::with_method(match opts.method {
             Method::Ergb16 => coupled_solve::Method::Ergb16,
@@ -154,6 +159,8 @@ pub fn match_shapes(
             adjoint_diagnostics: d,
         };
         stages.push(("estimate", t.elapsed().as_secs_f64()));
+        opts.stages
+            .start(if zoom { stage::ZOOMOUT } else { stage::REFINE });
         let t = Instant::now();
         let out = if zoom {
             let mut zo = ZoomOutOptions::to_size(k_final, 1);
@@ -171,6 +178,7 @@ pub fn match_shapes(
         out
     };
 
+    opts.stages.start(stage::DIAGNOSTICS);
     let t = Instant::now();
     let src_to_tgt = match (opts.recovery, tm) {
         (PointRecovery::BasisChange, _) if !zoom => {

@@ -86,8 +86,14 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
     } else {
         outln!("evaluated {} ground-truth pairs", r.n_evaluated);
         outln!(
-            "mean geodesic error {:.4} (units of sqrt(area) of TGT)",
-            r.mean_geodesic_error
+            "{}",
+            common::mean_error_text(
+                r.mean_geodesic_error,
+                r.mean_geodesic_error_upper,
+                r.n_bounded,
+                r.n_evaluated,
+                r.exact_cutoff
+            )
         );
         outln!(
             "AUC {:.4}, coverage {:.4}, bijectivity {:.4}, smoothness {:.4}",

@@ -23,10 +23,13 @@ use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use crate::args::{Cli, MatchArgs, MatchOpts, MethodArg, RecoveryArg, RefineArg, UpArg};
+use crate::args::{
+    Cli, MatchArgs, MatchOpts, MethodArg, ProgressArg, RecoveryArg, RefineArg, UpArg,
+};
 use crate::common;
 use crate::limits::{usage, MAX_K, MAX_K_INIT, MAX_K_INIT_ADJOINT};
 use crate::output;
+use crate::progress::{self, cli_stage, MatchProgress, ProgressMode};
 
 /// Runs `adjmap match` and prints its result line.
 pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
@@ -60,9 +63,16 @@ pub fn run(cli: &Cli, a: &MatchArgs) -> Result<ExitCode> {
         100.0 * num("reversed_fraction")
     );
     if line.get("mean_geodesic_error").is_some() {
+        let count = |k: &str| line[k].as_u64().unwrap_or(0) as usize;
         outln!(
-            "mean geodesic error {:.4} (units of sqrt(area) of TGT), AUC {:.3}",
-            num("mean_geodesic_error"),
+            "{}, AUC {:.3}",
+            common::mean_error_text(
+                num("mean_geodesic_error"),
+                num("mean_geodesic_error_upper"),
+                count("n_bounded"),
+                count("n_evaluated"),
+                num("exact_cutoff")
+            ),
             num("auc")
         );
     }
@@ -86,27 +96,33 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
             a.out.display()
         );
     }
-    let pb = common::spinner(cli, "loading meshes");
+    let progress = MatchProgress::start(progress_mode(cli));
+    // The display ends however the command does (`?` included).
+    let _finish = FinishOnDrop(&progress);
     let t = Instant::now();
     let inp = load_inputs(cli, a)?;
     stages.done("load", t);
-    let opts = match_options(&a.opts, &inp.landmarks, common::par(cli));
+    let mut opts = match_options(&a.opts, &inp.landmarks, common::par(cli));
     let k_basis = opts.basis_size();
     check_basis_size(a, &inp, k_basis)?;
-    pb.set_message(format!("eigenbases (k = {k_basis})"));
+    progress.plan(progress::match_plan(&progress::PlanInput {
+        n_src: inp.src.mesh.n_vertices(),
+        n_tgt: inp.tgt.mesh.n_vertices(),
+        k_basis,
+        threads: cli.threads,
+        pipeline: opts.method.is_pipeline(),
+        zoomout: opts.refine == Refine::Zoomout,
+        pictures: !a.opts.no_pictures,
+        eval_samples: inp.gt.as_ref().map(|_| a.opts.gt.samples),
+    }));
     let t = Instant::now();
     let ((bx, rep_x), (by, rep_y)) = both_bases(cli, a, &inp, k_basis)?;
     stages.done("basis", t);
+    if rep_x.from_cache || rep_y.from_cache {
+        progress.exclude(cli_stage::BASIS);
+    }
 
-    pb.set_message(format!(
-        "{:?} fit{}, reverse map, diagnostics",
-        opts.method,
-        match opts.refine {
-            Refine::Zoomout => " + ZoomOut",
-            Refine::Icp => " + ICP",
-            Refine::None => "",
-        }
-    ));
+    opts.stages = progress.hook();
     let r = adjmap_pipeline::match_shapes(&inp.src.mesh, &by, &inp.tgt.mesh, &bx, &opts)?;
     for (name, secs) in &r.stage_seconds {
         stages.0.insert((*name).into(), json!(secs));
@@ -115,22 +131,23 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         eprintln!("warning: {w}");
     }
 
-    pb.set_message("writing outputs");
+    progress.enter(cli_stage::WRITE);
     let t = Instant::now();
     // Every output is staged and renamed into place only at the end (see
     // `output::OutputSet`): a failure leaves nothing new behind.
     let mut set = output::OutputSet::new();
-    let pictures = write_outputs(&mut set, a, &inp, &r, &pb)?;
+    let pictures = write_outputs(&mut set, a, &inp, &r)?;
     stages.done("write", t);
     let mut eval_json = serde_json::Value::Null;
     if let Some(gt) = &inp.gt {
-        pb.set_message("evaluating against the ground truth");
+        progress.enter(cli_stage::EVAL);
         let t = Instant::now();
         let area = bx.mass.iter().sum();
         eval_json = evaluate_map(&mut set, a, &inp, &r, gt, area, opts.par)?;
         stages.done("eval", t);
     }
-    pb.finish_and_clear();
+    drop(_finish);
+    progress.done();
     let seconds = clock.elapsed().as_secs_f64();
     let mut summary = json!({
         "src": a.src.display().to_string(),
@@ -166,14 +183,43 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         "reversed_fraction": d.orientation.reversed,
         "pictures": pictures });
     if !eval_json.is_null() {
-        line["mean_geodesic_error"] = eval_json["mean_geodesic_error"].clone();
-        line["auc"] = eval_json["auc"].clone();
+        for k in [
+            "mean_geodesic_error",
+            "mean_geodesic_error_upper",
+            "n_bounded",
+            "n_evaluated",
+            "exact_cutoff",
+            "auc",
+        ] {
+            line[k] = eval_json[k].clone();
+        }
     }
     Ok(line)
 }
 
 /// What `summary.json` says the orientation check is.
 const ORIENTATION_ABOUT: &str = "local check of T: SRC -> TGT on geodesic patches of radius 0.05 sqrt(area(SRC)): fraction of patches whose fitted 2x2 Jacobian preserves (reverses) orientation, or whose image is torn apart";
+
+/// The progress display `--progress`, `--quiet` and `--json` ask for.
+fn progress_mode(cli: &Cli) -> ProgressMode {
+    if cli.quiet || cli.json {
+        return ProgressMode::Off;
+    }
+    match cli.progress {
+        ProgressArg::Bar => ProgressMode::Bar,
+        ProgressArg::Log => ProgressMode::Log,
+        ProgressArg::Off => ProgressMode::Off,
+    }
+}
+
+/// Ends a [`MatchProgress`] when dropped.
+struct FinishOnDrop<'a>(&'a MatchProgress);
+
+impl Drop for FinishOnDrop<'_> {
+    fn drop(&mut self) {
+        self.0.finish();
+    }
+}
 
 /// Seconds per stage, for `summary.json`.
 #[derive(Default)]
@@ -262,7 +308,6 @@ fn write_outputs(
     a: &MatchArgs,
     inp: &Inputs,
     r: &adjmap_pipeline::Correspondence,
-    pb: &indicatif::ProgressBar,
 ) -> Result<Vec<&'static str>> {
     set.dir(&a.out)?;
     output::write_maps(set, &a.out, &r.src_to_tgt)?;
@@ -282,7 +327,6 @@ fn write_outputs(
     if a.opts.no_pictures {
         return Ok(Vec::new());
     }
-    pb.set_message("pictures");
     let up = match a.opts.up {
         UpArg::Y => viz::render::UpAxis::Y,
         UpArg::Z => viz::render::UpAxis::Z,

@@ -127,17 +127,35 @@ pub struct ErrorBounds {
     pub exact_cutoff: f64,
 }
 
-/// Exact full rows from a few landmarks of X, for triangle-inequality
-/// bounds (built once, reused by every call of [`geodesic_error_bounds`]
-/// on the same X).
+/// Largest X (vertices) on which [`LandmarkRows`] takes its rows from the
+/// evaluation's own solver when that solver's full rows are expensive
+/// ([`DistanceSolver::expensive_full_rows`]: exact window propagation).
+/// Above it the rows are edge-graph Dijkstra distances, which give the
+/// upper bounds only. Why: 8 exact full rows cost ~`8 · 57 ms · (n /
+/// 5000)^1.5` (FAUST_r 5k: 57 ms a row, `cargo run --release -p geodesic
+/// --example exact_rows`), about 20 s on 2 cores at 100k vertices and
+/// many minutes at 441k, where they made one `adjmap match --gt` of a
+/// failed map spend over ten minutes in its evaluation
+/// (docs/BENCHMARKS.md "Progress and ETA"). The benchmark meshes (≤ 28k
+/// vertices) keep exact rows. Not tuned on results.
+pub const LANDMARK_EXACT_MAX_VERTICES: usize = 100_000;
+
+/// Full rows from a few landmarks of X, for triangle-inequality bounds
+/// (built once, reused by every call of [`geodesic_error_bounds`] on the
+/// same X): exact rows, or on X above [`LANDMARK_EXACT_MAX_VERTICES`]
+/// with an exact solver, edge-graph rows (`d_G ≥ d`), which bound from
+/// above only.
 #[derive(Clone, Debug, Default)]
 pub struct LandmarkRows {
     rows: Vec<Vec<f64>>,
+    /// The rows are the solver's distances (else upper bounds of them).
+    exact: bool,
 }
 
 impl LandmarkRows {
-    /// [`BOUND_LANDMARKS`] Euclidean FPS landmarks of `mesh_x`, one exact
-    /// row each. Cost: that many full queries of `solver_x`.
+    /// [`BOUND_LANDMARKS`] Euclidean FPS landmarks of `mesh_x`, one row
+    /// each. Cost: that many full queries of `solver_x`, or of an edge
+    /// graph (`O(n log n)` each) as in the type's docs.
     ///
     /// # Errors
     /// As [`crate::geodesic::fps`] and [`distance_rows`].
@@ -147,19 +165,53 @@ impl LandmarkRows {
         par: Par,
     ) -> Result<Self, FmapError> {
         let n_l = BOUND_LANDMARKS.min(mesh_x.n_vertices());
+        if solver_x.expensive_full_rows()
+            && mesh_x.n_vertices() > LANDMARK_EXACT_MAX_VERTICES
+            && mesh_x.n_faces() > 0
+        {
+            return Self::edge_graph(mesh_x, par);
+        }
         let landmarks = fps(mesh_x, n_l, 0, Metric::Euclidean)?;
         Ok(Self {
             rows: distance_rows(solver_x, &landmarks, par)?,
+            exact: true,
         })
     }
 
-    /// `(max_l |d(l,a) − d(l,b)|, min_l d(l,a) + d(l,b))`.
+    /// The rows [`LandmarkRows::new`] takes on large meshes: edge-graph
+    /// Dijkstra distances from the same landmarks (`d_G ≥ d`, upper bounds
+    /// only), whatever the size. Cost: [`BOUND_LANDMARKS`] Dijkstras,
+    /// `O(n log n)` each.
+    ///
+    /// # Errors
+    /// As [`crate::geodesic::fps`], [`crate::geodesic::EdgeGraph::new`] and
+    /// [`distance_rows`].
+    pub fn edge_graph(mesh_x: &TriMesh, par: Par) -> Result<Self, FmapError> {
+        let n_l = BOUND_LANDMARKS.min(mesh_x.n_vertices());
+        let landmarks = fps(mesh_x, n_l, 0, Metric::Euclidean)?;
+        let graph = crate::geodesic::EdgeGraph::new(mesh_x)?;
+        Ok(Self {
+            rows: distance_rows(&graph, &landmarks, par)?,
+            exact: false,
+        })
+    }
+
+    /// Whether the rows are exact (lower and upper bounds) or edge-graph
+    /// upper bounds (upper bounds only).
+    pub fn is_exact(&self) -> bool {
+        self.exact
+    }
+
+    /// `(max_l |d(l,a) − d(l,b)|, min_l d(l,a) + d(l,b))`; the first is 0
+    /// for edge-graph rows (`|d_G(l,a) − d_G(l,b)|` bounds nothing).
     fn bounds(&self, a: usize, b: usize) -> (f64, f64) {
-        self.rows
+        let (lo, hi) = self
+            .rows
             .iter()
             .fold((0.0f64, f64::INFINITY), |(lo, hi), r| {
                 (lo.max((r[a] - r[b]).abs()), hi.min(r[a] + r[b]))
-            })
+            });
+        (if self.exact { lo } else { 0.0 }, hi)
     }
 }
 
@@ -173,7 +225,10 @@ impl LandmarkRows {
 /// `max(r·√A, |p_a − p_b|, max_l |d(l,a) − d(l,b)|) ≤ d(a, b) ≤ min_l (d(l,a) + d(l,b))`
 ///
 /// (triangle inequalities with exact rows from the landmarks `l`,
-/// `landmarks`, built on first need). Every error `≤ exact_cutoff = r₁`
+/// `landmarks`, built on first need; on meshes above
+/// [`LANDMARK_EXACT_MAX_VERTICES`] with an exact solver, edge-graph rows,
+/// which keep the upper bound and drop the `max_l` term of the lower
+/// one). Every error `≤ exact_cutoff = r₁`
 /// is exact. Solvers that do not stop at a radius (full rows, row tables)
 /// give every error exactly.
 ///
@@ -184,8 +239,9 @@ impl LandmarkRows {
 /// # Performance
 /// At most `(1 + SECOND_TIER_BUDGET) · N` exact propagations over balls
 /// of radius `FIRST_RADIUS·√A` (in area), plus [`BOUND_LANDMARKS`] full
-/// rows once per X if some pair is bounded (`docs/BENCHMARKS.md`,
-/// "Evaluation of bad maps").
+/// rows once per X if some pair is bounded (Dijkstras above
+/// [`LANDMARK_EXACT_MAX_VERTICES`]; `docs/BENCHMARKS.md`, "Evaluation of
+/// bad maps").
 #[allow(clippy::too_many_arguments)]
 pub fn geodesic_error_bounds<S: DistanceSolver + ?Sized>(
     solver_x: &S,

@@ -17,8 +17,9 @@
 //! runs one window propagation that stops once its farthest `T(y)` is
 //! settled or at a geodesic radius: 0.05·√area for every pair, then the
 //! radius a fixed budget allows (up to `θ_max`) for the pairs left;
-//! errors beyond get rigorous bounds from 8 landmark rows
-//! ([`geodesic_error_bounds`]), the report's mean uses their lower bounds
+//! errors beyond get rigorous bounds from 8 landmark rows (exact, or
+//! edge-graph rows for upper bounds only on meshes above
+//! [`LANDMARK_EXACT_MAX_VERTICES`]; [`geodesic_error_bounds`]), the report's mean uses their lower bounds
 //! and says how many and up to where errors are exact (`n_bounded`,
 //! `exact_cutoff`, `mean_geodesic_error_upper`). A good map stays exact on
 //! the whole curve; a bad one is exact up to `exact_cutoff` (≥ 0.05), and
@@ -46,7 +47,7 @@ pub use bijectivity::{coverage, round_trip_fraction, surjectivity};
 pub use curve::{accuracy_curve, AccuracyCurve};
 pub use geodesic_error::{
     geodesic_error_bounds, geodesic_errors, ErrorBounds, LandmarkRows, BOUND_LANDMARKS,
-    FIRST_RADIUS, SECOND_TIER_BUDGET,
+    FIRST_RADIUS, LANDMARK_EXACT_MAX_VERTICES, SECOND_TIER_BUDGET,
 };
 pub use ground_truth::GroundTruth;
 pub use report::{evaluate, evaluate_with, EvalInput, EvalParams, EvalReport, EvalSampling};
