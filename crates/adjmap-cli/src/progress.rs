@@ -9,7 +9,8 @@
 //! the 172k pair, docs/BENCHMARKS.md "Progress and ETA"), and
 //! [`EtaModel`] rescales the stages still to come by how much slower or
 //! faster the finished ones ran than predicted (another machine, other
-//! threads, a loaded node). The display never touches a result.
+//! threads, a loaded node; the full-resolution searches by the searches
+//! already done, since their cost also depends on the map). The display never touches a result.
 //!
 //! `--progress bar` (the default on a terminal) draws one line that is
 //! redrawn; `--progress log` prints one line per stage start, for job logs
@@ -121,6 +122,10 @@ pub fn match_plan(p: &PlanInput) -> Vec<(&'static str, f64)> {
 /// their times are mostly overhead.
 const MIN_CALIBRATION_SECONDS: f64 = 0.5;
 
+/// The stages whose cost is dominated by a full-resolution
+/// nearest-neighbour search (ZoomOut's last step, ICP, the reverse map).
+const SEARCH_STAGES: [&str; 3] = [stage::ZOOMOUT, stage::REFINE, stage::DIAGNOSTICS];
+
 /// Bounds of the speed factor (actual / predicted seconds).
 const SPEED_FACTOR_RANGE: (f64, f64) = (0.1, 10.0);
 
@@ -189,15 +194,37 @@ impl EtaModel {
     /// Actual over predicted seconds of the finished stages that calibrate
     /// (clamped to [`SPEED_FACTOR_RANGE`]); 1 before any.
     pub fn speed_factor(&self) -> f64 {
-        let (mut act, mut pred) = (0.0, 0.0);
-        for (i, f) in self.finished.iter().enumerate() {
-            if let Some(a) = f {
-                if self.plan[i].1 >= MIN_CALIBRATION_SECONDS {
-                    act += a;
-                    pred += self.plan[i].1;
-                }
-            }
+        self.ratio(|_| true)
+    }
+
+    /// The factor for stage `name`: as [`EtaModel::speed_factor`], but a
+    /// stage of [`SEARCH_STAGES`] takes the ratio of the finished search
+    /// stages when there is one (their cost depends on the map itself, the
+    /// same way for all of them: a poor map makes the clustered search
+    /// visit more clusters).
+    pub fn factor_for(&self, name: &str) -> f64 {
+        let search = |n: &str| SEARCH_STAGES.contains(&n);
+        if search(name) && self.calibrating().any(|(n, _, _)| search(n)) {
+            self.ratio(search)
+        } else {
+            self.speed_factor()
         }
+    }
+
+    /// `(name, actual, predicted)` of the finished stages that calibrate.
+    fn calibrating(&self) -> impl Iterator<Item = (&'static str, f64, f64)> + '_ {
+        self.finished.iter().enumerate().filter_map(|(i, f)| {
+            let (name, pred) = self.plan[i];
+            f.filter(|_| pred >= MIN_CALIBRATION_SECONDS)
+                .map(|a| (name, a, pred))
+        })
+    }
+
+    fn ratio(&self, of: impl Fn(&str) -> bool) -> f64 {
+        let (act, pred) = self
+            .calibrating()
+            .filter(|(n, _, _)| of(n))
+            .fold((0.0, 0.0), |(a, p), (_, x, y)| (a + x, p + y));
         if pred > 0.0 {
             (act / pred).clamp(SPEED_FACTOR_RANGE.0, SPEED_FACTOR_RANGE.1)
         } else {
@@ -206,16 +233,18 @@ impl EtaModel {
     }
 
     /// Seconds left at time `t`: the rest of the running stage (never
-    /// below 0) and the stages to come, both rescaled by
-    /// [`EtaModel::speed_factor`].
+    /// below 0) and the stages to come, each rescaled by
+    /// [`EtaModel::factor_for`].
     pub fn remaining(&self, t: f64) -> f64 {
-        let f = self.speed_factor();
-        let Some(&(_, cur)) = self.plan.get(self.current) else {
+        let Some(&(name, cur)) = self.plan.get(self.current) else {
             return 0.0;
         };
-        let in_stage = (f * cur - (t - self.current_start)).max(0.0);
-        let rest: f64 = self.plan[self.current + 1..].iter().map(|s| s.1).sum();
-        in_stage + f * rest
+        let in_stage = (self.factor_for(name) * cur - (t - self.current_start)).max(0.0);
+        let rest: f64 = self.plan[self.current + 1..]
+            .iter()
+            .map(|&(n, p)| self.factor_for(n) * p)
+            .sum();
+        in_stage + rest
     }
 
     /// `(1-based index, count, name)` of the running stage.
@@ -427,6 +456,24 @@ mod tests {
         assert!((m.speed_factor() - f).abs() < 1e-3, "{}", m.speed_factor());
         assert!((m.remaining(25.05) - f * 30.0).abs() < 0.1);
         assert_eq!(m.position(), (4, 4, "d"));
+    }
+
+    #[test]
+    fn search_stages_take_the_ratio_of_the_finished_searches() {
+        let plan = vec![
+            ("basis", 10.0),
+            (stage::ZOOMOUT, 10.0),
+            (stage::DIAGNOSTICS, 10.0),
+            ("write", 10.0),
+        ];
+        let mut m = EtaModel::new(plan);
+        m.enter(stage::ZOOMOUT, 10.0); // basis as predicted
+        m.enter(stage::DIAGNOSTICS, 40.0); // ZoomOut 3× slower
+        assert!((m.speed_factor() - 2.0).abs() < 1e-12);
+        assert!((m.factor_for(stage::DIAGNOSTICS) - 3.0).abs() < 1e-12);
+        assert!((m.factor_for("write") - 2.0).abs() < 1e-12);
+        // 30 s of the diagnostics (3 × 10) and 20 s of writing (2 × 10)
+        assert!((m.remaining(40.0) - 50.0).abs() < 1e-12);
     }
 
     #[test]
