@@ -3,14 +3,15 @@
 //!
 //! The estimate is a **cost model**, not a measurement of the current
 //! stage's inner loop: [`match_plan`] predicts each stage's seconds from the
-//! vertex counts, `k` and the options (coefficients fitted on `cargo xtask
-//! bench-scale --data ../shared/data/FAUST --subdivide M --threads 2` for
-//! M = 1–5 and 12, 6.9k–992k vertices per shape, and on `adjmap match` of
-//! the 172k pair, docs/BENCHMARKS.md "Progress and ETA"), and
-//! [`EtaModel`] rescales the stages still to come by how much slower or
-//! faster the finished ones ran than predicted (another machine, other
-//! threads, a loaded node; the full-resolution searches by the searches
-//! already done, since their cost also depends on the map). The display never touches a result.
+//! vertex counts, `k` and the options (power laws through two `adjmap
+//! match` runs of FAUST tr_reg_000 → tr_reg_001 subdivided to 172k and
+//! 992k vertices, 2 threads; checked on held-out pairs and sizes from 28k
+//! to 992k in docs/BENCHMARKS.md "Progress and ETA"), and [`EtaModel`]
+//! rescales the stages still to come by how much slower or faster the
+//! finished ones ran than predicted (another machine, other threads, a
+//! loaded node; the full-resolution searches by the searches already done,
+//! since their cost also depends on the map). The display never touches a
+//! result.
 //!
 //! `--progress bar` (the default on a terminal) draws one line that is
 //! redrawn; `--progress log` prints one line per stage start, for job logs
@@ -40,7 +41,7 @@ pub mod cli_stage {
 /// What [`match_plan`] needs to know about one run.
 #[derive(Clone, Copy, Debug)]
 pub struct PlanInput {
-    /// Vertices (points) of SRC and TGT.
+    /// Vertices (points) of SRC.
     pub n_src: usize,
     /// Vertices (points) of TGT.
     pub n_tgt: usize,
