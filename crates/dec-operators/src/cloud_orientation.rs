@@ -250,6 +250,7 @@ fn screened_solve(n: usize, relations: &[(u32, u32, f64)], prior: &[f64]) -> Opt
     );
     Some((0..n).map(|i| rhs[(i, 0)]).collect())
 }
+
 /// A heap entry of Prim's algorithm: `(weight, vertex, parent)`, popped
 /// smallest weight first, ties by vertex then parent index.
 #[derive(PartialEq)]

@@ -265,8 +265,8 @@ impl Clusters {
     /// as their nearest centre): cluster `home` first, then every cluster
     /// whose lower bound `‖q − c_j‖ − R_j` does not exceed some query's best
     /// distance so far (plus a rounding slack), each as one GEMM against
-    /// the whole group. Returns `(v, index)` per query with
-    /// `v = ‖p‖² − 2p·q` (lowest index on ties).
+    /// the whole group. Returns `(‖p − q‖², index)` per query, computed as
+    /// `max(0, ‖p‖² − 2p·q + ‖q‖²)` (lowest index on ties).
     fn group(&self, home: usize, qg: MatRef<'_, f64>) -> Vec<(f64, u32)> {
         let (g, k) = (qg.nrows(), self.center_index.len());
         let qn = row_sq_norms(qg);
@@ -306,6 +306,9 @@ impl Clusters {
             if needed {
                 self.scan(j, qg, &mut best, &mut tile);
             }
+        }
+        for (b, &q) in best.iter_mut().zip(&qn) {
+            b.0 = (b.0 + q).max(0.0);
         }
         best
     }
@@ -516,11 +519,9 @@ impl NnIndex {
                     chunks.iter().map(run).collect()
                 };
                 for (&(_, qs), res) in chunks.iter().zip(&results) {
-                    for (&q, &(v, i)) in qs.iter().zip(res) {
-                        let q = q as usize;
-                        let qn: f64 = (0..d).map(|c| queries[(q, c)] * queries[(q, c)]).sum();
-                        idx[q] = if i == u32::MAX { 0 } else { i };
-                        dist[q] = (v + qn).max(0.0);
+                    for (&q, &(d2, i)) in qs.iter().zip(res) {
+                        idx[q as usize] = if i == u32::MAX { 0 } else { i };
+                        dist[q as usize] = d2;
                     }
                 }
             }

@@ -164,18 +164,22 @@ impl LandmarkRows {
         mesh_x: &TriMesh,
         par: Par,
     ) -> Result<Self, FmapError> {
-        let n_l = BOUND_LANDMARKS.min(mesh_x.n_vertices());
         if solver_x.expensive_full_rows()
             && mesh_x.n_vertices() > LANDMARK_EXACT_MAX_VERTICES
             && mesh_x.n_faces() > 0
         {
             return Self::edge_graph(mesh_x, par);
         }
-        let landmarks = fps(mesh_x, n_l, 0, Metric::Euclidean)?;
         Ok(Self {
-            rows: distance_rows(solver_x, &landmarks, par)?,
+            rows: distance_rows(solver_x, &Self::landmarks(mesh_x)?, par)?,
             exact: true,
         })
+    }
+
+    /// The [`BOUND_LANDMARKS`] Euclidean farthest-point landmarks of X.
+    fn landmarks(mesh_x: &TriMesh) -> Result<Vec<u32>, FmapError> {
+        let n_l = BOUND_LANDMARKS.min(mesh_x.n_vertices());
+        Ok(fps(mesh_x, n_l, 0, Metric::Euclidean)?)
     }
 
     /// The rows [`LandmarkRows::new`] takes on large meshes: edge-graph
@@ -187,11 +191,9 @@ impl LandmarkRows {
     /// As [`crate::geodesic::fps`], [`crate::geodesic::EdgeGraph::new`] and
     /// [`distance_rows`].
     pub fn edge_graph(mesh_x: &TriMesh, par: Par) -> Result<Self, FmapError> {
-        let n_l = BOUND_LANDMARKS.min(mesh_x.n_vertices());
-        let landmarks = fps(mesh_x, n_l, 0, Metric::Euclidean)?;
         let graph = crate::geodesic::EdgeGraph::new(mesh_x)?;
         Ok(Self {
-            rows: distance_rows(&graph, &landmarks, par)?,
+            rows: distance_rows(&graph, &Self::landmarks(mesh_x)?, par)?,
             exact: false,
         })
     }
