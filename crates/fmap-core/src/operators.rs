@@ -4,9 +4,8 @@
 //! All are `k × k` matrices acting on spectral coefficients of one shape.
 
 use crate::error::FmapError;
-use dec_operators::{face_areas, face_normals, gradient, triangle_hat_gradients};
-use faer::sparse::linalg::matmul::sparse_dense_matmul;
-use faer::{Accum, Mat, MatRef, Par};
+use dec_operators::{face_areas, face_normals, triangle_hat_gradients};
+use faer::{Mat, MatRef, Par};
 use mesh_io::mesh::{cross, dot, norm};
 use mesh_io::TriMesh;
 use spectral_basis::LbBasis;
@@ -69,7 +68,7 @@ fn face_frames(mesh: &TriMesh) -> Result<(Vec<[f64; 3]>, Vec<f64>), FmapError> {
 }
 
 /// Per-face gradient of a per-vertex function (piecewise linear): the
-/// `n_faces` blocks `(G f)[3t..3t + 3]` of `dec-operators`' [`gradient`] `G`,
+/// `n_faces` blocks `(G f)[3t..3t + 3]` of `dec-operators`' [`gradient`](fn@dec_operators::gradient) `G`,
 /// i.e. `∇f|_t = Σ_i f_i (n × e_i) / (2 A_t)`, `e_i` the edge opposite
 /// vertex `i` (counter-clockwise).
 ///
@@ -80,23 +79,61 @@ fn face_frames(mesh: &TriMesh) -> Result<(Vec<[f64; 3]>, Vec<f64>), FmapError> {
 /// If `f.len() != mesh.n_vertices()`.
 ///
 /// # Performance
-/// O(n_faces): assembles `G` (9 non-zeros per face) and applies it once.
+/// O(n_faces), no sparse assembly.
 pub fn face_gradients(mesh: &TriMesh, f: &[f64]) -> Result<Vec<[f64; 3]>, FmapError> {
     assert_eq!(f.len(), mesh.n_vertices());
-    face_frames(mesh)?;
-    let g = gradient(mesh);
-    let mut out = Mat::<f64>::zeros(g.nrows(), 1);
-    sparse_dense_matmul(
-        out.as_mut(),
-        Accum::Replace,
-        g.as_ref(),
-        MatRef::from_column_major_slice(f, f.len(), 1),
-        1.0,
-        Par::Seq,
-    );
-    Ok((0..mesh.n_faces())
-        .map(|t| [out[(3 * t, 0)], out[(3 * t + 1, 0)], out[(3 * t + 2, 0)]])
-        .collect())
+    let frames = FaceFrames::new(mesh)?;
+    Ok(frames.gradients(mesh, f))
+}
+
+/// The per-face geometry every orientation operator of one shape shares:
+/// unit normals, areas and the hat-function gradients
+/// ([`triangle_hat_gradients`]), computed once instead of once per
+/// descriptor. `O(n_faces)` to build, `21·n_faces` doubles.
+struct FaceFrames {
+    normals: Vec<[f64; 3]>,
+    areas: Vec<f64>,
+    hats: Vec<[[f64; 3]; 3]>,
+}
+
+impl FaceFrames {
+    fn new(mesh: &TriMesh) -> Result<Self, FmapError> {
+        let (normals, areas) = face_frames(mesh)?;
+        let hats = mesh
+            .faces
+            .iter()
+            .map(|fc| triangle_hat_gradients(fc.map(|x| mesh.positions[x as usize])))
+            .collect();
+        Ok(FaceFrames {
+            normals,
+            areas,
+            hats,
+        })
+    }
+
+    /// `∇f` per face, summed over the corners in increasing vertex index
+    /// (the order in which `G f` accumulates its CSC columns, so the values
+    /// are those of `dec_operators::gradient` applied to `f`). O(n_faces).
+    fn gradients(&self, mesh: &TriMesh, f: &[f64]) -> Vec<[f64; 3]> {
+        mesh.faces
+            .iter()
+            .zip(&self.hats)
+            .map(|(fc, hat)| {
+                let mut order = [0usize, 1, 2];
+                order.sort_by_key(|&c| fc[c]);
+                let mut g = [0.0; 3];
+                for c in order {
+                    let fv = f[fc[c] as usize];
+                    for (gd, &hd) in g.iter_mut().zip(&hat[c]) {
+                        if hd != 0.0 {
+                            *gd += hd * fv;
+                        }
+                    }
+                }
+                g
+            })
+            .collect()
+    }
 }
 
 /// Orientation operator of Ren et al. 2018 (as in pyFM), reduced:
@@ -111,6 +148,8 @@ pub fn face_gradients(mesh: &TriMesh, f: &[f64]) -> Result<Vec<[f64; 3]>, FmapEr
 /// nothing).
 ///
 /// Face orientation must be consistent (outward normals) on both shapes.
+/// For several functions of one shape use [`orientation_operators`], which
+/// shares the face geometry.
 ///
 /// # Errors
 /// [`FmapError::DegenerateMesh`] on a zero-area face.
@@ -125,21 +164,70 @@ pub fn orientation_operator(
     scaling: GradientScaling,
     sign: OrientationSign,
 ) -> Result<Mat<f64>, FmapError> {
+    let fs = MatRef::from_column_major_slice(f, f.len(), 1);
+    let mut ops = orientation_operators(mesh, basis, k, fs, scaling, sign, Par::Seq)?;
+    Ok(ops.pop().expect("one column, one operator"))
+}
+
+/// [`orientation_operator`] of every column of `fs` (`n × m`, one function
+/// per column): `m` matrices `k × k`, the same values as `m` separate calls.
+/// The face geometry and a vertex-major copy of `Φ_k` are built once; the
+/// columns are independent and run in parallel under `par` (each one
+/// sequentially, so the values do not depend on the thread count).
+///
+/// # Errors
+/// [`FmapError::DegenerateMesh`] on a zero-area face.
+///
+/// # Panics
+/// If `fs.nrows() != mesh.n_vertices()` or `k > basis.k()`.
+///
+/// # Performance
+/// `O(n_faces + m·(n_faces·k + n·k²))`, `O(n·k)` scratch per column.
+pub fn orientation_operators(
+    mesh: &TriMesh,
+    basis: &LbBasis,
+    k: usize,
+    fs: MatRef<'_, f64>,
+    scaling: GradientScaling,
+    sign: OrientationSign,
+    par: Par,
+) -> Result<Vec<Mat<f64>>, FmapError> {
+    assert_eq!(fs.nrows(), mesh.n_vertices());
     let phi = basis.truncated(k);
-    let grads = face_gradients(mesh, f)?;
-    let (normals, areas) = face_frames(mesh)?;
-    let wphi = orientation_apply(
-        mesh,
-        (&normals, &areas),
-        &grads,
-        phi,
-        scaling == GradientScaling::Unit,
-    );
-    let mut op = phi.transpose() * wphi;
-    if sign == OrientationSign::Reversing {
-        op = -op;
+    let frames = FaceFrames::new(mesh)?;
+    // Φ_k vertex-major (row v at v·k..): the face loop reads and writes
+    // whole rows, which column-major storage scatters over k cache lines.
+    let n = phi.nrows();
+    let mut phi_rows = vec![0.0; n * k];
+    for j in 0..k {
+        for (v, &x) in phi.col(j).iter().enumerate() {
+            phi_rows[v * k + j] = x;
+        }
     }
-    Ok(op)
+    let one = |c: usize| -> Mat<f64> {
+        let f: Vec<f64> = fs.col(c).iter().copied().collect();
+        let grads = frames.gradients(mesh, &f);
+        let wphi = orientation_apply(
+            mesh,
+            &frames,
+            &grads,
+            &phi_rows,
+            n,
+            k,
+            scaling == GradientScaling::Unit,
+        );
+        let mut op = phi.transpose() * wphi;
+        if sign == OrientationSign::Reversing {
+            op = -op;
+        }
+        op
+    };
+    Ok(if par.degree() > 1 {
+        use rayon::prelude::*;
+        (0..fs.ncols()).into_par_iter().map(one).collect()
+    } else {
+        (0..fs.ncols()).map(one).collect()
+    })
 }
 
 /// How `∇f` enters [`orientation_operator`].
@@ -162,15 +250,18 @@ pub enum OrientationSign {
     Reversing,
 }
 
+/// `W_f Φ_k` (`n × k`) from the face gradients of `f`; `phi_rows` is `Φ_k`
+/// vertex-major. `O(n_faces·k)`.
 fn orientation_apply(
     mesh: &TriMesh,
-    (normals, areas): (&[[f64; 3]], &[f64]),
+    frames: &FaceFrames,
     grads: &[[f64; 3]],
-    phi: MatRef<'_, f64>,
+    phi_rows: &[f64],
+    n: usize,
+    k: usize,
     normalize: bool,
 ) -> Mat<f64> {
-    let k = phi.ncols();
-    let mut out = Mat::<f64>::zeros(phi.nrows(), k);
+    let mut out_rows = vec![0.0; n * k];
     let mut v = vec![0.0; k];
     for (t, (fc, g)) in mesh.faces.iter().zip(grads).enumerate() {
         let mut gf = *g;
@@ -180,22 +271,23 @@ fn orientation_apply(
                 gf = gf.map(|x| x / l);
             }
         }
-        let r = cross(normals[t], gf);
-        let hat = triangle_hat_gradients(fc.map(|x| mesh.positions[x as usize]));
+        let r = cross(frames.normals[t], gf);
+        let hat = &frames.hats[t];
         v.iter_mut().for_each(|x| *x = 0.0);
         for (i, hat_i) in hat.iter().enumerate() {
             // |t| ∇φ_i · (n × ∇f) / 3: the vertex average (weights |t|/3)
-            let s = areas[t] * dot(*hat_i, r) / 3.0;
-            let row = fc[i] as usize;
-            for (j, vj) in v.iter_mut().enumerate() {
-                *vj += s * phi[(row, j)];
+            let s = frames.areas[t] * dot(*hat_i, r) / 3.0;
+            let row = fc[i] as usize * k;
+            for (vj, &p) in v.iter_mut().zip(&phi_rows[row..row + k]) {
+                *vj += s * p;
             }
         }
         for &vert in fc {
-            for (j, vj) in v.iter().enumerate() {
-                out[(vert as usize, j)] += vj;
+            let row = vert as usize * k;
+            for (o, &vj) in out_rows[row..row + k].iter_mut().zip(&v) {
+                *o += vj;
             }
         }
     }
-    out
+    Mat::<f64>::from_fn(n, k, |i, j| out_rows[i * k + j])
 }

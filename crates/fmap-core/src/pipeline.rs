@@ -22,7 +22,7 @@ use crate::convert::nn_rows;
 use crate::descriptors::truncated_basis;
 use crate::error::FmapError;
 use crate::estimate::{EstimateOptions, FmapProblem, FmapSolver};
-use crate::operators::{orientation_operator, GradientScaling, OrientationSign};
+use crate::operators::{orientation_operators, GradientScaling, OrientationSign};
 use crate::progress::stage;
 use crate::refine::{zoomout_refine, ZoomOutOptions};
 use crate::types::{FunctionalMap, PointMap};
@@ -379,34 +379,19 @@ pub fn match_shapes_with(
         .iter()
         .map(|(a, b)| (b.clone(), a.clone()))
         .collect();
-    let col = |m: &Mat<f64>, j: usize| -> Vec<f64> { m.col(j).iter().copied().collect() };
     let need_orient = opts.estimate.w_orient > 0.0 || opts.flip_check;
     let mut orient_x = Vec::new();
     let mut orient_y = Vec::new();
     if need_orient {
-        // One operator pair per descriptor column; independent, so in
+        // One operator per descriptor column and shape; the columns run in
         // parallel when `opts.par` allows (each is sequential: same values).
-        type OpPair = Result<(Mat<f64>, Mat<f64>), FmapError>;
-        // The reversing candidates negate one side below (`sign`).
         const AS_IS: GradientScaling = GradientScaling::AsIs;
+        // The reversing candidates negate one side below (`sign`).
         const PRESERVING: OrientationSign = OrientationSign::Preserving;
-        let one = |j: usize| -> OpPair {
-            Ok((
-                orientation_operator(mesh_x, basis_x, k, &col(&dx, j), AS_IS, PRESERVING)?,
-                orientation_operator(mesh_y, basis_y, k, &col(&dy, j), AS_IS, PRESERVING)?,
-            ))
-        };
-        let ops: Vec<OpPair> = if opts.par.degree() > 1 {
-            use rayon::prelude::*;
-            (0..dx.ncols()).into_par_iter().map(one).collect()
-        } else {
-            (0..dx.ncols()).map(one).collect()
-        };
-        for op in ops {
-            let (ox, oy) = op?;
-            orient_x.push(ox);
-            orient_y.push(oy);
-        }
+        orient_x =
+            orientation_operators(mesh_x, basis_x, k, dx.as_ref(), AS_IS, PRESERVING, opts.par)?;
+        orient_y =
+            orientation_operators(mesh_y, basis_y, k, dy.as_ref(), AS_IS, PRESERVING, opts.par)?;
     }
     let pres: Vec<(Mat<f64>, Mat<f64>)> = orient_x
         .iter()
