@@ -85,8 +85,24 @@ pub const CLUSTER_MIN_POINTS: usize = 20_000;
 const CLUSTER_GROUP_MAX: usize = 2048;
 
 /// `min_i (g_i + s_i)` and its lowest index, in 8 independent lanes so the
-/// loop vectorises.
+/// loop vectorises; run through `pulp`'s runtime dispatch, which compiles it
+/// for AVX2 when the CPU has it (the baseline build is SSE2). Comparisons
+/// and one addition per entry only, so the result is the same on every
+/// instruction set.
 fn argmin_lanes(g: &[f64], s: &[f64]) -> (f64, usize) {
+    struct Op<'a>(&'a [f64], &'a [f64]);
+    impl pulp::WithSimd for Op<'_> {
+        type Output = (f64, usize);
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _simd: S) -> (f64, usize) {
+            argmin_lanes_scalar(self.0, self.1)
+        }
+    }
+    pulp::Arch::new().dispatch(Op(g, s))
+}
+
+#[inline(always)]
+fn argmin_lanes_scalar(g: &[f64], s: &[f64]) -> (f64, usize) {
     const L: usize = 8;
     let mut mv = [f64::INFINITY; L];
     let mut mi = [0usize; L];
