@@ -82,6 +82,43 @@ fn dense_assembly_equals_matrix_free_operator() {
     assert!(max_abs_diff(&h, &h.transpose().to_owned()) < 1e-12 * h.norm_l2());
 }
 
+/// The same on a rectangular map (`k_Y = 6`, `k_X = 9`) with non-symmetric
+/// orientation-type operators next to the (symmetric) multiplication ones:
+/// a dense assembly that confused `E` with `Eᵀ`, or `k_X` with `k_Y`, fails.
+#[test]
+fn dense_assembly_equals_matrix_free_operator_on_rectangular_nonsymmetric_ops() {
+    let x = mesh_gen::icosphere(2);
+    let y = deformed(&x, 0.15);
+    let (kx, ky) = (9, 6);
+    let (bx, by) = (dense_basis(&x, kx), dense_basis(&y, ky));
+    let (dx, dy) = (
+        test_descriptors(&bx, x.surface_area(), 6),
+        test_descriptors(&by, y.surface_area(), 6),
+    );
+    let mut p = FmapProblem::from_descriptors(&bx, kx, dx.as_ref(), &by, ky, dy.as_ref());
+    p.add_multiplication_ops(&bx, dx.as_ref(), &by, dy.as_ref())
+        .unwrap();
+    p.orient_ops = (0..3)
+        .map(|s| (random_mat(kx, kx, 20 + s), random_mat(ky, ky, 30 + s)))
+        .collect();
+    let mut o = EstimateOptions::default();
+    o.w_orient = 0.7;
+    o.w_dcomm = 0.3;
+    let solver = FmapSolver::new(&p, &o).unwrap();
+    let op = solver.normal_operator();
+    let h = op.assemble_dense(0.25);
+    let c = random_mat(ky, kx, 5);
+    let vec_c = Mat::<f64>::from_fn(kx * ky, 1, |q, _| c[(q % ky, q / ky)]);
+    let hc = &h * &vec_c;
+    let applied = op.apply(c.as_ref()) + faer::Scale(0.25) * &c;
+    let hc_mat = Mat::<f64>::from_fn(ky, kx, |i, j| hc[(i + ky * j, 0)]);
+    assert!(
+        max_abs_diff(&hc_mat, &applied) < 1e-11 * applied.norm_l2(),
+        "{}",
+        max_abs_diff(&hc_mat, &applied)
+    );
+}
+
 #[test]
 fn gradient_of_energy_is_normal_operator_minus_rhs() {
     // Finite differences of E against H(C) − B.

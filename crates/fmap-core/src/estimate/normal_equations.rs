@@ -259,25 +259,60 @@ impl NormalOperator {
                 h[(i + ky * j, i + ky * j)] += self.lap[(i, j)] + rho;
             }
         }
-        for (d, e, w) in &self.ops {
-            let ddt = d * d.transpose();
-            let ete = e.transpose() * e;
-            for jp in 0..kx {
-                for ip in 0..ky {
-                    let col = ip + ky * jp;
+        // Per operator: D Dᵀ, EᵀE and Eᵀ (the rows of E as contiguous
+        // columns). Each column of H then takes every operator's terms while
+        // it is in cache (one pass over H instead of one per operator; each
+        // element still adds the operators in their order), and the inner
+        // loops over `i` run on slices so they vectorise. The element with
+        // `i == ip` takes the Kronecker diagonal term, in the same operation
+        // order as the others.
+        let pre: Vec<_> = self
+            .ops
+            .iter()
+            .map(|(d, e, w)| {
+                (
+                    d,
+                    e,
+                    *w,
+                    d * d.transpose(),
+                    e.transpose() * e,
+                    e.transpose().to_owned(),
+                )
+            })
+            .collect();
+        for jp in 0..kx {
+            for ip in 0..ky {
+                let col = ip + ky * jp;
+                let hc = h.col_mut(col).try_as_col_major_mut().expect("contiguous");
+                let hc = hc.as_slice_mut();
+                for (d, e, w, ddt, ete, et) in &pre {
+                    let w = *w;
+                    let e_col = col_slice(e.as_ref(), ip);
+                    let et_col = col_slice(et.as_ref(), ip);
+                    let ete_col = col_slice(ete.as_ref(), ip);
                     for j in 0..kx {
                         let (djjp, djpj, ddtv) = (d[(j, jp)], d[(jp, j)], ddt[(j, jp)]);
-                        let hc = h.col_mut(col).try_as_col_major_mut().expect("contiguous");
-                        let hc = hc.as_slice_mut();
-                        for i in 0..ky {
-                            let mut v = -djjp * e[(i, ip)] - djpj * e[(ip, i)];
-                            if i == ip {
-                                v += ddtv;
+                        let hj = &mut hc[ky * j..ky * j + ky];
+                        let term = |a: f64, b: f64| -djjp * a - djpj * b;
+                        let (lo, hi) = (0..ip, ip + 1..ky);
+                        if j == jp {
+                            for r in [lo, hi] {
+                                let it = hj[r.clone()].iter_mut().zip(&e_col[r.clone()]);
+                                for ((x, &a), (&b, &c)) in
+                                    it.zip(et_col[r.clone()].iter().zip(&ete_col[r]))
+                                {
+                                    *x += w * (term(a, b) + c);
+                                }
                             }
-                            if j == jp {
-                                v += ete[(i, ip)];
+                            hj[ip] += w * (term(e_col[ip], et_col[ip]) + ddtv + ete_col[ip]);
+                        } else {
+                            for r in [lo, hi] {
+                                let it = hj[r.clone()].iter_mut().zip(&e_col[r.clone()]);
+                                for ((x, &a), &b) in it.zip(&et_col[r]) {
+                                    *x += w * term(a, b);
+                                }
                             }
-                            hc[i + ky * j] += w * v;
+                            hj[ip] += w * (term(e_col[ip], et_col[ip]) + ddtv);
                         }
                     }
                 }
@@ -406,4 +441,12 @@ impl NormalOperator {
             tol,
         })
     }
+}
+
+/// Column `j` of a column-major matrix as a slice.
+fn col_slice(m: MatRef<'_, f64>, j: usize) -> &[f64] {
+    m.col(j)
+        .try_as_col_major()
+        .expect("contiguous column")
+        .as_slice()
 }
