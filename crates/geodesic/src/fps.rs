@@ -55,20 +55,11 @@ pub fn fps(
     if n_samples == 0 {
         return Ok(Vec::new());
     }
+    if metric == Metric::Euclidean {
+        return Ok(fps_euclidean(mesh, n_samples, seed_vertex));
+    }
     let row: Box<dyn Fn(u32, f64) -> Result<Vec<f64>, GeodesicError>> = match metric {
-        Metric::Euclidean => {
-            let pos = mesh.positions.clone();
-            Box::new(move |s, _| {
-                let p = pos[s as usize];
-                Ok(pos
-                    .iter()
-                    .map(|q| {
-                        ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2))
-                            .sqrt()
-                    })
-                    .collect())
-            })
-        }
+        Metric::Euclidean => unreachable!("handled by fps_euclidean"),
         Metric::Dijkstra => {
             let g = EdgeGraph::new(mesh)?;
             Box::new(move |s, r| g.distances_within(&[s], r))
@@ -114,6 +105,68 @@ pub fn fps(
         next = best as u32;
     }
     Ok(samples)
+}
+
+/// [`fps`] with [`Metric::Euclidean`]: the same samples (the same
+/// distances, `‖p_s − q‖` with the same operations, and the same tie rule),
+/// without a distance row per sample: positions in three coordinate arrays,
+/// one pass that lowers the covering distances (compiled for AVX2 through
+/// `pulp` when the CPU has it; `sqrt` is exact in every instruction set),
+/// then one scan for the farthest vertex. `O(n)` per sample, no allocation
+/// in the loop.
+fn fps_euclidean(mesh: &TriMesh, n_samples: usize, seed_vertex: u32) -> Vec<u32> {
+    let n = mesh.n_vertices();
+    let coord = |c: usize| -> Vec<f64> { mesh.positions.iter().map(|p| p[c]).collect() };
+    let (xs, ys, zs) = (coord(0), coord(1), coord(2));
+    struct Lower<'a> {
+        p: [f64; 3],
+        xyz: [&'a [f64]; 3],
+        mind: &'a mut [f64],
+    }
+    impl pulp::WithSimd for Lower<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _simd: S) {
+            let [xs, ys, zs] = self.xyz;
+            let p = self.p;
+            let it = self.mind.iter_mut().zip(xs).zip(ys).zip(zs);
+            for (((m, &x), &y), &z) in it {
+                let d = ((p[0] - x).powi(2) + (p[1] - y).powi(2) + (p[2] - z).powi(2)).sqrt();
+                *m = if d < *m { d } else { *m };
+            }
+        }
+    }
+    let arch = pulp::Arch::new();
+    let mut samples = Vec::with_capacity(n_samples);
+    let mut mind = vec![f64::INFINITY; n];
+    let mut next = seed_vertex;
+    loop {
+        samples.push(next);
+        mind[next as usize] = 0.0;
+        if samples.len() == n_samples {
+            break;
+        }
+        let p = mesh.positions[next as usize];
+        arch.dispatch(Lower {
+            p,
+            xyz: [&xs, &ys, &zs],
+            mind: &mut mind,
+        });
+        mind[next as usize] = 0.0;
+        // farthest vertex, smallest index on ties; chosen samples have 0
+        let mut best = 0usize;
+        for v in 1..n {
+            if mind[v] > mind[best] {
+                best = v;
+            }
+        }
+        if mind[best] <= 0.0 {
+            let used: std::collections::HashSet<u32> = samples.iter().copied().collect();
+            best = (0..n as u32).find(|v| !used.contains(v)).unwrap_or(0) as usize;
+        }
+        next = best as u32;
+    }
+    samples
 }
 
 /// A seed for farthest-point sampling that does not depend on the vertex

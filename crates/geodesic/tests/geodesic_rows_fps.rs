@@ -73,3 +73,45 @@ fn exact_fps_covering_radius_is_monotone() {
     assert!(fps(&mesh, 10_000, 0, Metric::Exact).is_err());
     assert!(fps(&mesh, 3, 10_000, Metric::Exact).is_err());
 }
+
+/// Euclidean farthest-point sampling against its definition, written out:
+/// after each sample, every vertex's distance to the nearest chosen sample;
+/// the next sample is the farthest vertex, smallest index on ties. On a grid
+/// (many exactly equal distances, so the tie rule decides) and on a jittered
+/// sphere, every sample agrees.
+#[test]
+fn euclidean_fps_equals_its_definition_including_ties() {
+    use rand::{Rng, SeedableRng};
+    let reference = |mesh: &mesh_io::TriMesh, m: usize, seed: u32| -> Vec<u32> {
+        let pos = &mesh.positions;
+        let dist = |a: [f64; 3], b: [f64; 3]| {
+            ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+        };
+        let mut out = vec![seed];
+        while out.len() < m {
+            let mut best = (0usize, f64::NEG_INFINITY);
+            for (v, &q) in pos.iter().enumerate() {
+                let d = out
+                    .iter()
+                    .map(|&s| dist(pos[s as usize], q))
+                    .fold(f64::INFINITY, f64::min);
+                if d > best.1 {
+                    best = (v, d);
+                }
+            }
+            out.push(best.0 as u32);
+        }
+        out
+    };
+    let grid = mesh_gen::grid(13, 9, 1.2, 0.8);
+    let mut sphere = mesh_gen::icosphere(3);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    for p in &mut sphere.positions {
+        let s = 1.0 + 0.05 * (rng.random::<f64>() - 0.5);
+        *p = p.map(|c| c * s);
+    }
+    for (mesh, m, seed) in [(&grid, 60, 0), (&grid, 40, 57), (&sphere, 80, 11)] {
+        let got = fps(mesh, m, seed, Metric::Euclidean).unwrap();
+        assert_eq!(got, reference(mesh, m, seed), "seed {seed}");
+    }
+}
