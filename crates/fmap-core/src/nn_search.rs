@@ -103,35 +103,34 @@ fn argmin_lanes(g: &[f64], s: &[f64]) -> (f64, usize) {
 
 #[inline(always)]
 fn argmin_lanes_scalar(g: &[f64], s: &[f64]) -> (f64, usize) {
+    // Two passes that vectorise: the minimum in 8 lanes (`v < m ? v : m`,
+    // one `minpd`; NaN entries never win), then the first index holding it
+    // (the same sums, so the same values). Smallest index on ties; `(∞, 0)`
+    // when no entry is below `+∞`.
     const L: usize = 8;
     let mut mv = [f64::INFINITY; L];
-    let mut mi = [0usize; L];
-    let chunks = g.len() / L;
-    for c in 0..chunks {
-        let (gc, sc) = (&g[c * L..c * L + L], &s[c * L..c * L + L]);
+    let (gc, sc) = (g.chunks_exact(L), s.chunks_exact(L));
+    let (gt, st) = (gc.remainder(), sc.remainder());
+    for (gl, sl) in gc.zip(sc) {
         for l in 0..L {
-            let v = gc[l] + sc[l];
-            let better = v < mv[l];
-            mv[l] = if better { v } else { mv[l] };
-            mi[l] = if better { c * L + l } else { mi[l] };
+            let v = gl[l] + sl[l];
+            mv[l] = if v < mv[l] { v } else { mv[l] };
         }
     }
-    let mut best = (f64::INFINITY, usize::MAX);
-    for l in 0..L {
-        if mv[l] < best.0 || (mv[l] == best.0 && mi[l] < best.1) {
-            best = (mv[l], mi[l]);
-        }
+    let mut best = mv.iter().copied().fold(f64::INFINITY, |a, b| if b < a { b } else { a });
+    for (&x, &y) in gt.iter().zip(st) {
+        let v = x + y;
+        best = if v < best { v } else { best };
     }
-    for i in chunks * L..g.len() {
-        let v = g[i] + s[i];
-        if v < best.0 {
-            best = (v, i);
-        }
+    if best == f64::INFINITY {
+        return (best, 0);
     }
-    if best.1 == usize::MAX {
-        best.1 = 0;
-    }
-    best
+    let i = g
+        .iter()
+        .zip(s)
+        .position(|(&x, &y)| x + y == best)
+        .expect("the minimum is attained");
+    (best, i)
 }
 
 /// Which search structure an [`NnIndex`] uses.
