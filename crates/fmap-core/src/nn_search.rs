@@ -582,22 +582,45 @@ impl NnIndex {
                         dc[r] = (best[r].0 + qn).max(0.0);
                     }
                 };
-                let tile = || Mat::<f64>::zeros(BRUTE_POINT_TILE.min(n), b);
+                let rows = BRUTE_POINT_TILE.min(n);
                 if parallel {
                     idx.par_chunks_mut(b)
                         .zip(dist.par_chunks_mut(b))
                         .enumerate()
-                        .for_each_init(tile, |g, x| work(x, g));
+                        .for_each(|x| with_tile(rows, b, |g| work(x, g)));
                 } else {
-                    let mut g = tile();
-                    for x in idx.chunks_mut(b).zip(dist.chunks_mut(b)).enumerate() {
-                        work(x, &mut g);
-                    }
+                    with_tile(rows, b, |g| {
+                        for x in idx.chunks_mut(b).zip(dist.chunks_mut(b)).enumerate() {
+                            work(x, g);
+                        }
+                    });
                 }
             }
         }
         (idx, dist)
     }
+}
+
+/// Runs `f` on this thread's brute-force distance tile (at least
+/// `rows × cols`; its contents are scratch, every use overwrites what it
+/// reads). Kept per thread between calls, so the many small searches of a
+/// ZoomOut do not allocate and zero a 1 MiB tile each; at most
+/// `BRUTE_POINT_TILE × BRUTE_QUERY_BLOCK` doubles per thread that searched.
+/// A re-entrant use (not made by this module) gets a fresh tile.
+fn with_tile<R>(rows: usize, cols: usize, f: impl FnOnce(&mut Mat<f64>) -> R) -> R {
+    use std::cell::RefCell;
+    thread_local! {
+        static TILE: RefCell<Mat<f64>> = RefCell::new(Mat::zeros(0, 0));
+    }
+    TILE.with(|t| match t.try_borrow_mut() {
+        Ok(mut t) => {
+            if t.nrows() < rows || t.ncols() < cols {
+                *t = Mat::zeros(rows.max(t.nrows()), cols.max(t.ncols()));
+            }
+            f(&mut t)
+        }
+        Err(_) => f(&mut Mat::zeros(rows, cols)),
+    })
 }
 
 fn row_sq_norms(p: MatRef<'_, f64>) -> Vec<f64> {
