@@ -44,7 +44,7 @@ use faer::Par;
 use fmap_core::convert::{fmap_to_pointwise, Recovery};
 use fmap_core::eval::{evaluate_with, EvalInput, EvalParams, GroundTruth};
 use fmap_core::pipeline::{match_shapes, DescriptorKind, DescriptorOptions, PipelineOptions};
-use fmap_core::refine::{icp_refine, IcpOptions};
+use fmap_core::refine::{icp_refine_from, IcpOptions};
 use fmap_core::PointMap;
 use mesh_io::TriMesh;
 use rayon::prelude::*;
@@ -367,9 +367,11 @@ fn run_pair(
                     fmap_to_pointwise(&c_xy, &tgt.basis, &src.basis, Recovery::Spectral, Par::Seq)?;
                 let nn = t.elapsed().as_secs_f64();
                 add("pointwise", nn);
-                out.push(((name.clone(), "none".into()), pm, fit + nn, solver));
+                out.push(((name.clone(), "none".into()), pm.clone(), fit + nn, solver));
                 let t = Instant::now();
-                let icp = icp_refine(&c_xy, &tgt.basis, &src.basis, &IcpOptions::default())?;
+                // ICP starts from the map just recovered (the same search).
+                let opts = IcpOptions::default();
+                let icp = icp_refine_from(&c_xy, pm, &tgt.basis, &src.basis, &opts)?;
                 let ti = t.elapsed().as_secs_f64();
                 add("icp", ti);
                 out.push((

@@ -206,7 +206,7 @@ pub(crate) fn nn_rows(
     }
 }
 
-fn check_map(t: &PointMap, n_x: usize, n_y: usize) -> Result<(), FmapError> {
+pub(crate) fn check_map(t: &PointMap, n_x: usize, n_y: usize) -> Result<(), FmapError> {
     if t.n_source() != n_y {
         return Err(FmapError::SizeMismatch {
             what: "point map source (n_Y)",

@@ -117,7 +117,10 @@ fn argmin_lanes_scalar(g: &[f64], s: &[f64]) -> (f64, usize) {
             mv[l] = if v < mv[l] { v } else { mv[l] };
         }
     }
-    let mut best = mv.iter().copied().fold(f64::INFINITY, |a, b| if b < a { b } else { a });
+    let mut best = mv
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, |a, b| if b < a { b } else { a });
     for (&x, &y) in gt.iter().zip(st) {
         let v = x + y;
         best = if v < best { v } else { best };

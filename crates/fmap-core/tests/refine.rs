@@ -40,6 +40,58 @@ fn icp_output_is_orthogonal_and_recovers_isometry() {
     assert!(max_abs_diff(&cct, &Mat::identity(12, 12)) < 1e-10);
 }
 
+/// ICP from a given starting map: from the map `icp_refine` itself would
+/// recover, the same result bit for bit; from another map, what that map
+/// leads to (here a stable ground truth: no change); a map of the wrong
+/// size or with out-of-range targets is an error, also with zero rounds.
+#[test]
+fn icp_from_a_starting_map_equals_icp_and_checks_the_map() {
+    use fmap_core::convert::{fmap_to_pointwise, Recovery};
+    use fmap_core::refine::icp_refine_from;
+    use fmap_core::FmapError;
+    let x = deformed(&mesh_gen::icosphere(2), 0.15);
+    let (y, perm) = permuted(&x, 3);
+    let k = 16;
+    let (bx, by) = (dense_basis(&x, k), dense_basis(&y, k));
+    let n = x.n_vertices();
+    let gt = pointwise_to_fmap(&PointMap::new(perm.clone(), n), &bx, k, &by, k, Par::Seq).unwrap();
+    let noisy = FunctionalMap::new(&gt.c + common::random_mat(k, k, 4) * faer::Scale(0.3));
+    let mut opts = IcpOptions::default();
+    opts.max_iter = 3;
+    let t0 = fmap_to_pointwise(&noisy, &bx, &by, Recovery::Spectral, Par::Seq).unwrap();
+    assert_ne!(t0.target, perm, "the start must not be the answer already");
+    let a = icp_refine(&noisy, &bx, &by, &opts).unwrap();
+    let b = icp_refine_from(&noisy, t0, &bx, &by, &opts).unwrap();
+    assert!(a.map.c == b.map.c && a.point_map == b.point_map && a.iterations == b.iterations);
+    let from_gt = icp_refine_from(&noisy, PointMap::new(perm.clone(), n), &bx, &by, &opts).unwrap();
+    assert_eq!(from_gt.point_map.target, perm);
+    assert_eq!(
+        from_gt.iterations, 1,
+        "a stable start stops after one round"
+    );
+    opts.max_iter = 0;
+    let short = PointMap::new(perm[..n - 1].to_vec(), n);
+    assert!(matches!(
+        icp_refine_from(&noisy, short, &bx, &by, &opts),
+        Err(FmapError::SizeMismatch { .. })
+    ));
+    let mut bad = perm.clone();
+    bad[0] = n as u32;
+    assert!(matches!(
+        icp_refine_from(
+            &noisy,
+            PointMap {
+                target: bad,
+                n_target: n
+            },
+            &bx,
+            &by,
+            &opts
+        ),
+        Err(FmapError::IndexOutOfRange { .. })
+    ));
+}
+
 #[test]
 fn nearest_orthogonal_determinant_fix() {
     // A reflection stays a reflection unless forced to a rotation.

@@ -93,9 +93,34 @@ pub fn icp_refine(
     basis_y: &LbBasis,
     opts: &IcpOptions,
 ) -> Result<IcpResult, FmapError> {
+    let t0 = fmap_to_pointwise(c0, basis_x, basis_y, Recovery::Spectral, opts.par)?;
+    icp_refine_from(c0, t0, basis_x, basis_y, opts)
+}
+
+/// [`icp_refine`] given the pointwise map `t0 : Y → X` it starts from; with
+/// `t0 = fmap_to_pointwise(c0, basis_x, basis_y, Recovery::Spectral, ·)`
+/// the result is identical, without that first search again (for callers
+/// that already recovered `t0`, e.g. to score the unrefined map). `c0` is
+/// returned when `max_iter == 0`.
+///
+/// # Errors
+/// As [`icp_refine`], and [`FmapError::SizeMismatch`] /
+/// [`FmapError::IndexOutOfRange`] when `t0` does not map Y into X.
+///
+/// # Performance
+/// As [`icp_refine`], one nearest-neighbour search fewer.
+pub fn icp_refine_from(
+    c0: &FunctionalMap,
+    t0: PointMap,
+    basis_x: &LbBasis,
+    basis_y: &LbBasis,
+    opts: &IcpOptions,
+) -> Result<IcpResult, FmapError> {
+    crate::error::check_finite_mat("functional map", c0.c.as_ref())?;
+    crate::convert::check_map(&t0, basis_x.n_vertices(), basis_y.n_vertices())?;
     let (k_y, k_x) = (c0.k_to(), c0.k_from());
     let mut c = c0.clone();
-    let mut t = fmap_to_pointwise(&c, basis_x, basis_y, Recovery::Spectral, opts.par)?;
+    let mut t = t0;
     let mut iterations = 0;
     for _ in 0..opts.max_iter {
         iterations += 1;

@@ -10,6 +10,6 @@ pub mod icp;
 pub mod shape_difference;
 pub mod zoomout;
 
-pub use icp::{icp_refine, IcpOptions, IcpResult};
+pub use icp::{icp_refine, icp_refine_from, IcpOptions, IcpResult};
 pub use shape_difference::{ShapeDifference, ShapeDifferenceKind};
 pub use zoomout::{zoomout_refine, ZoomOutOptions, ZoomOutResult};
