@@ -251,7 +251,9 @@ pub enum OrientationSign {
 }
 
 /// `W_f Φ_k` (`n × k`) from the face gradients of `f`; `phi_rows` is `Φ_k`
-/// vertex-major. `O(n_faces·k)`.
+/// vertex-major. The face loop runs under `pulp`'s runtime dispatch (AVX2
+/// when present); multiplications and additions stay separate, so the
+/// values are the same on every instruction set. `O(n_faces·k)`.
 fn orientation_apply(
     mesh: &TriMesh,
     frames: &FaceFrames,
@@ -261,33 +263,66 @@ fn orientation_apply(
     k: usize,
     normalize: bool,
 ) -> Mat<f64> {
-    let mut out_rows = vec![0.0; n * k];
-    let mut v = vec![0.0; k];
-    for (t, (fc, g)) in mesh.faces.iter().zip(grads).enumerate() {
-        let mut gf = *g;
-        if normalize {
-            let l = norm(gf);
-            if l > 0.0 {
-                gf = gf.map(|x| x / l);
-            }
-        }
-        let r = cross(frames.normals[t], gf);
-        let hat = &frames.hats[t];
-        v.iter_mut().for_each(|x| *x = 0.0);
-        for (i, hat_i) in hat.iter().enumerate() {
-            // |t| ∇φ_i · (n × ∇f) / 3: the vertex average (weights |t|/3)
-            let s = frames.areas[t] * dot(*hat_i, r) / 3.0;
-            let row = fc[i] as usize * k;
-            for (vj, &p) in v.iter_mut().zip(&phi_rows[row..row + k]) {
-                *vj += s * p;
-            }
-        }
-        for &vert in fc {
-            let row = vert as usize * k;
-            for (o, &vj) in out_rows[row..row + k].iter_mut().zip(&v) {
-                *o += vj;
+    struct Apply<'a> {
+        mesh: &'a TriMesh,
+        frames: &'a FaceFrames,
+        grads: &'a [[f64; 3]],
+        phi_rows: &'a [f64],
+        k: usize,
+        normalize: bool,
+        out_rows: &'a mut [f64],
+    }
+    impl pulp::WithSimd for Apply<'_> {
+        type Output = ();
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _simd: S) {
+            let Apply {
+                mesh,
+                frames,
+                grads,
+                phi_rows,
+                k,
+                normalize,
+                out_rows,
+            } = self;
+            let mut v = vec![0.0; k];
+            for (t, (fc, g)) in mesh.faces.iter().zip(grads).enumerate() {
+                let mut gf = *g;
+                if normalize {
+                    let l = norm(gf);
+                    if l > 0.0 {
+                        gf = gf.map(|x| x / l);
+                    }
+                }
+                let r = cross(frames.normals[t], gf);
+                let hat = &frames.hats[t];
+                v.iter_mut().for_each(|x| *x = 0.0);
+                for (i, hat_i) in hat.iter().enumerate() {
+                    // |t| ∇φ_i · (n × ∇f) / 3: the vertex average (weights |t|/3)
+                    let s = frames.areas[t] * dot(*hat_i, r) / 3.0;
+                    let row = fc[i] as usize * k;
+                    for (vj, &p) in v.iter_mut().zip(&phi_rows[row..row + k]) {
+                        *vj += s * p;
+                    }
+                }
+                for &vert in fc {
+                    let row = vert as usize * k;
+                    for (o, &vj) in out_rows[row..row + k].iter_mut().zip(&v) {
+                        *o += vj;
+                    }
+                }
             }
         }
     }
+    let mut out_rows = vec![0.0; n * k];
+    pulp::Arch::new().dispatch(Apply {
+        mesh,
+        frames,
+        grads,
+        phi_rows,
+        k,
+        normalize,
+        out_rows: &mut out_rows,
+    });
     Mat::<f64>::from_fn(n, k, |i, j| out_rows[i * k + j])
 }
