@@ -90,21 +90,28 @@ pub fn fps(
             }
         }
         mind[next as usize] = 0.0;
-        // farthest vertex, smallest index on ties; chosen samples have 0
-        let mut best = 0usize;
-        for v in 1..n {
-            if mind[v] > mind[best] {
-                best = v;
-            }
-        }
-        if mind[best] <= 0.0 {
-            // all remaining vertices coincide with samples: take the first unused
-            let used: std::collections::HashSet<u32> = samples.iter().copied().collect();
-            best = (0..n as u32).find(|v| !used.contains(v)).unwrap_or(0) as usize;
-        }
-        next = best as u32;
+        next = farthest(&mind, &samples);
     }
     Ok(samples)
+}
+
+/// The next sample: the vertex farthest from the chosen ones (`mind`, 0 at
+/// the samples), smallest index on ties; when every remaining vertex
+/// coincides with a sample, the first unused vertex. `O(n)`.
+fn farthest(mind: &[f64], samples: &[u32]) -> u32 {
+    let mut best = 0usize;
+    for v in 1..mind.len() {
+        if mind[v] > mind[best] {
+            best = v;
+        }
+    }
+    if mind[best] <= 0.0 {
+        let used: std::collections::HashSet<u32> = samples.iter().copied().collect();
+        best = (0..mind.len() as u32)
+            .find(|v| !used.contains(v))
+            .unwrap_or(0) as usize;
+    }
+    best as u32
 }
 
 /// [`fps`] with [`Metric::Euclidean`]: the same samples (the same
@@ -153,18 +160,7 @@ fn fps_euclidean(mesh: &TriMesh, n_samples: usize, seed_vertex: u32) -> Vec<u32>
             mind: &mut mind,
         });
         mind[next as usize] = 0.0;
-        // farthest vertex, smallest index on ties; chosen samples have 0
-        let mut best = 0usize;
-        for v in 1..n {
-            if mind[v] > mind[best] {
-                best = v;
-            }
-        }
-        if mind[best] <= 0.0 {
-            let used: std::collections::HashSet<u32> = samples.iter().copied().collect();
-            best = (0..n as u32).find(|v| !used.contains(v)).unwrap_or(0) as usize;
-        }
-        next = best as u32;
+        next = farthest(&mind, &samples);
     }
     samples
 }
