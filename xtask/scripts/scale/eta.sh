@@ -9,6 +9,7 @@
 # peak RSS, the error bracket.
 #
 #   usage: xtask/scripts/scale/eta.sh DATA        (DATA holds FAUST/ and TOSCA_hires/)
+#   env:   ETA_RUNS  space-separated run names to do (default: all six below)
 #   env:   ADJMAP, XTASK  binaries (default ${CARGO_TARGET_DIR:-<repo>/target}/release/{adjmap,xtask})
 #   needs: python3 (standard library), GNU time, about 9 GB of memory, 15 min on 2 cores
 set -euo pipefail
@@ -25,9 +26,12 @@ dirty="$(git -C "$repo" status --porcelain 2>/dev/null | grep -q . && echo true 
 printf '{"provenance": {"commit": "%s", "git_dirty": %s, "date": "%s", "load": "%s", "command": "xtask/scripts/scale/eta.sh DATA", "threads": "adjmap default (every core)"}}\n' \
   "$commit" "$dirty" "$(date -u +%Y-%m-%dT%H:%M:%SZ)" "$(cut -d' ' -f1-3 /proc/loadavg)"
 
+wanted() { [ -z "${ETA_RUNS:-}" ] || [[ " $ETA_RUNS " == *" $1 "* ]]; }
+
 run() { # NAME SRC TGT [adjmap match options]
   local name=$1 src=$2 tgt=$3
   shift 3
+  wanted "$name" || return 0
   local d0 l0 d1 l1
   d0="$(date -u +%Y-%m-%dT%H:%M:%SZ)"
   l0="$(cut -d' ' -f1-3 /proc/loadavg)"
@@ -64,6 +68,7 @@ PY
 pair() { # NAME SRC TGT M [options]: the FAUST pair subdivided M times, then `run`
   local name=$1 src=$2 tgt=$3 m=$4
   shift 4
+  wanted "$name" || return 0
   "$xtask" bench-scale --data "$data/FAUST" --src "$src" --tgt "$tgt" --subdivide "$m" --save "$work/m$m" > /dev/null
   run "$name" "$work/m$m/$src.ply" "$work/m$m/$tgt.ply" --gt-identity --samples 200 "$@"
   rm -rf "$work/m$m" "$work/$name" "$work/cache-$name"
