@@ -69,7 +69,10 @@ pub struct PlanInput {
 /// with `n` the vertices of one shape for a basis (`c = 4.5`, `p = 1.1`,
 /// sequential per shape, both at once with 2 threads or more) and of both
 /// shapes for the library stages: descriptors and orientation operators
-/// `1.08 · N^1.24`, samples `0.33 · N`, ZoomOut with its full-resolution
+/// `0.31 · N^1.54`, samples `0.078 · N` (these two refitted through the
+/// same pair at ee6cdbd, after the orientation operators and the
+/// farthest-point sampling got faster: 2.1 and 31 s, 0.27 and ≈ 1 s;
+/// report `docs/reports/scale/progress-eta-ee6cdbd.jsonl`), ZoomOut with its full-resolution
 /// search `3.3 · N^1.04`, the reverse map and diagnostics `2.8 · N^1.11`;
 /// the fits and checks ≈ 0.15 s, pictures `0.5 · N`, the evaluation of a
 /// good map `1.4e-3 · n_TGT^1.5` s per sample (a bad map's costs more).
@@ -89,8 +92,8 @@ pub fn match_plan(p: &PlanInput) -> Vec<(&'static str, f64)> {
     let full_search = par * (0.3 + law(3.3, n, 1.04) * kf);
     let mut plan = vec![(cli_stage::LOAD, 1.0e-6 * n), (cli_stage::BASIS, basis)];
     if p.pipeline {
-        plan.push((stage::DESCRIPTORS, par * law(1.08, n, 1.24)));
-        plan.push((stage::SAMPLING, par * law(0.33, n, 1.0)));
+        plan.push((stage::DESCRIPTORS, par * law(0.31, n, 1.54)));
+        plan.push((stage::SAMPLING, par * law(0.078, n, 1.0)));
         plan.push((stage::FIT, 0.06));
         plan.push((stage::CHECK, par * 0.08));
     } else {
