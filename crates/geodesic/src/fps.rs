@@ -19,6 +19,11 @@ pub enum Metric {
     Exact,
 }
 
+/// Lowers the covering distances `mind` of [`fps`] by the distances from a
+/// new sample (a row truncated at the current covering radius where the
+/// solver can stop early).
+type LowerFn<'a> = Box<dyn FnMut(u32, &mut [f64]) -> Result<(), GeodesicError> + 'a>;
+
 /// Farthest-point sampling: `samples[0] = seed_vertex`, then repeatedly the
 /// vertex farthest (in `metric`) from all chosen samples. Deterministic; ties
 /// go to the smallest vertex index. Returns `n_samples` distinct vertices
@@ -55,22 +60,31 @@ pub fn fps(
     if n_samples == 0 {
         return Ok(Vec::new());
     }
-    if metric == Metric::Euclidean {
-        return Ok(fps_euclidean(mesh, n_samples, seed_vertex));
-    }
-    let row: Box<dyn Fn(u32, f64) -> Result<Vec<f64>, GeodesicError>> = match metric {
-        Metric::Euclidean => unreachable!("handled by fps_euclidean"),
+    let by_rows = |row: Box<dyn Fn(u32, f64) -> Result<Vec<f64>, GeodesicError>>| -> LowerFn<'_> {
+        Box::new(move |s, mind: &mut [f64]| {
+            let radius = mind.iter().copied().fold(0.0f64, f64::max);
+            let d = row(s, radius)?;
+            for (m, &x) in mind.iter_mut().zip(&d) {
+                if x < *m {
+                    *m = x;
+                }
+            }
+            Ok(())
+        })
+    };
+    let mut lower: LowerFn<'_> = match metric {
+        Metric::Euclidean => euclidean_lower(mesh),
         Metric::Dijkstra => {
             let g = EdgeGraph::new(mesh)?;
-            Box::new(move |s, r| g.distances_within(&[s], r))
+            by_rows(Box::new(move |s, r| g.distances_within(&[s], r)))
         }
         Metric::Heat => {
             let h = HeatSolver::new(mesh)?;
-            Box::new(move |s, _| h.distance(&[s]))
+            by_rows(Box::new(move |s, _| h.distance(&[s])))
         }
         Metric::Exact => {
             let e = ExactGeodesic::new(mesh)?;
-            Box::new(move |s, r| e.distances_within(&[s], r))
+            by_rows(Box::new(move |s, r| e.distances_within(&[s], r)))
         }
     };
     let mut samples = Vec::with_capacity(n_samples);
@@ -82,13 +96,7 @@ pub fn fps(
         if samples.len() == n_samples {
             break;
         }
-        let radius = mind.iter().copied().fold(0.0f64, f64::max);
-        let d = row(next, radius)?;
-        for (m, &x) in mind.iter_mut().zip(&d) {
-            if x < *m {
-                *m = x;
-            }
-        }
+        lower(next, &mut mind)?;
         mind[next as usize] = 0.0;
         next = farthest(&mind, &samples);
     }
@@ -114,15 +122,13 @@ fn farthest(mind: &[f64], samples: &[u32]) -> u32 {
     best as u32
 }
 
-/// [`fps`] with [`Metric::Euclidean`]: the same samples (the same
-/// distances, `‖p_s − q‖` with the same operations, and the same tie rule),
+/// The covering-distance update of [`fps`] with [`Metric::Euclidean`],
 /// without a distance row per sample: positions in three coordinate arrays,
-/// one pass that lowers the covering distances (compiled for AVX2 through
-/// `pulp` when the CPU has it; `sqrt` is exact in every instruction set),
-/// then one scan for the farthest vertex. `O(n)` per sample, no allocation
-/// in the loop.
-fn fps_euclidean(mesh: &TriMesh, n_samples: usize, seed_vertex: u32) -> Vec<u32> {
-    let n = mesh.n_vertices();
+/// one pass computing `‖p_s − q‖` with the same operations as a row would
+/// and lowering `mind` (compiled for AVX2 through `pulp` when the CPU has
+/// it; `sqrt` is exact in every instruction set, so the samples are the
+/// same). `O(n)` per sample, no allocation per sample.
+fn euclidean_lower(mesh: &TriMesh) -> LowerFn<'_> {
     let coord = |c: usize| -> Vec<f64> { mesh.positions.iter().map(|p| p[c]).collect() };
     let (xs, ys, zs) = (coord(0), coord(1), coord(2));
     struct Lower<'a> {
@@ -144,25 +150,14 @@ fn fps_euclidean(mesh: &TriMesh, n_samples: usize, seed_vertex: u32) -> Vec<u32>
         }
     }
     let arch = pulp::Arch::new();
-    let mut samples = Vec::with_capacity(n_samples);
-    let mut mind = vec![f64::INFINITY; n];
-    let mut next = seed_vertex;
-    loop {
-        samples.push(next);
-        mind[next as usize] = 0.0;
-        if samples.len() == n_samples {
-            break;
-        }
-        let p = mesh.positions[next as usize];
+    Box::new(move |s, mind: &mut [f64]| {
         arch.dispatch(Lower {
-            p,
+            p: mesh.positions[s as usize],
             xyz: [&xs, &ys, &zs],
-            mind: &mut mind,
+            mind,
         });
-        mind[next as usize] = 0.0;
-        next = farthest(&mind, &samples);
-    }
-    samples
+        Ok(())
+    })
 }
 
 /// A seed for farthest-point sampling that does not depend on the vertex
