@@ -650,6 +650,7 @@ fn progress_log_names_every_stage_in_order_and_changes_no_output() {
         let out = tmp
             .path()
             .join(format!("{method}-{refine}-{progress}-{json}"));
+        // Not `adjmap()`: its `--quiet` turns the progress display off.
         let mut c = Command::cargo_bin("adjmap").expect("binary");
         c.arg("--cache").arg(tmp.path().join("cache"));
         c.arg("match")

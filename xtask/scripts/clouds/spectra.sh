@@ -19,8 +19,8 @@ adjmap="${ADJMAP:-${CARGO_TARGET_DIR:-$repo/target}/release/adjmap}"
 k="${K:-20}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-commit="$(git -C "$repo" rev-parse --short HEAD 2>/dev/null || echo unknown)"
-dirty="$(git -C "$repo" status --porcelain 2>/dev/null | grep -q . && echo true || echo false)"
+. "$here/../lib/provenance.sh"
+provenance_git "$repo"
 printf '{"provenance": {"commit": "%s", "git_dirty": %s, "date": "%s", "load": "%s", "command": "xtask/scripts/clouds/spectra.sh %s", "k": %s}}\n' \
   "$commit" "$dirty" "$(date -u +%Y-%m-%dT%H:%M:%SZ)" "$(cut -d' ' -f1-3 /proc/loadavg)" "$*" "$k"
 for mesh in "$@"; do
