@@ -609,7 +609,7 @@ fn _basis_size(method: &str, refine: &str, k_init: usize, k_final: usize) -> PyR
 /// `adjmap_pipeline::match_shapes`. Returns a dict of arrays and JSON
 /// strings; `adjmap.match` wraps it.
 #[pyfunction]
-#[pyo3(signature = (src, tgt, basis_src, basis_tgt, method, refine, recovery, k_init, k_final, zoomout_samples, landmarks, threads))]
+#[pyo3(signature = (src, tgt, basis_src, basis_tgt, method, refine, recovery, k_init, k_final, zoomout_samples, landmarks, threads, landmark_restart=None))]
 #[allow(clippy::too_many_arguments)]
 fn _match<'py>(
     py: Python<'py>,
@@ -625,9 +625,20 @@ fn _match<'py>(
     zoomout_samples: Option<usize>,
     landmarks: Option<PyReadonlyArray2<'py, i64>>,
     threads: Option<usize>,
+    landmark_restart: Option<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut o = match_options(method, refine, recovery, k_init, k_final)?;
     o.zoomout_samples = zoomout_samples;
+    o.landmark_restart = match landmark_restart.as_deref().unwrap_or("auto") {
+        "auto" => adjmap_pipeline::LandmarkRestart::Auto,
+        "always" => adjmap_pipeline::LandmarkRestart::Always,
+        "never" => adjmap_pipeline::LandmarkRestart::Never,
+        other => {
+            return Err(bad(format!(
+                "landmark_restart: expected \"auto\", \"always\" or \"never\", got {other:?}"
+            )))
+        }
+    };
     if let Some(l) = landmarks {
         let l = l.as_array();
         if l.ncols() != 2 {
@@ -680,6 +691,10 @@ fn _match<'py>(
     d.set_item("warnings", r.warnings.clone())?;
     d.set_item("k_init", r.k_init)?;
     d.set_item("k_final", r.k_final)?;
+    d.set_item(
+        "landmark_restart",
+        serde_json::to_string(&r.landmark_restart).map_err(err)?,
+    )?;
     Ok(d)
 }
 

@@ -117,6 +117,8 @@ def test_bad_match_arguments(pair):
         adjmap.match(src, tgt, k_init=6, k_final=12, landmarks=[[0, 0], [5, 10**6]])
     with pytest.raises(adjmap.AdjmapError, match="threads = 0"):
         adjmap.match(src, tgt, threads=0)
+    with pytest.raises(adjmap.AdjmapError, match="landmark_restart"):
+        adjmap.match(src, tgt, k_init=6, k_final=12, landmarks=[[0, 0]], landmark_restart="maybe")
     with pytest.raises(adjmap.AdjmapError, match="p2p: entry 0"):
         adjmap.evaluate(np.full(src.n_vertices, -1), src, tgt)
     with pytest.raises(TypeError):
@@ -178,3 +180,26 @@ def test_point_clouds_match_and_evaluate_on_the_knn_graph():
     mesh_err = adjmap.evaluate(adjmap.match(src, tgt, threads=1).p2p, src, tgt)["mean_geodesic_error"]
     assert exact < 1.5 * mesh_err + 0.01, (exact, mesh_err)
     assert abs(graph - exact) < 0.2 * exact
+
+
+def test_landmark_restart_is_reported_and_holds_the_landmarks(pair):
+    # The fixture pair is near-isometric: "auto" keeps the ZoomOut map
+    # (gap below the threshold), "always" restarts (a different map, C at
+    # the restart size), both hold the landmarks; without landmarks nothing
+    # is reported.
+    src, tgt = pair
+    lm = np.array([[10, 400], [700, 20]])
+    kw = dict(k_init=10, k_final=50, zoomout_samples=300, landmarks=lm, threads=1)
+    auto = adjmap.match(src, tgt, **kw)
+    never = adjmap.match(src, tgt, landmark_restart="never", **kw)
+    always = adjmap.match(src, tgt, landmark_restart="always", **kw)
+    assert never.landmark_restart is None
+    assert auto.landmark_restart["applied"] is False
+    assert auto.landmark_restart["conformality_gap"] < auto.landmark_restart["threshold"]
+    assert np.array_equal(auto.p2p, never.p2p)
+    assert always.landmark_restart["applied"] is True
+    assert always.landmark_restart["sizes"] == [40, 50]
+    assert always.C_xy.shape == (50, 50) and not np.array_equal(always.p2p, never.p2p)
+    for r in (auto, always):
+        assert all(r.p2p[s] == t for s, t in lm) and all(r.p2p_reverse[t] == s for s, t in lm)
+    assert adjmap.match(src, tgt, k_init=10, k_final=50, threads=1).landmark_restart is None

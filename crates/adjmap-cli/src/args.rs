@@ -156,6 +156,18 @@ pub enum LaplacianArg {
     Robust,
 }
 
+/// When `adjmap match --landmarks` restarts ZoomOut (see
+/// `adjmap_pipeline::LandmarkRestart`).
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LandmarkRestartArg {
+    /// When the conformality gap exceeds its threshold.
+    Auto,
+    /// Always (with landmarks).
+    Always,
+    /// Never.
+    Never,
+}
+
 /// Denoising of point clouds.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CloudSmoothingArg {
@@ -240,6 +252,12 @@ pub struct MatchOpts {
     /// Landmark pairs: text file with lines `src_vertex tgt_vertex` (0-based).
     #[arg(long)]
     pub landmarks: Option<PathBuf>,
+    /// With --landmarks: ZoomOut again at every vertex from 40 to 50 with
+    /// the adjoint embedding, for non-isometric pairs. `auto` (default):
+    /// when the map's conformality gap says the pair is not isometric
+    /// (docs/BENCHMARKS.md "Landmarks on non-isometric pairs").
+    #[arg(long, value_enum, default_value = "auto")]
+    pub landmark_restart: LandmarkRestartArg,
     /// Up axis of the meshes for the pictures.
     #[arg(long, value_enum, default_value = "y")]
     pub up: UpArg,

@@ -132,6 +132,16 @@ pub enum Recovery {
     /// image under `C` of the lumped hat (indicator) function of `x`; row `y`
     /// of `A_Y Φ_Y` is that of the hat function at `y`.
     Dirac,
+    /// The adjoint embedding: for each row of `Φ_Y C` (`n_Y × k_X`) find the
+    /// nearest row of `Φ_X` (`n_X × k_X`). Row `y` of `Φ_Y C` is the
+    /// coefficient vector on X of the delta at `y` carried by the area
+    /// adjoint `Cᵀ` of `C` (in LB bases, eq. 6–10 of the paper), compared
+    /// with the delta at `x` — pyFM's `FM_to_p2p(..., use_adj=True)`. It
+    /// equals [`Recovery::Spectral`] when `C` is orthogonal (area
+    /// preserving) and differs from it otherwise: it compares in X's
+    /// coefficient space, so `C`'s failure to be orthogonal on a
+    /// non-isometric pair does not stretch the target's embedding.
+    Adjoint,
 }
 
 /// Recovers `T : Y → X` (`target[y] = x`) from `C_{X,Y}` (`k_Y × k_X`) by
@@ -159,21 +169,43 @@ pub fn fmap_to_pointwise(
     let (k_y, k_x) = (c.k_to(), c.k_from());
     let phi_x = basis_x.truncated(k_x);
     let phi_y = basis_y.truncated(k_y);
-    let target = match recovery {
-        Recovery::Spectral => nn_rows(phi_x, phi_y, c.c.as_ref(), None, None, par),
-        Recovery::Dirac => nn_rows(
-            phi_x,
-            phi_y,
-            c.c.as_ref(),
-            Some(&basis_x.mass),
-            Some(&basis_y.mass),
-            par,
-        ),
-    };
+    let masses = (recovery == Recovery::Dirac).then_some((&basis_x.mass[..], &basis_y.mass[..]));
+    let target = recover_rows(phi_x, phi_y, c.c.as_ref(), recovery, masses, par);
     Ok(PointMap {
         target,
         n_target: basis_x.n_vertices(),
     })
+}
+
+/// [`fmap_to_pointwise`] on explicit row sets (`phi_x`: `m_X × k_X`,
+/// `phi_y`: `m_Y × k_Y`, `c`: `k_Y × k_X`) with the comparison of
+/// `recovery`; `masses` (`w_x`, `w_y`, one per row) are used by
+/// [`Recovery::Dirac`] only (`None`: unweighted). Returns indices into the
+/// rows of `phi_x`. Cost: one `O(m·k_X·k_Y)` product and the
+/// nearest-neighbour search.
+pub(crate) fn recover_rows(
+    phi_x: MatRef<'_, f64>,
+    phi_y: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    recovery: Recovery,
+    masses: Option<(&[f64], &[f64])>,
+    par: Par,
+) -> Vec<u32> {
+    match recovery {
+        Recovery::Spectral => nn_rows(phi_x, phi_y, c, None, None, par),
+        Recovery::Dirac => nn_rows(
+            phi_x,
+            phi_y,
+            c,
+            masses.map(|m| m.0),
+            masses.map(|m| m.1),
+            par,
+        ),
+        Recovery::Adjoint => {
+            let queries = phi_y * c;
+            NnIndex::new(phi_x, NnBackend::Auto).nearest(queries.as_ref(), par)
+        }
+    }
 }
 
 /// Core of the spectral recovery on explicit row sets: for each row of

@@ -18,7 +18,7 @@ fn random_permutation_recovered_exactly_at_full_rank() {
     // Full rank: C is orthogonal (same areas).
     let ctc = c.c.transpose() * &c.c;
     assert!(common::max_abs_diff(&ctc, &Mat::identity(n, n)) < 1e-9);
-    for rec in [Recovery::Spectral, Recovery::Dirac] {
+    for rec in [Recovery::Spectral, Recovery::Dirac, Recovery::Adjoint] {
         let back = fmap_to_pointwise(&c, &bx, &by, rec, Par::Seq).unwrap();
         assert_eq!(back.target, perm, "{rec:?}");
     }
@@ -119,4 +119,68 @@ fn conversion_errors_are_typed() {
         fmap_to_pointwise(&c, &bx, &bx, Recovery::Spectral, Par::Seq),
         Err(FmapError::NonFinite { .. })
     ));
+}
+
+#[test]
+fn adjoint_recovery_is_the_nearest_row_of_phi_x_to_phi_y_c() {
+    // Recovery::Adjoint against its definition (brute force over all rows,
+    // lowest index on ties) for a non-orthogonal, rectangular C, where it
+    // differs from Recovery::Spectral; and equal to Spectral for an
+    // orthogonal C (‖Φ_Y[y] C − Φ_X[x]‖ = ‖Φ_Y[y] − Φ_X[x] Cᵀ‖ then).
+    let x = mesh_gen::icosphere(2);
+    let y = deformed(&x, 0.15);
+    let (kx, ky) = (12, 9);
+    let (bx, by) = (dense_basis(&x, kx), dense_basis(&y, ky));
+    let mut state = 7u64;
+    let mut rnd = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let c = Mat::from_fn(ky, kx, |i, j| if i == j { 1.0 } else { 0.0 } + 0.6 * rnd());
+    let fm = fmap_core::FunctionalMap::new(c.clone());
+    let got = fmap_to_pointwise(&fm, &bx, &by, Recovery::Adjoint, Par::Seq).unwrap();
+    let (px, py) = (bx.truncated(kx), by.truncated(ky));
+    let q = py * &c;
+    let want: Vec<u32> = (0..y.n_vertices())
+        .map(|i| {
+            let d = |j: usize| {
+                (0..kx)
+                    .map(|k| (q[(i, k)] - px[(j, k)]).powi(2))
+                    .sum::<f64>()
+            };
+            (0..x.n_vertices())
+                .min_by(|&a, &b| d(a).total_cmp(&d(b)))
+                .unwrap() as u32
+        })
+        .collect();
+    let agree = got.target.iter().zip(&want).filter(|(a, b)| a == b).count();
+    // The GEMM form of the distances may order near-ties differently.
+    assert!(agree >= y.n_vertices() - 2, "{agree} of {}", y.n_vertices());
+    let spectral = fmap_to_pointwise(&fm, &bx, &by, Recovery::Spectral, Par::Seq).unwrap();
+    let differ = spectral
+        .target
+        .iter()
+        .zip(&got.target)
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(
+        differ > y.n_vertices() / 10,
+        "only {differ} differ from Spectral"
+    );
+    // Orthogonal square C (a rotation of the leading block): both agree.
+    let k = 9;
+    let (bx, by) = (dense_basis(&x, k), dense_basis(&y, k));
+    let q = faer::Mat::from_fn(k, k, |i, j| if i == j { 1.0 } else { 0.0 } + 0.3 * rnd()).qr();
+    let rot = fmap_core::FunctionalMap::new(q.compute_Q());
+    let a = fmap_to_pointwise(&rot, &bx, &by, Recovery::Adjoint, Par::Seq).unwrap();
+    let s = fmap_to_pointwise(&rot, &bx, &by, Recovery::Spectral, Par::Seq).unwrap();
+    let same = a
+        .target
+        .iter()
+        .zip(&s.target)
+        .filter(|(p, q)| p == q)
+        .count();
+    assert!(same >= x.n_vertices() - 2, "{same} of {}", x.n_vertices());
 }

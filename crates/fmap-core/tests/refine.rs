@@ -3,7 +3,7 @@ mod common;
 
 use common::{deformed, dense_basis, max_abs_diff, permuted};
 use faer::{Mat, Par};
-use fmap_core::convert::pointwise_to_fmap;
+use fmap_core::convert::{pointwise_to_fmap, Recovery};
 use fmap_core::refine::icp::nearest_orthogonal;
 use fmap_core::refine::{icp_refine, zoomout_refine, IcpOptions, ShapeDifference, ZoomOutOptions};
 use fmap_core::{FunctionalMap, PointMap};
@@ -130,11 +130,20 @@ fn zoomout_upsamples_truncated_ground_truth_to_exact_map() {
     let (bx, by) = (dense_basis(&x, k1), dense_basis(&y, k1));
     let t = PointMap::new(perm.clone(), n);
     let gt = pointwise_to_fmap(&t, &bx, k1, &by, k1, Par::Seq).unwrap();
-    for (samples, step) in [
+    // Every recovery of ZoomOutOptions::recovery (an isometry: C is
+    // orthogonal, so all three comparisons agree; Dirac weighs the sampled
+    // rows by their own vertices' masses, which differ under the
+    // permutation).
+    let recoveries = [Recovery::Spectral, Recovery::Dirac, Recovery::Adjoint];
+    for ((samples, step), recovery) in [
         (None, 1),
         (Some((0..n as u32).step_by(2).collect::<Vec<_>>()), 4),
-    ] {
+    ]
+    .into_iter()
+    .flat_map(|s| recoveries.map(|r| (s.clone(), r)))
+    {
         let mut o = ZoomOutOptions::to_size(k1, step);
+        o.recovery = recovery;
         if let Some(s) = &samples {
             o.samples_x = Some(s.clone());
             // Samples of Y are the images of the samples of X under T⁻¹.
@@ -145,7 +154,12 @@ fn zoomout_upsamples_truncated_ground_truth_to_exact_map() {
             o.samples_y = Some(s.iter().map(|&v| inv[v as usize]).collect());
         }
         let res = zoomout_refine(&truncate(&gt, 8), &bx, &by, &o).unwrap();
-        assert_eq!(res.point_map, t, "samples {:?}", samples.is_some());
+        assert_eq!(
+            res.point_map,
+            t,
+            "samples {:?}, {recovery:?}",
+            samples.is_some()
+        );
         assert!(max_abs_diff(&res.map.c, &gt.c) < 1e-8);
         assert!(res.fixed_point_residual < 1e-8);
     }
@@ -216,4 +230,31 @@ fn zoomout_samples_do_not_depend_on_vertex_order() {
         .with_samples(&x, &y, x.n_vertices())
         .unwrap();
     assert!(all.samples_x.is_none() && all.samples_y.is_none());
+}
+
+#[test]
+fn sampled_dirac_zoomout_weighs_each_sampled_row_by_its_own_mass() {
+    // A strongly deformed shape (vertex masses vary widely) and a permuted
+    // copy: with the sampled rows weighted by their own vertices' masses,
+    // matching rows are equal and ZoomOut from the truncated ground truth
+    // returns the exact map; weights taken from the wrong vertices would
+    // scale the matching rows apart.
+    let x = deformed(&mesh_gen::icosphere(2), 0.6);
+    let n = x.n_vertices();
+    let (y, perm) = permuted(&x, 11);
+    let k1 = 40;
+    let (bx, by) = (dense_basis(&x, k1), dense_basis(&y, k1));
+    let t = PointMap::new(perm.clone(), n);
+    let gt = pointwise_to_fmap(&t, &bx, k1, &by, k1, Par::Seq).unwrap();
+    let mut inv = vec![0u32; n];
+    for (yy, &xx) in perm.iter().enumerate() {
+        inv[xx as usize] = yy as u32;
+    }
+    let s: Vec<u32> = (0..n as u32).step_by(2).collect();
+    let mut o = ZoomOutOptions::to_size(k1, 2);
+    o.recovery = Recovery::Dirac;
+    o.samples_x = Some(s.clone());
+    o.samples_y = Some(s.iter().map(|&v| inv[v as usize]).collect());
+    let res = zoomout_refine(&truncate(&gt, 8), &bx, &by, &o).unwrap();
+    assert_eq!(res.point_map, t);
 }

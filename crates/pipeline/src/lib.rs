@@ -55,8 +55,12 @@ pub use cloud_orientation::{cloud_orientation_warning, CLOUD_CONFLICT_WARNING};
 pub use error::PipelineError;
 pub use evaluate::{eval_params, evaluate, ShapeKind};
 pub use laplacian_choice::{auto_laplacian, AutoLaplacian, NON_MANIFOLD_TOLERANCE};
-pub use options::{MatchOptions, Method, PointRecovery, Refine};
+pub use options::{
+    LandmarkRestart, MatchOptions, Method, PointRecovery, Refine,
+    LANDMARK_RESTART_MIN_CONFORMALITY_GAP, LANDMARK_RESTART_SIZES,
+};
 pub use report::{
-    CandidateSummary, Correspondence, Diagnostics, InitReport, PipelineSeconds, RefinedSummary,
+    CandidateSummary, Correspondence, Diagnostics, InitReport, LandmarkRestartReport,
+    PipelineSeconds, RefinedSummary,
 };
 pub use run::{match_shapes, REVERSED_WARNING};

@@ -57,6 +57,50 @@ pub enum PointRecovery {
     BasisChange,
 }
 
+/// The landmark restart of a ZoomOut match with landmarks: ZoomOut again
+/// from the `k₀ × k₀` pull-back of its map, at every vertex (no sampling),
+/// up to `k₁ × k₁`, the landmarks held at every step and every step's
+/// correspondences recovered by the adjoint embedding
+/// (`fmap_core::convert::Recovery::Adjoint`: rows of `Φ_SRC C` against rows
+/// of `Φ_TGT`), with `(k₀, k₁) =` [`LANDMARK_RESTART_SIZES`] (capped at
+/// `k_final`).
+///
+/// Chosen on TOSCA_nonIso_r gorilla_01 → its 6 listed targets with 5
+/// landmarks (docs/BENCHMARKS.md "Landmarks on non-isometric pairs",
+/// reports `docs/reports/landmarks/restart_grid-train.json` and
+/// `tosca_noniso.json`): mean geodesic error 0.114 → 0.076; held out
+/// (gorilla_02, gorilla_03, 12 pairs) 0.140 → 0.122. On near-isometric
+/// pairs it costs accuracy (the 22 FAUST_r training pairs with 5
+/// landmarks: 0.0197 → 0.0274, `faust_r-train.json`), so
+/// [`LandmarkRestart::Auto`] runs it only when the map's conformality gap
+/// (the paper's adjoint-vs-inverse test, Prop. 3.2: `‖C_{Y,X} −
+/// Δ_X⁺C_{X,Y}ᵀΔ_Y‖/‖C_{Y,X}‖`, 0 for a conformal map) exceeds
+/// [`LANDMARK_RESTART_MIN_CONFORMALITY_GAP`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LandmarkRestart {
+    /// Restart when the conformality gap says the pair is not isometric.
+    #[default]
+    Auto,
+    /// Always restart (with landmarks).
+    Always,
+    /// Never restart.
+    Never,
+}
+
+/// `(k₀, k₁)` of [`LandmarkRestart`], chosen on the TOSCA_nonIso_r
+/// training pairs (`restart_grid-train.json`, mean error): (40, 50)
+/// 0.0758; its neighbours (30, 40) 0.0793, (40, 60) 0.0792, (50, 60)
+/// 0.0780; (20, 60) 0.0966 and with the spectral embedding 0.1255; no
+/// restart 0.1136.
+pub const LANDMARK_RESTART_SIZES: (usize, usize) = (40, 50);
+
+/// Conformality gap above which [`LandmarkRestart::Auto`] restarts, chosen
+/// between the training ranges: 0.28–0.75 on the 22 FAUST_r training
+/// pairs, 5.1–12.0 on gorilla_01 → human (held out: 0.25–0.76 on the 47
+/// other listed FAUST_r pairs, none restarted, `faust_r-heldout.json`;
+/// 2.8–9.6 on gorilla_02 and gorilla_03, all restarted).
+pub const LANDMARK_RESTART_MIN_CONFORMALITY_GAP: f64 = 1.7;
+
 /// Options of [`crate::match_shapes`]. `Default` is `adjmap match`'s
 /// default: adjoint fit at `k_init = 20`, ZoomOut to `k_final = 100` on
 /// 1000 farthest-point samples per shape, nearest-neighbour recovery,
@@ -86,6 +130,10 @@ pub struct MatchOptions {
     /// descriptors at each pair, held by ZoomOut at every step, and held
     /// by both output maps (`T(src) = tgt`, `T'(tgt) = src`).
     pub landmarks: Vec<(u32, u32)>,
+    /// With landmarks and ZoomOut: whether to restart ZoomOut on a
+    /// non-isometric pair (see [`LandmarkRestart`]). Default
+    /// [`LandmarkRestart::Auto`]; ignored without landmarks.
+    pub landmark_restart: LandmarkRestart,
     /// Parallelism of the heavy stages (results are identical for every
     /// value).
     pub par: Par,
@@ -105,6 +153,7 @@ impl Default for MatchOptions {
             k_final: 100,
             zoomout_samples: Some(1000),
             landmarks: Vec::new(),
+            landmark_restart: LandmarkRestart::Auto,
             par: Par::Seq,
             stages: fmap_core::progress::StageHook::none(),
         }

@@ -23,18 +23,36 @@ pub struct Correspondence {
     pub c_yx: FunctionalMap,
     /// Size of the initial map.
     pub k_init: usize,
-    /// Size of the final functional maps.
+    /// Size of the final functional maps (the landmark restart's `k₁` when it ran).
     pub k_final: usize,
     /// How the initial map was made.
     pub init: InitReport,
     /// Properties of the final maps.
     pub diagnostics: Diagnostics,
     /// Wall-clock seconds per stage, in order (`pipeline` or `descriptors`
-    /// / `estimate`, then `refine` if separate, `pointwise`, `diagnostics`).
+    /// / `estimate`, then `refine` if separate, `landmark_restart` when it
+    /// was considered, `pointwise`, `diagnostics`).
     pub stage_seconds: Vec<(&'static str, f64)>,
     /// Results that are usable but that the caller should report (a solve
     /// that ended above its tolerance, a likely flip).
     pub warnings: Vec<String>,
+    /// The landmark restart's decision (`summary.json`
+    /// `"landmark_restart"`); `None` when it was not considered (no
+    /// landmarks, no ZoomOut, or [`crate::LandmarkRestart::Never`]).
+    pub landmark_restart: Option<LandmarkRestartReport>,
+}
+
+/// What [`crate::LandmarkRestart`] decided and on what.
+#[derive(Clone, Copy, Debug, Serialize, PartialEq)]
+pub struct LandmarkRestartReport {
+    /// Conformality gap of the ZoomOut map before the restart.
+    pub conformality_gap: f64,
+    /// The `Auto` threshold it was compared with.
+    pub threshold: f64,
+    /// Whether the restart ran (and produced the output maps).
+    pub applied: bool,
+    /// `(k₀, k₁)` of the restart (capped at `k_final`).
+    pub sizes: (usize, usize),
 }
 
 /// How the initial map was made (`summary.json` `"init"`).

@@ -1,8 +1,12 @@
 //! [`match_shapes`]: two shapes and their bases to maps both ways.
 
-use crate::options::{MatchOptions, Method, PointRecovery, Refine};
+use crate::options::{
+    LandmarkRestart, MatchOptions, Method, PointRecovery, Refine,
+    LANDMARK_RESTART_MIN_CONFORMALITY_GAP, LANDMARK_RESTART_SIZES,
+};
 use crate::report::{
-    CandidateSummary, Correspondence, Diagnostics, InitReport, PipelineSeconds, RefinedSummary,
+    CandidateSummary, Correspondence, Diagnostics, InitReport, LandmarkRestartReport,
+    PipelineSeconds, RefinedSummary,
 };
 use crate::PipelineError;
 use adjoint::{adjoint_diagnostics, area_adjoint_lb};
@@ -71,6 +75,7 @@ pub fn match_shapes(
     let mut dopts = DescriptorOptions::default();
     dopts.k_descr = dopts.k_descr.min(k_basis);
     dopts.landmarks = opts.landmarks.iter().map(|&(s, t)| (t, s)).collect();
+    let landmarks_xy = dopts.landmarks.clone();
 
     let init;
     // (C_{X,Y} after refinement, T : Y → X if the refinement produced one)
@@ -178,6 +183,49 @@ pub fn match_shapes(
         out
     };
 
+    let restart_wanted =
+        zoom && !landmarks_xy.is_empty() && opts.landmark_restart != LandmarkRestart::Never;
+    let mut restart_report = None;
+    // The reverse map of the final C_{X,Y} when the restart decision has
+    // already computed it (the decision's map was kept).
+    let mut reverse = None;
+    let (c, tm) = match tm {
+        Some(tm) if restart_wanted => {
+            let t = Instant::now();
+            // The gap of the map as it stands decides (Auto).
+            let (tgt_to_src, c_yx) = reverse_map(&c, bx, by, &opts.landmarks, par)?;
+            let (ky, kx) = (c.k_to(), c.k_from());
+            let gap = adjoint_diagnostics(&c, &c_yx, &bx.eigenvalues[..kx], &by.eigenvalues[..ky])?
+                .conformality;
+            // Above the threshold, or NaN (a degenerate map): restart.
+            use std::cmp::Ordering::{Equal, Less};
+            let isometric = matches!(
+                gap.partial_cmp(&LANDMARK_RESTART_MIN_CONFORMALITY_GAP),
+                Some(Less | Equal)
+            );
+            let applied = opts.landmark_restart == LandmarkRestart::Always || !isometric;
+            let (k0, k1) = LANDMARK_RESTART_SIZES;
+            let (k0, k1) = (k0.min(k_final), k1.min(k_final));
+            let out = if applied {
+                landmark_restart(&tm, bx, by, k0, k1, &landmarks_xy, par)?
+            } else {
+                reverse = Some((tgt_to_src, c_yx));
+                (c, Some(tm))
+            };
+            // The decision (one reverse search) and the restart if it ran.
+            stages.push(("landmark_restart", t.elapsed().as_secs_f64()));
+            restart_report = Some(LandmarkRestartReport {
+                conformality_gap: gap,
+                threshold: LANDMARK_RESTART_MIN_CONFORMALITY_GAP,
+                applied,
+                sizes: (k0, k1),
+            });
+            out
+        }
+        tm => (c, tm),
+    };
+    let k_final = c.k_from();
+
     opts.stages.start(stage::DIAGNOSTICS);
     let t = Instant::now();
     let src_to_tgt = match (opts.recovery, tm) {
@@ -198,14 +246,12 @@ pub fn match_shapes(
     stages.push(("pointwise", t.elapsed().as_secs_f64()));
     let c_xy = c;
 
-    // The other direction: T' : TGT → SRC from the area adjoint of C_{X,Y}
-    // (in LB bases its transpose), then C_{Y,X} = pull-back of T'.
     let t = Instant::now();
     let (ky, kx) = (c_xy.k_to(), c_xy.k_from());
-    let c_adj = FunctionalMap::new(area_adjoint_lb(&c_xy)?.matrix);
-    let mut tgt_to_src = fmap_to_pointwise(&c_adj, by, bx, Recovery::Spectral, par)?;
-    hold_landmarks(&mut tgt_to_src, opts.landmarks.iter().map(|&(s, t)| (t, s)));
-    let c_yx = pointwise_to_fmap(&tgt_to_src, by, ky, bx, kx, par)?;
+    let (tgt_to_src, c_yx) = match reverse {
+        Some(r) => r,
+        None => reverse_map(&c_xy, bx, by, &opts.landmarks, par)?,
+    };
     let adjoint_vs_inverse =
         adjoint_diagnostics(&c_xy, &c_yx, &bx.eigenvalues[..kx], &by.eigenvalues[..ky])?;
     let coverage = eval::coverage(&src_to_tgt, &bx.mass)?;
@@ -240,6 +286,7 @@ pub fn match_shapes(
         },
         stage_seconds: stages,
         warnings,
+        landmark_restart: restart_report,
     })
 }
 
@@ -331,6 +378,54 @@ fn pipeline_report(r: &MatchResult) -> InitReport {
             zoomout: r.timings.zoomout,
         },
     }
+}
+
+/// The other direction of `C_{X,Y}` (`k_Y × k_X`): `T' : X → Y` (TGT →
+/// SRC) read off the area adjoint (in LB bases the transpose), the
+/// landmarks (`(src, tgt)`) held, and its pull-back `C_{Y,X}` (`k_X ×
+/// k_Y`). Cost: one nearest-neighbour search `O(n_X · n_Y · k_Y)`.
+fn reverse_map(
+    c_xy: &FunctionalMap,
+    bx: &LbBasis,
+    by: &LbBasis,
+    landmarks: &[(u32, u32)],
+    par: faer::Par,
+) -> Result<(PointMap, FunctionalMap), PipelineError> {
+    let (ky, kx) = (c_xy.k_to(), c_xy.k_from());
+    let c_adj = FunctionalMap::new(area_adjoint_lb(c_xy)?.matrix);
+    let mut tgt_to_src = fmap_to_pointwise(&c_adj, by, bx, Recovery::Spectral, par)?;
+    hold_landmarks(&mut tgt_to_src, landmarks.iter().map(|&(s, t)| (t, s)));
+    let c_yx = pointwise_to_fmap(&tgt_to_src, by, ky, bx, kx, par)?;
+    Ok((tgt_to_src, c_yx))
+}
+
+/// The landmark restart of [`MatchOptions::landmark_restart`]: from
+/// `T : Y → X` (`tm`), the `k_from × k_from` pull-back `C_{X,Y}`, then
+/// ZoomOut at every vertex to `k_to × k_to` with `landmarks` (`(x, y)`)
+/// held at every step and the adjoint embedding
+/// ([`Recovery::Adjoint`]: rows of `Φ_Y C` against rows of `Φ_X`).
+/// Returns `C_{X,Y}` (`k_to × k_to`) and its map `T : Y → X`.
+///
+/// Cost: `k_to − k_from + 1` nearest-neighbour searches at full
+/// resolution (`O(n_Y · n_X · k)` each, blocked brute force): with the
+/// decision's reverse search, 0.97 s on one thread for 5k-vertex shapes
+/// from 40 to 50 (docs/BENCHMARKS.md "Landmarks on non-isometric pairs").
+fn landmark_restart(
+    tm: &PointMap,
+    bx: &LbBasis,
+    by: &LbBasis,
+    k_from: usize,
+    k_to: usize,
+    landmarks: &[(u32, u32)],
+    par: faer::Par,
+) -> Result<(FunctionalMap, Option<PointMap>), PipelineError> {
+    let c0 = pointwise_to_fmap(tm, bx, k_from, by, k_from, par)?;
+    let mut zo = ZoomOutOptions::to_size(k_to, 1);
+    zo.par = par;
+    zo.landmarks = landmarks.to_vec();
+    zo.recovery = Recovery::Adjoint;
+    let z = zoomout_refine(&c0, bx, by, &zo)?;
+    Ok((z.map, Some(z.point_map)))
 }
 
 /// ICP or no refinement of a `k_init` map `C_{X,Y}`; returns the map and,

@@ -176,3 +176,94 @@ fn zoomout_holds_landmarks_at_every_step() {
         .count();
     assert!(same as f64 > 0.95 * m.n_vertices() as f64, "{same}");
 }
+
+#[test]
+fn landmark_restart_is_zoomout_at_every_vertex_from_the_pull_back_of_the_map() {
+    // LandmarkRestart::Always equals, composed by hand: the map without
+    // restart, its k0 x k0 pull-back C_{X,Y} (X = TGT, Y = SRC), ZoomOut
+    // at every vertex to k1 with the landmarks held and the adjoint
+    // embedding. Auto does not restart this near-isometric pair (its
+    // conformality gap is below the threshold); without landmarks the
+    // option changes nothing.
+    use adjmap_pipeline::{LandmarkRestart, LANDMARK_RESTART_SIZES};
+    use fmap_core::convert::{pointwise_to_fmap, Recovery};
+    use fmap_core::refine::{zoomout_refine, ZoomOutOptions};
+    let (src, tgt) = (fixture("tr_reg_000"), fixture("tr_reg_003"));
+    let lm = vec![(10u32, 400u32), (700, 20), (1200, 1300)];
+    let (k0, k1) = LANDMARK_RESTART_SIZES;
+    let mut o = MatchOptions::default();
+    o.k_init = 10;
+    o.k_final = k1;
+    o.zoomout_samples = Some(300);
+    let (bs, bt) = (basis(&src, k1), basis(&tgt, k1));
+    o.landmark_restart = LandmarkRestart::Always;
+    let unchanged = match_shapes(&src, &bs, &tgt, &bt, &o).unwrap();
+    o.landmark_restart = LandmarkRestart::Never;
+    let plain = match_shapes(&src, &bs, &tgt, &bt, &o).unwrap();
+    assert_eq!(
+        unchanged.src_to_tgt, plain.src_to_tgt,
+        "no landmarks: no restart"
+    );
+    assert_eq!(unchanged.c_xy.c, plain.c_xy.c);
+    assert!(unchanged.landmark_restart.is_none());
+
+    o.landmarks = lm.clone();
+    let held = match_shapes(&src, &bs, &tgt, &bt, &o).unwrap();
+    assert!(held.landmark_restart.is_none());
+    o.landmark_restart = LandmarkRestart::Always;
+    let r = match_shapes(&src, &bs, &tgt, &bt, &o).unwrap();
+    let c0 = pointwise_to_fmap(&held.src_to_tgt, &bt, k0, &bs, k0, Par::Seq).unwrap();
+    let mut zo = ZoomOutOptions::to_size(k1, 1);
+    zo.landmarks = lm.iter().map(|&(s, t)| (t, s)).collect();
+    zo.recovery = Recovery::Adjoint;
+    let z = zoomout_refine(&c0, &bt, &bs, &zo).unwrap();
+    assert_eq!((r.c_xy.k_to(), r.c_xy.k_from(), r.k_final), (k1, k1, k1));
+    assert_eq!(r.c_xy.c, z.map.c);
+    assert_eq!(r.src_to_tgt, z.point_map);
+    assert_ne!(r.src_to_tgt, held.src_to_tgt);
+    for &(s, t) in &lm {
+        assert_eq!(r.src_to_tgt.target[s as usize], t, "T({s})");
+        assert_eq!(r.tgt_to_src.target[t as usize], s, "T'({t})");
+    }
+    let rep = r.landmark_restart.unwrap();
+    assert!(rep.applied && rep.sizes == (k0, k1), "{rep:?}");
+    // Auto: a near-isometric pair keeps the ZoomOut map.
+    o.landmark_restart = LandmarkRestart::Auto;
+    let auto = match_shapes(&src, &bs, &tgt, &bt, &o).unwrap();
+    let rep = auto.landmark_restart.unwrap();
+    assert!(
+        !rep.applied && rep.conformality_gap < rep.threshold,
+        "{rep:?}"
+    );
+    assert_eq!(auto.src_to_tgt, held.src_to_tgt);
+    assert_eq!(
+        rep.conformality_gap,
+        held.diagnostics.adjoint_vs_inverse.conformality
+    );
+    // The decision does not depend on the units: the target scaled by 100
+    // (its basis recomputed) has the same gap, to rounding; the
+    // area-preservation gap, by contrast, changes with the scale.
+    let mut big = tgt.clone();
+    for p in &mut big.positions {
+        *p = p.map(|c| 100.0 * c);
+    }
+    let bb = basis(&big, k1);
+    let scaled = match_shapes(&src, &bs, &big, &bb, &o).unwrap();
+    let g = scaled.landmark_restart.unwrap().conformality_gap;
+    assert!(
+        (g - rep.conformality_gap).abs() < 1e-6 * rep.conformality_gap,
+        "{g} vs {rep:?}"
+    );
+    let area =
+        |r: &adjmap_pipeline::Correspondence| r.diagnostics.adjoint_vs_inverse.area_preservation;
+    assert!(
+        (area(&scaled) - area(&auto)).abs() > 0.1,
+        "area gap should see the scale"
+    );
+    // Capped at k_final.
+    o.landmark_restart = LandmarkRestart::Always;
+    o.k_final = 30;
+    let capped = match_shapes(&src, &bs, &tgt, &bt, &o).unwrap();
+    assert_eq!(capped.c_xy.k_from(), 30);
+    assert_eq!(capped.landmark_restart.unwrap().sizes, (30, 30));
+}

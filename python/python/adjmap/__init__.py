@@ -205,6 +205,9 @@ class MatchResult:
     warnings: List[str] = field(default_factory=list)
     k_init: int = 0
     k_final: int = 0
+    landmark_restart: Optional[dict] = None
+    """With landmarks: the restart's decision (conformality gap, threshold,
+    applied, sizes), as ``summary.json`` ``"landmark_restart"``."""
 
 
 def match(
@@ -221,6 +224,7 @@ def match(
     basis_tgt: Optional[Basis] = None,
     cache: Optional[str] = None,
     threads: Optional[int] = None,
+    landmark_restart: str = "auto",
 ) -> MatchResult:
     """Matches ``src`` to ``tgt``: the pipeline of ``adjmap match`` (same
     options, same map, byte for byte, given the same bases).
@@ -231,7 +235,12 @@ def match(
     ``"icp"``, ``"none"``. ``recovery``: ``"nn"`` or ``"basis-change"``
     (paper section 7; without ZoomOut). ``zoomout_samples``: farthest-point
     samples per shape for ZoomOut (None: all vertices). ``landmarks``:
-    ``(m, 2)`` pairs ``(src vertex, tgt vertex)``. Bases: computed (default
+    ``(m, 2)`` pairs ``(src vertex, tgt vertex)``. ``landmark_restart``
+    (``"auto"``, ``"always"``, ``"never"``; ``--landmark-restart``): with
+    landmarks, ZoomOut again at every vertex from 40 to 50 with the adjoint
+    embedding; ``"auto"`` when the map's conformality gap says the pair is
+    not isometric (docs/BENCHMARKS.md "Landmarks on non-isometric pairs").
+    Bases: computed (default
     options, ``cache`` when given) unless passed.
     """
     if not isinstance(src, Mesh) or not isinstance(tgt, Mesh):
@@ -257,6 +266,7 @@ def match(
         None if zoomout_samples is None else int(zoomout_samples),
         lm,
         threads,
+        str(landmark_restart),
     )
     for w in d["warnings"]:
         _warnings.warn(w, RuntimeWarning, stacklevel=2)
@@ -271,6 +281,7 @@ def match(
         warnings=list(d["warnings"]),
         k_init=d["k_init"],
         k_final=d["k_final"],
+        landmark_restart=json.loads(d["landmark_restart"]),
     )
 
 

@@ -16,7 +16,7 @@
 //! `T' : TGT → SRC` is recovered from the area adjoint `C_{X,Y}ᵀ` and
 //! `C_{Y,X}` is its pull-back; the adjoint-vs-inverse gaps compare the two.
 
-use adjmap_pipeline::{eval_params, MatchOptions, Method, PointRecovery, Refine};
+use adjmap_pipeline::{eval_params, LandmarkRestart, MatchOptions, Method, PointRecovery, Refine};
 use anyhow::Result;
 use fmap_core::eval::EvalInput;
 use serde_json::json;
@@ -24,7 +24,8 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use crate::args::{
-    Cli, MatchArgs, MatchOpts, MethodArg, ProgressArg, RecoveryArg, RefineArg, UpArg,
+    Cli, LandmarkRestartArg, MatchArgs, MatchOpts, MethodArg, ProgressArg, RecoveryArg, RefineArg,
+    UpArg,
 };
 use crate::common;
 use crate::limits::{usage, MAX_K, MAX_K_INIT, MAX_K_INIT_ADJOINT};
@@ -160,6 +161,7 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
             "recovery": value_name(a.opts.recovery),
             "k_init": r.k_init, "k_final": r.k_final, "k_basis": k_basis,
             "zoomout_samples": a.opts.zoomout_samples, "landmarks": inp.landmarks.len(),
+            "landmark_restart": value_name(a.opts.landmark_restart),
             "laplacian": { "src": inp.src.laplacian_name(), "tgt": inp.tgt.laplacian_name() },
             "cloud_smoothing": value_name(a.opts.cloud_smoothing),
             "threads": cli.threads,
@@ -167,6 +169,7 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         "basis": { "tgt": common::basis_json(&rep_x), "src": common::basis_json(&rep_y) },
         "init": serde_json::to_value(&r.init)?,
         "diagnostics": serde_json::to_value(&r.diagnostics)?,
+        "landmark_restart": serde_json::to_value(r.landmark_restart)?,
         "evaluation": eval_json,
         "pictures": pictures,
         "stage_seconds": stages.0,
@@ -436,6 +439,11 @@ pub(crate) fn match_options(
     m.k_final = o.k_final;
     m.zoomout_samples = (o.zoomout_samples > 0).then_some(o.zoomout_samples);
     m.landmarks = landmarks.to_vec();
+    m.landmark_restart = match o.landmark_restart {
+        LandmarkRestartArg::Auto => LandmarkRestart::Auto,
+        LandmarkRestartArg::Always => LandmarkRestart::Always,
+        LandmarkRestartArg::Never => LandmarkRestart::Never,
+    };
     m.par = par;
     m
 }

@@ -2,14 +2,17 @@
 //!
 //! Starting from `C_{X,Y}` of size `k_y0 × k_x0`, repeat until the target
 //! size: recover `T : Y → X` from the current `C` by nearest neighbours
-//! (rows of `Φ_Y[:, :k_y]` among rows of `Φ_X[:, :k_x] Cᵀ`), then convert
+//! (rows of `Φ_Y[:, :k_y]` among rows of `Φ_X[:, :k_x] Cᵀ`, or another
+//! [`Recovery`] of [`ZoomOutOptions::recovery`]), then convert
 //! `T` back at the next size (`k + step`). With sample sets `S_X`, `S_Y`
 //! (e.g. farthest-point samples) the NN search runs between the sampled rows
 //! only and the conversion is the least-squares `Φ_Y[S_Y]⁺ Φ_X[T(S_Y)]`;
 //! otherwise it is the area-weighted `Φ_Yᵀ A_Y Π Φ_X`. The last `T` is always
 //! computed on all vertices of Y.
 
-use crate::convert::{check_indices, gather_rows, lstsq, nn_rows, pointwise_to_fmap};
+use crate::convert::{
+    check_indices, gather_rows, lstsq, pointwise_to_fmap, recover_rows, Recovery,
+};
 use crate::error::{check_finite_mat, FmapError};
 use crate::geodesic::{canonical_seed, fps, Metric};
 use crate::types::{FunctionalMap, PointMap};
@@ -46,6 +49,11 @@ pub struct ZoomOutOptions {
     /// `adjmap match` pipeline): mean error 0.114 (1), 0.117 (10), 0.111
     /// (50), against 0.121 without holding the landmarks.
     pub landmark_weight: usize,
+    /// How every step's correspondences and the final `T` are recovered
+    /// from `C` ([`Recovery`]; with samples, [`Recovery::Dirac`] weighs the
+    /// sampled rows by their vertices' masses). Default
+    /// [`Recovery::Spectral`], ZoomOut's own.
+    pub recovery: Recovery,
 }
 
 impl Default for ZoomOutOptions {
@@ -59,6 +67,7 @@ impl Default for ZoomOutOptions {
             par: Par::Seq,
             landmarks: Vec::new(),
             landmark_weight: 1,
+            recovery: Recovery::Spectral,
         }
     }
 }
@@ -184,12 +193,12 @@ pub fn zoomout_refine(
         check_indices("ZoomOut landmark on Y", &[y], basis_y.n_vertices())?;
     }
     let (c, steps) = upsample(c0.c.clone(), basis_x, basis_y, opts)?;
-    let mut target = nn_rows(
+    let mut target = recover_rows(
         basis_x.truncated(kfx),
         basis_y.truncated(kfy),
         c.as_ref(),
-        None,
-        None,
+        opts.recovery,
+        Some((&basis_x.mass[..], &basis_y.mass[..])),
         opts.par,
     );
     pin_landmarks(&mut target, None, &landmark_targets(&opts.landmarks));
@@ -242,6 +251,17 @@ pub(crate) fn upsample(
     let phi_y_s = samples_y
         .as_ref()
         .map(|s| gather_rows(basis_y.truncated(kfy), s));
+    // Row masses for Recovery::Dirac (of the sampled rows with samples).
+    let masses: Option<(Vec<f64>, Vec<f64>)> = (opts.recovery == Recovery::Dirac).then(|| {
+        let pick = |m: &[f64], s: Option<&Vec<u32>>| match s {
+            Some(s) => s.iter().map(|&i| m[i as usize]).collect(),
+            None => m.to_vec(),
+        };
+        (
+            pick(&basis_x.mass, opts.samples_x.as_ref()),
+            pick(&basis_y.mass, samples_y.as_ref()),
+        )
+    });
     while c.ncols() < kfx || c.nrows() < kfy {
         let (ky, kx) = (c.nrows(), c.ncols());
         let px = match &phi_x_s {
@@ -252,7 +272,14 @@ pub(crate) fn upsample(
             Some(m) => m.as_ref().subcols(0, ky),
             None => basis_y.truncated(ky),
         };
-        let nn = nn_rows(px, py, c.as_ref(), None, None, opts.par);
+        let nn = recover_rows(
+            px,
+            py,
+            c.as_ref(),
+            opts.recovery,
+            masses.as_ref().map(|(a, b)| (&a[..], &b[..])),
+            opts.par,
+        );
         let (kx1, ky1) = ((kx + opts.step).min(kfx), (ky + opts.step).min(kfy));
         c = match (&samples_y, &phi_y_s) {
             (Some(sy), Some(pys)) => {
