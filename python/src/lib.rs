@@ -12,7 +12,7 @@
 //! `T : SRC → TGT` (`p2p[i]` = TGT vertex of SRC vertex `i`) and
 //! `C_xy = C_{X,Y} : L²(TGT) → L²(SRC)` with `X = TGT`, `Y = SRC`.
 
-use adjmap_pipeline::{MatchOptions, Method, PointRecovery, Refine, ShapeKind};
+use adjmap_pipeline::{MatchOptions, OptionValue, ShapeKind};
 use faer::{Mat, Par};
 use fmap_core::eval::{EvalInput, GroundTruth};
 use fmap_core::{FunctionalMap, PointMap};
@@ -554,6 +554,12 @@ fn surface(m: &TriMesh) -> PyResult<(TriMesh, ShapeKind, Option<String>)> {
     Ok((s, ShapeKind::PointCloud, w))
 }
 
+/// The value of a `MatchOptions` option named `s`, spelled as the CLI
+/// spells it (`adjmap_pipeline::OptionValue`).
+fn name<T: OptionValue>(s: &str) -> PyResult<T> {
+    T::from_name(s).map_err(|e| bad(e.to_string()))
+}
+
 /// The library options for `match`'s strings (`adjmap match`'s option
 /// values) and sizes.
 fn match_options(
@@ -564,36 +570,9 @@ fn match_options(
     k_final: usize,
 ) -> PyResult<MatchOptions> {
     let mut o = MatchOptions::default();
-    o.method = match method {
-        "adjoint" => Method::Adjoint,
-        "standard" => Method::Standard,
-        "ergb16" => Method::Ergb16,
-        "paper-adjoint" => Method::PaperAdjoint,
-        _ => {
-            return Err(bad(format!(
-                "method = {method:?}: expected \"adjoint\", \"standard\", \"ergb16\" or \"paper-adjoint\""
-            )))
-        }
-    };
-    o.refine = match refine {
-        "zoomout" => Refine::Zoomout,
-        "icp" => Refine::Icp,
-        "none" => Refine::None,
-        _ => {
-            return Err(bad(format!(
-                "refine = {refine:?}: expected \"zoomout\", \"icp\" or \"none\""
-            )))
-        }
-    };
-    o.recovery = match recovery {
-        "nn" => PointRecovery::Nn,
-        "basis-change" => PointRecovery::BasisChange,
-        _ => {
-            return Err(bad(format!(
-                "recovery = {recovery:?}: expected \"nn\" or \"basis-change\""
-            )))
-        }
-    };
+    o.method = name(method)?;
+    o.refine = name(refine)?;
+    o.recovery = name(recovery)?;
     o.k_init = k_init;
     o.k_final = k_final;
     Ok(o)
@@ -629,16 +608,7 @@ fn _match<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut o = match_options(method, refine, recovery, k_init, k_final)?;
     o.zoomout_samples = zoomout_samples;
-    o.landmark_restart = match landmark_restart.as_deref().unwrap_or("auto") {
-        "auto" => adjmap_pipeline::LandmarkRestart::Auto,
-        "always" => adjmap_pipeline::LandmarkRestart::Always,
-        "never" => adjmap_pipeline::LandmarkRestart::Never,
-        other => {
-            return Err(bad(format!(
-                "landmark_restart: expected \"auto\", \"always\" or \"never\", got {other:?}"
-            )))
-        }
-    };
+    o.landmark_restart = name(landmark_restart.as_deref().unwrap_or("auto"))?;
     if let Some(l) = landmarks {
         let l = l.as_array();
         if l.ncols() != 2 {

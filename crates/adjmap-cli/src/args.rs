@@ -3,8 +3,22 @@
 //! value is refused as an invalid value *of that option* (exit 2, naming it)
 //! rather than as an unexpected argument.
 
+use adjmap_pipeline::{LandmarkRestart, Method, OptionValue, PointRecovery, Refine};
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
+
+/// The parser of a `MatchOptions` option from its table
+/// (`adjmap_pipeline::OptionValue`): the names, aliases and help lines the
+/// Python package and the reports use too.
+fn named<T: OptionValue + Clone + Send + Sync>() -> impl TypedValueParser<Value = T> {
+    PossibleValuesParser::new(T::VALUES.iter().map(|v| {
+        PossibleValue::new(v.name)
+            .aliases(v.aliases.iter().copied())
+            .help(v.help)
+    }))
+    .try_map(|s| T::from_name(&s))
+}
 
 /// Shape correspondence with functional maps and their adjoints.
 #[derive(Parser, Debug)]
@@ -106,41 +120,6 @@ The manifest is JSON: {\"shapes\": [\"a.off\", ...], \"correspondence\": \"ident
     Validate(ValidateArgs),
 }
 
-/// Map estimator of the initial `k_init × k_init` map.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum MethodArg {
-    /// The paper's adjoint-regularised bidirectional estimate (§5) inside the
-    /// orientation-aware pipeline (WKS, orientation term, flip check).
-    Adjoint,
-    /// One-directional least squares (OBCS*12) in the same pipeline
-    /// (= `fmap_core::match_shapes`).
-    #[value(alias = "pipeline")]
-    Standard,
-    /// Coupled functional maps (Eynard et al. 2016) on WKS, no orientation term.
-    Ergb16,
-    /// The paper's §5 energy exactly as published (WKS, no orientation term,
-    /// no flip check), as in the paper's benchmark protocol.
-    PaperAdjoint,
-}
-
-impl MethodArg {
-    /// Whether the method runs inside fmap-core's orientation-aware pipeline.
-    pub fn is_pipeline(self) -> bool {
-        matches!(self, MethodArg::Adjoint | MethodArg::Standard)
-    }
-}
-
-/// Refinement.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RefineArg {
-    /// ZoomOut from k-init to k-final.
-    Zoomout,
-    /// Spectral ICP at k-init.
-    Icp,
-    /// No refinement.
-    None,
-}
-
 /// Discrete Laplacian of the eigenbases.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LaplacianArg {
@@ -156,18 +135,6 @@ pub enum LaplacianArg {
     Robust,
 }
 
-/// When `adjmap match --landmarks` restarts ZoomOut (see
-/// `adjmap_pipeline::LandmarkRestart`).
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LandmarkRestartArg {
-    /// When the conformality gap exceeds its threshold.
-    Auto,
-    /// Always (with landmarks).
-    Always,
-    /// Never.
-    Never,
-}
-
 /// Denoising of point clouds.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CloudSmoothingArg {
@@ -175,15 +142,6 @@ pub enum CloudSmoothingArg {
     Mls,
     /// The points as given.
     None,
-}
-
-/// Pointwise recovery.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RecoveryArg {
-    /// Nearest neighbours in the spectral embedding (OBCS*12).
-    Nn,
-    /// The paper's Section 7 basis change (adjoint estimate + PSD fit).
-    BasisChange,
 }
 
 /// Ground truth options shared by `match` and `eval`.
@@ -223,14 +181,14 @@ pub struct MatchArgs {
 #[derive(Args, Debug, Clone)]
 pub struct MatchOpts {
     /// Estimator of the initial map (see docs/CLI.md for measurements).
-    #[arg(long, value_enum, default_value = "adjoint")]
-    pub method: MethodArg,
+    #[arg(long, value_parser = named::<Method>(), default_value = "adjoint")]
+    pub method: Method,
     /// Refinement of the initial map.
-    #[arg(long, value_enum, default_value = "zoomout")]
-    pub refine: RefineArg,
+    #[arg(long, value_parser = named::<Refine>(), default_value = "zoomout")]
+    pub refine: Refine,
     /// Pointwise recovery (used with refine icp/none; ZoomOut recovers by NN).
-    #[arg(long, value_enum, default_value = "nn")]
-    pub recovery: RecoveryArg,
+    #[arg(long, value_parser = named::<PointRecovery>(), default_value = "nn")]
+    pub recovery: PointRecovery,
     /// Size of the initial estimate k_init × k_init.
     #[arg(long, default_value_t = 20, allow_negative_numbers = true)]
     pub k_init: usize,
@@ -256,8 +214,8 @@ pub struct MatchOpts {
     /// the adjoint embedding, for non-isometric pairs. `auto` (default):
     /// when the map's conformality gap says the pair is not isometric
     /// (docs/BENCHMARKS.md "Landmarks on non-isometric pairs").
-    #[arg(long, value_enum, default_value = "auto")]
-    pub landmark_restart: LandmarkRestartArg,
+    #[arg(long, value_parser = named::<LandmarkRestart>(), default_value = "auto")]
+    pub landmark_restart: LandmarkRestart,
     /// Up axis of the meshes for the pictures.
     #[arg(long, value_enum, default_value = "y")]
     pub up: UpArg,

@@ -54,6 +54,9 @@ pub struct PlanInput {
     pub pipeline: bool,
     /// ZoomOut refinement (else ICP or none).
     pub zoomout: bool,
+    /// Landmarks are given and the landmark restart may run
+    /// (`--landmark-restart auto|always`, with ZoomOut).
+    pub landmark_restart: bool,
     /// Pictures are rendered.
     pub pictures: bool,
     /// Evaluation samples when a ground truth is given.
@@ -108,6 +111,14 @@ pub fn match_plan(p: &PlanInput) -> Vec<(&'static str, f64)> {
         },
         full_search,
     ));
+    if p.landmark_restart && p.zoomout {
+        // The decision's reverse search and, when it restarts, eleven
+        // full-resolution searches at k = 40..50: 0.97 s on one thread for
+        // two 5k shapes (docs/BENCHMARKS.md "Landmarks on non-isometric
+        // pairs"); whether it restarts depends on the pair, so this stage
+        // never sets the speed factor (`UNCALIBRATED_STAGES`).
+        plan.push((stage::LANDMARK_RESTART, par * law(6.2, n, 1.04)));
+    }
     plan.push((stage::DIAGNOSTICS, par * law(2.8, n, 1.11) * kf));
     let pictures = if p.pictures {
         0.3 + law(0.5, n, 1.0)
@@ -129,6 +140,11 @@ const MIN_CALIBRATION_SECONDS: f64 = 0.5;
 /// The stages whose cost is dominated by a full-resolution
 /// nearest-neighbour search (ZoomOut's last step, ICP, the reverse map).
 const SEARCH_STAGES: [&str; 3] = [stage::ZOOMOUT, stage::REFINE, stage::DIAGNOSTICS];
+
+/// Stages whose time depends on a decision made during the run, so they
+/// never set the speed factor (the landmark restart runs on non-isometric
+/// pairs only).
+const UNCALIBRATED_STAGES: [&str; 1] = [stage::LANDMARK_RESTART];
 
 /// Bounds of the speed factor (actual / predicted seconds).
 const SPEED_FACTOR_RANGE: (f64, f64) = (0.1, 10.0);
@@ -157,7 +173,7 @@ impl EtaModel {
             current: 0,
             current_start: 0.0,
             finished: Vec::new(),
-            excluded: Vec::new(),
+            excluded: UNCALIBRATED_STAGES.to_vec(),
         }
     }
 
@@ -494,6 +510,15 @@ mod tests {
     }
 
     #[test]
+    fn the_landmark_restart_never_sets_the_speed_factor() {
+        // it took 1 s of a predicted 10 (no restart ran): no evidence of speed
+        let mut m = EtaModel::new(vec![(stage::LANDMARK_RESTART, 10.0), ("b", 10.0)]);
+        m.enter("b", 1.0);
+        assert_eq!(m.speed_factor(), 1.0);
+        assert_eq!(m.remaining(1.0), 10.0);
+    }
+
+    #[test]
     fn the_plan_follows_the_options() {
         let p = PlanInput {
             n_src: 100_000,
@@ -502,6 +527,7 @@ mod tests {
             threads: 2,
             pipeline: true,
             zoomout: true,
+            landmark_restart: false,
             pictures: false,
             eval_samples: None,
         };
@@ -534,6 +560,17 @@ mod tests {
             ..p
         };
         assert_eq!(match_plan(&eval).last().map(|s| s.0), Some("eval"));
+        let restart = PlanInput {
+            landmark_restart: true,
+            ..p
+        };
+        let names: Vec<_> = match_plan(&restart).iter().map(|s| s.0).collect();
+        assert_eq!(names[6..8], ["zoomout", "landmark_restart"]);
+        let icp = PlanInput {
+            zoomout: false,
+            ..restart
+        };
+        assert!(!match_plan(&icp).iter().any(|s| s.0 == "landmark_restart"));
     }
 
     #[test]

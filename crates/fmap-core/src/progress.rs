@@ -35,6 +35,10 @@ pub mod stage {
     /// ZoomOut of the winner to `k_final`, ending with the full-resolution
     /// nearest-neighbour search.
     pub const ZOOMOUT: &str = "zoomout";
+    /// With landmarks: the restart decision (one reverse search) and, on a
+    /// non-isometric pair, ZoomOut again at every vertex
+    /// (`adjmap_pipeline::LandmarkRestart`).
+    pub const LANDMARK_RESTART: &str = "landmark_restart";
     /// ICP or no refinement of a single estimate, and its pointwise map
     /// (the non-ZoomOut settings of `adjmap_pipeline::match_shapes`).
     pub const REFINE: &str = "refine";

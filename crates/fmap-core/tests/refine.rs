@@ -12,21 +12,37 @@ fn truncate(c: &FunctionalMap, k: usize) -> FunctionalMap {
     FunctionalMap::new(c.c.as_ref().submatrix(0, 0, k, k).to_owned())
 }
 
+/// A shape `x` and a vertex-permuted copy `y` (`y`'s vertex `i` is `x`'s
+/// `perm[i]`: an exact isometry), their dense bases with `k` pairs and the
+/// ground truth `C_{X,Y}` (`k × k`), the pull-back of `T : Y → X`.
+struct PermutedCopy {
+    x: mesh_io::TriMesh,
+    perm: Vec<u32>,
+    bx: spectral_basis::LbBasis,
+    by: spectral_basis::LbBasis,
+    gt: FunctionalMap,
+}
+
+fn permuted_copy(x: mesh_io::TriMesh, seed: u64, k: usize) -> PermutedCopy {
+    let (y, perm) = permuted(&x, seed);
+    let (bx, by) = (dense_basis(&x, k), dense_basis(&y, k));
+    let t = PointMap::new(perm.clone(), x.n_vertices());
+    let gt = pointwise_to_fmap(&t, &bx, k, &by, k, Par::Seq).unwrap();
+    PermutedCopy {
+        x,
+        perm,
+        bx,
+        by,
+        gt,
+    }
+}
+
 #[test]
 fn icp_output_is_orthogonal_and_recovers_isometry() {
-    let x = deformed(&mesh_gen::icosphere(2), 0.15);
-    let (y, perm) = permuted(&x, 3);
     let k = 20;
-    let (bx, by) = (dense_basis(&x, k), dense_basis(&y, k));
-    let gt = pointwise_to_fmap(
-        &PointMap::new(perm.clone(), x.n_vertices()),
-        &bx,
-        k,
-        &by,
-        k,
-        Par::Seq,
-    )
-    .unwrap();
+    let PermutedCopy {
+        perm, bx, by, gt, ..
+    } = permuted_copy(deformed(&mesh_gen::icosphere(2), 0.15), 3, k);
     // Perturb the ground truth, then refine.
     let noisy = FunctionalMap::new(&gt.c + common::random_mat(k, k, 1) * faer::Scale(0.05));
     let res = icp_refine(&noisy, &bx, &by, &IcpOptions::default()).unwrap();
@@ -49,12 +65,16 @@ fn icp_from_a_starting_map_equals_icp_and_checks_the_map() {
     use fmap_core::convert::{fmap_to_pointwise, Recovery};
     use fmap_core::refine::icp_refine_from;
     use fmap_core::FmapError;
-    let x = deformed(&mesh_gen::icosphere(2), 0.15);
-    let (y, perm) = permuted(&x, 3);
     let k = 16;
-    let (bx, by) = (dense_basis(&x, k), dense_basis(&y, k));
+    let PermutedCopy {
+        x,
+        perm,
+        bx,
+        by,
+        gt,
+        ..
+    } = permuted_copy(deformed(&mesh_gen::icosphere(2), 0.15), 3, k);
     let n = x.n_vertices();
-    let gt = pointwise_to_fmap(&PointMap::new(perm.clone(), n), &bx, k, &by, k, Par::Seq).unwrap();
     let noisy = FunctionalMap::new(&gt.c + common::random_mat(k, k, 4) * faer::Scale(0.3));
     let mut opts = IcpOptions::default();
     opts.max_iter = 3;
@@ -109,10 +129,10 @@ fn nearest_orthogonal_determinant_fix() {
 fn zoomout_at_full_rank_with_correct_map_is_a_fixed_point() {
     let x = mesh_gen::icosphere(1);
     let n = x.n_vertices();
-    let (y, perm) = permuted(&x, 11);
-    let (bx, by) = (dense_basis(&x, n), dense_basis(&y, n));
+    let PermutedCopy {
+        perm, bx, by, gt, ..
+    } = permuted_copy(x, 11, n);
     let t = PointMap::new(perm.clone(), n);
-    let gt = pointwise_to_fmap(&t, &bx, n, &by, n, Par::Seq).unwrap();
     let res = zoomout_refine(&gt, &bx, &by, &ZoomOutOptions::to_size(n, 1)).unwrap();
     assert_eq!(res.steps, 0);
     assert_eq!(res.point_map, t);
@@ -123,13 +143,17 @@ fn zoomout_at_full_rank_with_correct_map_is_a_fixed_point() {
 #[test]
 fn zoomout_upsamples_truncated_ground_truth_to_exact_map() {
     // Non-symmetric shape and a permuted copy: exact isometry.
-    let x = deformed(&mesh_gen::icosphere(2), 0.15);
-    let n = x.n_vertices();
-    let (y, perm) = permuted(&x, 5);
     let k1 = 60;
-    let (bx, by) = (dense_basis(&x, k1), dense_basis(&y, k1));
+    let PermutedCopy {
+        x,
+        perm,
+        bx,
+        by,
+        gt,
+        ..
+    } = permuted_copy(deformed(&mesh_gen::icosphere(2), 0.15), 5, k1);
+    let n = x.n_vertices();
     let t = PointMap::new(perm.clone(), n);
-    let gt = pointwise_to_fmap(&t, &bx, k1, &by, k1, Par::Seq).unwrap();
     // Every recovery of ZoomOutOptions::recovery (an isometry: C is
     // orthogonal, so all three comparisons agree; Dirac weighs the sampled
     // rows by their own vertices' masses, which differ under the
@@ -169,9 +193,7 @@ fn zoomout_upsamples_truncated_ground_truth_to_exact_map() {
 fn shape_differences_of_an_isometry_are_identity() {
     let x = deformed(&mesh_gen::icosphere(2), 0.15);
     let n = x.n_vertices();
-    let (y, perm) = permuted(&x, 8);
-    let (bx, by) = (dense_basis(&x, n), dense_basis(&y, n));
-    let c = pointwise_to_fmap(&PointMap::new(perm, n), &bx, n, &by, n, Par::Seq).unwrap();
+    let PermutedCopy { bx, by, gt: c, .. } = permuted_copy(x, 8, n);
     let da = ShapeDifference::area(&c);
     assert!(
         da.deviation_from_identity() < 1e-8,
@@ -239,13 +261,17 @@ fn sampled_dirac_zoomout_weighs_each_sampled_row_by_its_own_mass() {
     // matching rows are equal and ZoomOut from the truncated ground truth
     // returns the exact map; weights taken from the wrong vertices would
     // scale the matching rows apart.
-    let x = deformed(&mesh_gen::icosphere(2), 0.6);
-    let n = x.n_vertices();
-    let (y, perm) = permuted(&x, 11);
     let k1 = 40;
-    let (bx, by) = (dense_basis(&x, k1), dense_basis(&y, k1));
+    let PermutedCopy {
+        x,
+        perm,
+        bx,
+        by,
+        gt,
+        ..
+    } = permuted_copy(deformed(&mesh_gen::icosphere(2), 0.6), 11, k1);
+    let n = x.n_vertices();
     let t = PointMap::new(perm.clone(), n);
-    let gt = pointwise_to_fmap(&t, &bx, k1, &by, k1, Par::Seq).unwrap();
     let mut inv = vec![0u32; n];
     for (yy, &xx) in perm.iter().enumerate() {
         inv[xx as usize] = yy as u32;

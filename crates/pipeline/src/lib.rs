@@ -47,6 +47,7 @@ mod cloud_orientation;
 mod error;
 mod evaluate;
 mod laplacian_choice;
+mod option_names;
 mod options;
 mod report;
 mod run;
@@ -55,6 +56,7 @@ pub use cloud_orientation::{cloud_orientation_warning, CLOUD_CONFLICT_WARNING};
 pub use error::PipelineError;
 pub use evaluate::{eval_params, evaluate, ShapeKind};
 pub use laplacian_choice::{auto_laplacian, AutoLaplacian, NON_MANIFOLD_TOLERANCE};
+pub use option_names::{OptionValue, UnknownValue, ValueName};
 pub use options::{
     LandmarkRestart, MatchOptions, Method, PointRecovery, Refine,
     LANDMARK_RESTART_MIN_CONFORMALITY_GAP, LANDMARK_RESTART_SIZES,

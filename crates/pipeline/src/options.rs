@@ -1,12 +1,11 @@
 //! What [`crate::match_shapes`] runs: the estimator, the refinement, the
 //! pointwise recovery and the sizes.
 
+use crate::option_names::{named_option, OptionValue, ValueName};
 use faer::Par;
-use serde::Serialize;
 
 /// Estimator of the initial `k_init × k_init` map.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
     /// The paper's adjoint-coupled bidirectional fit (§5) inside fmap-core's
     /// orientation-aware pipeline (WKS, orientation term, flip check
@@ -32,9 +31,38 @@ impl Method {
     }
 }
 
+impl OptionValue for Method {
+    const OPTION: &'static str = "method";
+    const VALUES: &'static [ValueName<Self>] = &[
+        ValueName::new(
+            "adjoint",
+            Method::Adjoint,
+            "The paper's adjoint-regularised bidirectional estimate (§5) inside the \
+             orientation-aware pipeline (WKS, orientation term, flip check)",
+        ),
+        ValueName::new(
+            "standard",
+            Method::Standard,
+            "One-directional least squares (OBCS*12) in the same pipeline",
+        )
+        .aliases(&["pipeline"]),
+        ValueName::new(
+            "ergb16",
+            Method::Ergb16,
+            "Coupled functional maps (Eynard et al. 2016) on WKS, no orientation term",
+        ),
+        ValueName::new(
+            "paper-adjoint",
+            Method::PaperAdjoint,
+            "The paper's §5 energy exactly as published (WKS, no orientation term, \
+             no flip check), as in the paper's benchmark protocol",
+        ),
+    ];
+}
+named_option!(Method);
+
 /// Refinement of the initial map.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Refine {
     /// ZoomOut from `k_init` to `k_final` (the default).
     Zoomout,
@@ -44,9 +72,18 @@ pub enum Refine {
     None,
 }
 
+impl OptionValue for Refine {
+    const OPTION: &'static str = "refine";
+    const VALUES: &'static [ValueName<Self>] = &[
+        ValueName::new("zoomout", Refine::Zoomout, "ZoomOut from k-init to k-final"),
+        ValueName::new("icp", Refine::Icp, "Spectral ICP at k-init"),
+        ValueName::new("none", Refine::None, "No refinement"),
+    ];
+}
+named_option!(Refine);
+
 /// How the final pointwise map is read off the functional map.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PointRecovery {
     /// Nearest neighbours in the spectral embedding \[OBCS*12\] (ZoomOut and
     /// ICP produce their own map; the default).
@@ -56,6 +93,23 @@ pub enum PointRecovery {
     /// is kept otherwise.
     BasisChange,
 }
+
+impl OptionValue for PointRecovery {
+    const OPTION: &'static str = "recovery";
+    const VALUES: &'static [ValueName<Self>] = &[
+        ValueName::new(
+            "nn",
+            PointRecovery::Nn,
+            "Nearest neighbours in the spectral embedding (OBCS*12)",
+        ),
+        ValueName::new(
+            "basis-change",
+            PointRecovery::BasisChange,
+            "The paper's Section 7 basis change (adjoint estimate + PSD fit)",
+        ),
+    ];
+}
+named_option!(PointRecovery);
 
 /// The landmark restart of a ZoomOut match with landmarks: ZoomOut again
 /// from the `k₀ × k₀` pull-back of its map, at every vertex (no sampling),
@@ -86,6 +140,20 @@ pub enum LandmarkRestart {
     /// Never restart.
     Never,
 }
+
+impl OptionValue for LandmarkRestart {
+    const OPTION: &'static str = "landmark_restart";
+    const VALUES: &'static [ValueName<Self>] = &[
+        ValueName::new(
+            "auto",
+            LandmarkRestart::Auto,
+            "When the conformality gap exceeds its threshold",
+        ),
+        ValueName::new("always", LandmarkRestart::Always, "Always (with landmarks)"),
+        ValueName::new("never", LandmarkRestart::Never, "Never"),
+    ];
+}
+named_option!(LandmarkRestart);
 
 /// `(k₀, k₁)` of [`LandmarkRestart`], chosen on the TOSCA_nonIso_r
 /// training pairs (`restart_grid-train.json`, mean error): (40, 50)

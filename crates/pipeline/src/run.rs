@@ -191,6 +191,7 @@ pub fn match_shapes(
     let mut reverse = None;
     let (c, tm) = match tm {
         Some(tm) if restart_wanted => {
+            opts.stages.start(stage::LANDMARK_RESTART);
             let t = Instant::now();
             // The gap of the map as it stands decides (Auto).
             let (tgt_to_src, c_yx) = reverse_map(&c, bx, by, &opts.landmarks, par)?;

@@ -16,17 +16,14 @@
 //! `T' : TGT → SRC` is recovered from the area adjoint `C_{X,Y}ᵀ` and
 //! `C_{Y,X}` is its pull-back; the adjoint-vs-inverse gaps compare the two.
 
-use adjmap_pipeline::{eval_params, LandmarkRestart, MatchOptions, Method, PointRecovery, Refine};
+use adjmap_pipeline::{eval_params, LandmarkRestart, MatchOptions, Method, OptionValue, Refine};
 use anyhow::Result;
 use fmap_core::eval::EvalInput;
 use serde_json::json;
 use std::process::ExitCode;
 use std::time::Instant;
 
-use crate::args::{
-    Cli, LandmarkRestartArg, MatchArgs, MatchOpts, MethodArg, ProgressArg, RecoveryArg, RefineArg,
-    UpArg,
-};
+use crate::args::{Cli, MatchArgs, MatchOpts, ProgressArg, UpArg};
 use crate::common;
 use crate::limits::{usage, MAX_K, MAX_K_INIT, MAX_K_INIT_ADJOINT};
 use crate::output;
@@ -113,6 +110,8 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         threads: cli.threads,
         pipeline: opts.method.is_pipeline(),
         zoomout: opts.refine == Refine::Zoomout,
+        landmark_restart: !opts.landmarks.is_empty()
+            && opts.landmark_restart != LandmarkRestart::Never,
         pictures: !a.opts.no_pictures,
         eval_samples: inp.gt.as_ref().map(|_| a.opts.gt.samples),
     }));
@@ -156,12 +155,12 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
         "direction": "T: SRC -> TGT (map.map line i = T(i)); X = TGT, Y = SRC",
         "n_src": inp.src.mesh.n_vertices(), "n_tgt": inp.tgt.mesh.n_vertices(),
         "settings": {
-            "method": value_name(a.opts.method),
-            "refine": value_name(a.opts.refine),
-            "recovery": value_name(a.opts.recovery),
+            "method": a.opts.method.name(),
+            "refine": a.opts.refine.name(),
+            "recovery": a.opts.recovery.name(),
             "k_init": r.k_init, "k_final": r.k_final, "k_basis": k_basis,
             "zoomout_samples": a.opts.zoomout_samples, "landmarks": inp.landmarks.len(),
-            "landmark_restart": value_name(a.opts.landmark_restart),
+            "landmark_restart": a.opts.landmark_restart.name(),
             "laplacian": { "src": inp.src.laplacian_name(), "tgt": inp.tgt.laplacian_name() },
             "cloud_smoothing": value_name(a.opts.cloud_smoothing),
             "threads": cli.threads,
@@ -270,7 +269,7 @@ fn check_basis_size(a: &MatchArgs, inp: &Inputs, k_basis: usize) -> Result<()> {
                 "{}: {} needs {k_basis} eigenpairs but the mesh has only {n} vertices; lower {}",
                 path.display(),
                 k_option_text(a),
-                if a.opts.refine == RefineArg::Zoomout {
+                if a.opts.refine == Refine::Zoomout {
                     "--k-final"
                 } else {
                     "--k-init"
@@ -378,7 +377,7 @@ fn value_name(v: impl clap::ValueEnum) -> String {
 
 /// The k options as given, for messages.
 fn k_option_text(a: &MatchArgs) -> String {
-    if a.opts.refine == RefineArg::Zoomout {
+    if a.opts.refine == Refine::Zoomout {
         format!("--k-final {}", a.opts.k_final)
     } else if a.opts.method.is_pipeline() {
         format!("--k-init {} (2·k_init for the flip check)", a.opts.k_init)
@@ -391,7 +390,7 @@ fn k_option_text(a: &MatchArgs) -> String {
 /// ≤ MAX_K_INIT` (the dense-solve limit of the fits), `k_init ≤ k_final ≤
 /// MAX_K`.
 pub(crate) fn check_k_options(o: &MatchOpts) -> Result<()> {
-    let (max, why) = if o.method == MethodArg::Adjoint {
+    let (max, why) = if o.method == Method::Adjoint {
         (
             MAX_K_INIT_ADJOINT,
             "--method adjoint solves 2·k_init² unknowns densely, six times",
@@ -420,30 +419,14 @@ pub(crate) fn match_options(
     par: faer::Par,
 ) -> MatchOptions {
     let mut m = MatchOptions::default();
-    m.method = match o.method {
-        MethodArg::Adjoint => Method::Adjoint,
-        MethodArg::Standard => Method::Standard,
-        MethodArg::Ergb16 => Method::Ergb16,
-        MethodArg::PaperAdjoint => Method::PaperAdjoint,
-    };
-    m.refine = match o.refine {
-        RefineArg::Zoomout => Refine::Zoomout,
-        RefineArg::Icp => Refine::Icp,
-        RefineArg::None => Refine::None,
-    };
-    m.recovery = match o.recovery {
-        RecoveryArg::Nn => PointRecovery::Nn,
-        RecoveryArg::BasisChange => PointRecovery::BasisChange,
-    };
+    m.method = o.method;
+    m.refine = o.refine;
+    m.recovery = o.recovery;
     m.k_init = o.k_init;
     m.k_final = o.k_final;
     m.zoomout_samples = (o.zoomout_samples > 0).then_some(o.zoomout_samples);
     m.landmarks = landmarks.to_vec();
-    m.landmark_restart = match o.landmark_restart {
-        LandmarkRestartArg::Auto => LandmarkRestart::Auto,
-        LandmarkRestartArg::Always => LandmarkRestart::Always,
-        LandmarkRestartArg::Never => LandmarkRestart::Never,
-    };
+    m.landmark_restart = o.landmark_restart;
     m.par = par;
     m
 }
