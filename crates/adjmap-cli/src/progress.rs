@@ -113,11 +113,11 @@ pub fn match_plan(p: &PlanInput) -> Vec<(&'static str, f64)> {
     ));
     if p.landmark_restart && p.zoomout {
         // The decision's reverse search and, when it restarts, eleven
-        // full-resolution searches at k = 40..50: 0.97 s on one thread for
+        // full-resolution searches at k = 40..50: 0.53 s on one thread for
         // two 5k shapes (docs/BENCHMARKS.md "Landmarks on non-isometric
         // pairs"); whether it restarts depends on the pair, so this stage
         // never sets the speed factor (`UNCALIBRATED_STAGES`).
-        plan.push((stage::LANDMARK_RESTART, par * law(6.2, n, 1.04)));
+        plan.push((stage::LANDMARK_RESTART, par * law(3.4, n, 1.04)));
     }
     plan.push((stage::DIAGNOSTICS, par * law(2.8, n, 1.11) * kf));
     let pictures = if p.pictures {

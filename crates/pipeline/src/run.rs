@@ -409,7 +409,7 @@ fn reverse_map(
 ///
 /// Cost: `k_to − k_from + 1` nearest-neighbour searches at full
 /// resolution (`O(n_Y · n_X · k)` each, blocked brute force): with the
-/// decision's reverse search, 0.97 s on one thread for 5k-vertex shapes
+/// decision's reverse search, 0.5–0.6 s on one thread for 5k-vertex shapes
 /// from 40 to 50 (docs/BENCHMARKS.md "Landmarks on non-isometric pairs").
 fn landmark_restart(
     tm: &PointMap,
