@@ -12,7 +12,7 @@
 //! `T : SRC → TGT` (`p2p[i]` = TGT vertex of SRC vertex `i`) and
 //! `C_xy = C_{X,Y} : L²(TGT) → L²(SRC)` with `X = TGT`, `Y = SRC`.
 
-use adjmap_pipeline::{MatchOptions, OptionValue, ShapeKind};
+use adjmap_pipeline::{check_input, InputProblem, MatchOptions, Notice, OptionValue, ShapeKind};
 use faer::{Mat, Par};
 use fmap_core::eval::{EvalInput, GroundTruth};
 use fmap_core::{FunctionalMap, PointMap};
@@ -228,7 +228,7 @@ impl Mesh {
         Bound<'py, PyArray1<f64>>,
     )> {
         let mesh = &self.inner;
-        let (kind, _, _) = laplacian_kind(mesh, laplacian)?;
+        let (kind, _, _) = laplacian_kind(mesh, &self.name, laplacian)?;
         let (w, a) = py.detach(|| -> PyResult<_> {
             if mesh.n_faces() == 0 {
                 let ops = dec_operators::point_cloud_laplacian(
@@ -283,7 +283,7 @@ impl Mesh {
         threads: Option<usize>,
     ) -> PyResult<Basis> {
         let mesh = &self.inner;
-        let (kind, kind_name, defects) = laplacian_kind(mesh, laplacian)?;
+        let (kind, kind_name, defects) = laplacian_kind(mesh, &self.name, laplacian)?;
         let opts = basis_options(mass, kind)?;
         let name = self.name.clone();
         if k == 0 || k > mesh.n_vertices() {
@@ -317,41 +317,35 @@ impl Mesh {
     }
 }
 
-/// The Laplacian of `mesh` for the option `s` (`"auto"`, `"cotan"`,
-/// `"robust"`), its report name, and a warning (a few non-manifold edges
-/// under `"auto"`), as `adjmap match --laplacian` decides.
-fn laplacian_kind(mesh: &TriMesh, s: &str) -> PyResult<(Laplacian, &'static str, Option<String>)> {
-    use adjmap_pipeline::AutoLaplacian as A;
-    if mesh.n_faces() == 0 {
-        if s == "cotan" {
-            return Err(bad(
-                "laplacian = \"cotan\": a point cloud (no faces) needs \"auto\" or \"robust\""
-                    .into(),
-            ));
-        }
-        return Ok((Laplacian::Robust, "point-cloud", None));
-    }
-    match s {
-        "cotan" => Ok((Laplacian::Cotan, "cotan", None)),
-        "robust" => Ok((Laplacian::Robust, "robust", None)),
-        "auto" => {
-            let r = mesh_io::validate(mesh);
-            let a = adjmap_pipeline::auto_laplacian(mesh, &r);
-            let name = if a == A::Robust { "robust" } else { "cotan" };
-            let warning = (a == A::CotanWithDefects).then(|| {
-                format!(
-                    "{} non-manifold edges, {} non-manifold vertices; continuing with the cotangent Laplacian (below {} % of the edges)",
-                    r.non_manifold_edges,
-                    r.non_manifold_vertices,
-                    adjmap_pipeline::NON_MANIFOLD_TOLERANCE * 100.0
-                )
-            });
-            Ok((a.laplacian(), name, warning))
-        }
-        _ => Err(bad(format!(
-            "laplacian = {s:?}: expected \"auto\", \"cotan\" or \"robust\""
-        ))),
-    }
+/// The Laplacian of `mesh` (named `name` in messages) for the option `s`
+/// (`"auto"`, `"cotan"`, `"robust"`), its report name, and a warning (a
+/// few non-manifold edges kept with the cotangent Laplacian): the input
+/// checks and decision of `adjmap match --laplacian`
+/// (`adjmap_pipeline::check_input`), with this package's spelling of the
+/// fix.
+fn laplacian_kind(
+    mesh: &TriMesh,
+    name: &str,
+    s: &str,
+) -> PyResult<(Laplacian, &'static str, Option<String>)> {
+    let d = check_input(mesh, self::name(s)?).map_err(|e| {
+        let fix = match e {
+            InputProblem::NonFinite { .. } => "fix the coordinates",
+            InputProblem::TooNonManifoldForCotan { .. } => {
+                "use laplacian=\"robust\" (or \"auto\"), or repair the mesh (mesh.validate() reports the defects)"
+            }
+            InputProblem::CloudWithCotan { .. } => "use laplacian=\"auto\" or \"robust\"",
+            InputProblem::DegenerateFaces { .. } | InputProblem::UnreferencedVertices { .. } => {
+                "repair the mesh (mesh.validate() reports the defects; `adjmap validate --fix` writes a cleaned copy)"
+            }
+        };
+        bad(format!("{name}: {e}; {fix}"))
+    })?;
+    let warning = match d.notice() {
+        Some(Notice::Warning(w)) => Some(w),
+        _ => None,
+    };
+    Ok((d.laplacian, d.laplacian_name, warning))
 }
 
 fn basis_options(mass: &str, laplacian: Laplacian) -> PyResult<BasisOptions> {

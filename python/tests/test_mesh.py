@@ -157,3 +157,22 @@ def test_auto_laplacian_as_the_cli_decides():
     assert cloud.basis(10).laplacian == "point-cloud"
     with pytest.raises(adjmap.AdjmapError, match="point cloud"):
         cloud.basis(10, laplacian="cotan")
+
+
+def test_refused_inputs_as_the_cli_refuses_them():
+    """The checks of `adjmap match` (adjmap_pipeline::check_input): a
+    degenerate face, an unreferenced vertex, and more non-manifold edges
+    than the cotangent Laplacian takes are refused with the problem named,
+    before any numerics."""
+    m = adjmap.read_mesh(FAUST / "tr_reg_000.off")
+    v, f = m.vertices, m.faces.copy()
+    f[0, 1] = f[0, 0]
+    with pytest.raises(adjmap.AdjmapError, match="1 degenerate faces"):
+        adjmap.Mesh(v, f).basis(10)
+    extra = adjmap.Mesh(np.vstack([v, [[9.0, 9.0, 9.0]]]), m.faces)
+    with pytest.raises(adjmap.AdjmapError, match="1 unreferenced vertices"):
+        extra.basis(10)
+    with pytest.raises(adjmap.AdjmapError, match=r"60 non-manifold edges .*laplacian=\"robust\""):
+        finned(60).basis(10, laplacian="cotan")
+    with pytest.warns(RuntimeWarning, match="1 non-manifold edges"):
+        assert finned(1).basis(10, laplacian="cotan").laplacian == "cotan"

@@ -3,7 +3,9 @@
 //! value is refused as an invalid value *of that option* (exit 2, naming it)
 //! rather than as an unexpected argument.
 
-use adjmap_pipeline::{LandmarkRestart, Method, OptionValue, PointRecovery, Refine};
+use adjmap_pipeline::{
+    LandmarkRestart, LaplacianOption, Method, OptionValue, PointRecovery, Refine,
+};
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -120,21 +122,6 @@ The manifest is JSON: {\"shapes\": [\"a.off\", ...], \"correspondence\": \"ident
     Validate(ValidateArgs),
 }
 
-/// Discrete Laplacian of the eigenbases.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LaplacianArg {
-    /// Cotangent for manifold meshes and meshes with at most 1 % non-manifold
-    /// edges, robust above, the point-cloud Laplacian for point clouds (a
-    /// note says which, when it is not cotangent).
-    Auto,
-    /// Cotangent Laplacian (refuses point clouds and meshes with more than
-    /// 1 % non-manifold edges).
-    Cotan,
-    /// Robust Laplacian (Sharp & Crane 2020: tufted cover + intrinsic
-    /// Delaunay) for any mesh; the point-cloud Laplacian for point clouds.
-    Robust,
-}
-
 /// Denoising of point clouds.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum CloudSmoothingArg {
@@ -199,8 +186,8 @@ pub struct MatchOpts {
     #[arg(long, default_value_t = 1000, allow_negative_numbers = true)]
     pub zoomout_samples: usize,
     /// Laplacian of the eigenbases.
-    #[arg(long, value_enum, default_value = "auto")]
-    pub laplacian: LaplacianArg,
+    #[arg(long, value_parser = named::<LaplacianOption>(), default_value = "auto")]
+    pub laplacian: LaplacianOption,
     /// Denoising of point clouds before their Laplacian: `mls` moves each
     /// point onto the least-squares quadric of its 30 nearest neighbours
     /// (the map still indexes the points as given); `none` (default) uses
@@ -387,8 +374,8 @@ pub struct BasisArgs {
     #[arg(short, long, default_value_t = 100, allow_negative_numbers = true)]
     pub k: usize,
     /// Laplacian.
-    #[arg(long, value_enum, default_value = "auto")]
-    pub laplacian: LaplacianArg,
+    #[arg(long, value_parser = named::<LaplacianOption>(), default_value = "auto")]
+    pub laplacian: LaplacianOption,
     /// Denoising of a point cloud (as `adjmap match --cloud-smoothing`).
     #[arg(long, value_enum, default_value = "none")]
     pub cloud_smoothing: CloudSmoothingArg,

@@ -12,7 +12,8 @@ use spectral_basis::{BasisCache, BasisOptions, ConvergenceReport, Laplacian, LbB
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use crate::args::{Cli, CloudSmoothingArg, GtArgs, LaplacianArg};
+use crate::args::{Cli, CloudSmoothingArg, GtArgs};
+use adjmap_pipeline::{check_cloud, check_input, InputProblem, LaplacianOption, Notice};
 
 /// Error of a failed write to stdout (see `outln!`).
 #[derive(Debug)]
@@ -89,11 +90,6 @@ pub fn spinner(cli: &Cli, msg: impl Into<String>) -> ProgressBar {
     pb
 }
 
-/// Largest fraction of non-manifold edges [`load_mesh`] and the cotangent
-/// Laplacian accept (with a warning); above it `--laplacian auto` switches
-/// to the robust Laplacian.
-pub use adjmap_pipeline::NON_MANIFOLD_TOLERANCE;
-
 /// What an input file holds: a triangle mesh or points without faces.
 pub use adjmap_pipeline::ShapeKind;
 
@@ -127,13 +123,13 @@ impl LoadedShape {
 /// (`eval` on meshes, `transfer`): [`load_shape`] with `--laplacian cotan`
 /// rules, a point cloud refused.
 pub fn load_mesh(path: &Path) -> Result<TriMesh> {
-    Ok(load_shape(path, LaplacianArg::Cotan, CloudSmoothingArg::None, false)?.mesh)
+    Ok(load_shape(path, LaplacianOption::Cotan, CloudSmoothingArg::None, false)?.mesh)
 }
 
 /// Reads a mesh or a point cloud (a file without faces) and rejects what
 /// the numerics cannot handle, naming the file and the fix: non-finite
 /// coordinates, degenerate faces, unreferenced vertices; with
-/// `LaplacianArg::Cotan` also point clouds and meshes with more than 1 %
+/// `LaplacianOption::Cotan` also point clouds and meshes with more than 1 %
 /// non-manifold edges. `Auto` picks the robust Laplacian for those meshes
 /// and the point-cloud Laplacian (plus an oriented proxy triangulation)
 /// for point clouds, with a note on stderr unless `quiet`. A point cloud's
@@ -142,7 +138,7 @@ pub fn load_mesh(path: &Path) -> Result<TriMesh> {
 /// positions.
 pub fn load_shape(
     path: &Path,
-    laplacian: LaplacianArg,
+    laplacian: LaplacianOption,
     smoothing: CloudSmoothingArg,
     quiet: bool,
 ) -> Result<LoadedShape> {
@@ -153,71 +149,34 @@ pub fn load_shape(
             return load_cloud(path, pc.positions, laplacian, smoothing, quiet)
         }
     };
-    let r = mesh_io::validate(&mesh);
-    let fix = "run `adjmap validate --fix` to write a cleaned copy";
-    check_finite(path, &mesh.positions)?;
-    let mut chosen = match laplacian {
-        LaplacianArg::Robust => Laplacian::Robust,
-        _ => Laplacian::Cotan,
-    };
-    if r.non_manifold_edges > 0 || r.non_manifold_vertices > 0 {
-        let first = first_non_manifold_edge(&mesh)
-            .map(|(a, b)| format!(" (first at vertices {a}, {b})"))
-            .unwrap_or_default();
-        let msg = format!(
-            "{}: {} non-manifold edges{first}, {} non-manifold vertices",
-            path.display(),
-            r.non_manifold_edges,
-            r.non_manifold_vertices
-        );
-        // A few isolated defects: warn and go on with cotan; more than
-        // NON_MANIFOLD_TOLERANCE of the edges: the robust one.
-        let many =
-            adjmap_pipeline::auto_laplacian(&mesh, &r) == adjmap_pipeline::AutoLaplacian::Robust;
-        match (laplacian, many) {
-            (LaplacianArg::Cotan, true) => bail!(
-                "{msg}; the cotangent Laplacian needs a nearly manifold mesh: use --laplacian robust (or auto), or run `adjmap validate {}` for the full report and repair the mesh",
-                path.display()
-            ),
-            (LaplacianArg::Auto, true) => {
-                chosen = Laplacian::Robust;
-                if !quiet {
-                    eprintln!(
-                        "note: {msg} (more than {}% of the edges): using the robust Laplacian (tufted cover + intrinsic Delaunay)",
-                        NON_MANIFOLD_TOLERANCE * 100.0
-                    );
-                }
-            }
-            (LaplacianArg::Robust, _) => {}
-            (_, false) => {
-                if !quiet {
-                    eprintln!(
-                        "warning: {msg}; continuing (below {}% of the edges)",
-                        NON_MANIFOLD_TOLERANCE * 100.0
-                    );
-                }
-            }
-        }
-    }
-    if r.degenerate_faces.repeated_index > 0 || r.degenerate_faces.zero_area > 0 {
-        bail!(
-            "{}: {} degenerate faces (repeated index or zero area); {fix}",
-            path.display(),
-            r.degenerate_faces.repeated_index + r.degenerate_faces.zero_area
-        );
-    }
-    if r.unreferenced_vertices > 0 {
-        bail!(
-            "{}: {} unreferenced vertices; {fix}",
-            path.display(),
-            r.unreferenced_vertices
-        );
+    let d = check_input(&mesh, laplacian).map_err(|e| input_problem(path, e))?;
+    match d.notice().filter(|_| !quiet) {
+        Some(Notice::Warning(w)) => eprintln!("warning: {}: {w}", path.display()),
+        Some(Notice::Note(n)) => eprintln!("note: {}: {n}", path.display()),
+        None => {}
     }
     Ok(LoadedShape {
         mesh,
-        kind: ShapeKind::Mesh,
-        laplacian: chosen,
+        kind: d.kind,
+        laplacian: d.laplacian,
     })
+}
+
+/// The message of a refused input: the file, the problem
+/// (`adjmap_pipeline::check_input`) and the command line's fix.
+fn input_problem(path: &Path, e: InputProblem) -> anyhow::Error {
+    let p = path.display();
+    let fix = match e {
+        InputProblem::NonFinite { .. } => "fix the file".to_string(),
+        InputProblem::TooNonManifoldForCotan { .. } => format!(
+            "use --laplacian robust (or auto), or run `adjmap validate {p}` for the full report and repair the mesh"
+        ),
+        InputProblem::CloudWithCotan { .. } => "`adjmap match`, `basis` and `eval` take point clouds with --laplacian auto or robust".to_string(),
+        InputProblem::DegenerateFaces { .. } | InputProblem::UnreferencedVertices { .. } => {
+            "run `adjmap validate --fix` to write a cleaned copy".to_string()
+        }
+    };
+    anyhow::anyhow!("{p}: {e}; {fix}")
 }
 
 /// Neighbours of the point-cloud denoising (as of the point-cloud
@@ -230,18 +189,12 @@ use adjmap_pipeline::cloud_orientation_warning;
 fn load_cloud(
     path: &Path,
     points: Vec<[f64; 3]>,
-    laplacian: LaplacianArg,
+    laplacian: LaplacianOption,
     smoothing: CloudSmoothingArg,
     quiet: bool,
 ) -> Result<LoadedShape> {
     let n = points.len();
-    if laplacian == LaplacianArg::Cotan {
-        bail!(
-            "{}: a point cloud ({n} points, no faces): the cotangent Laplacian and this command need a triangle mesh (`adjmap match`, `basis` and `eval` take point clouds with --laplacian auto or robust)",
-            path.display()
-        );
-    }
-    check_finite(path, &points)?;
+    check_cloud(&points, laplacian).map_err(|e| input_problem(path, e))?;
     let points = match smoothing {
         CloudSmoothingArg::Mls => dec_operators::mls_project(&points, CLOUD_NEIGHBORS)
             .with_context(|| format!("{}: point cloud smoothing", path.display()))?,
@@ -271,30 +224,6 @@ fn load_cloud(
         kind: ShapeKind::PointCloud,
         laplacian: Laplacian::Robust,
     })
-}
-
-/// Refuses NaN/infinite coordinates, naming how many and the first.
-fn check_finite(path: &Path, positions: &[[f64; 3]]) -> Result<()> {
-    let bad = |p: &&[f64; 3]| p.iter().any(|v| !v.is_finite());
-    if let Some(first) = positions.iter().position(|p| bad(&p)) {
-        let bad = positions.iter().filter(bad).count();
-        bail!(
-            "{}: {bad} vertices with NaN/infinite coordinates (first: vertex {first}); fix the file",
-            path.display()
-        );
-    }
-    Ok(())
-}
-
-/// First undirected edge with more than two incident faces, by smallest key.
-fn first_non_manifold_edge(mesh: &TriMesh) -> Option<(u32, u32)> {
-    let mut count = std::collections::BTreeMap::new();
-    for f in &mesh.faces {
-        for (a, b) in [(f[0], f[1]), (f[1], f[2]), (f[2], f[0])] {
-            *count.entry((a.min(b), a.max(b))).or_insert(0usize) += 1;
-        }
-    }
-    count.into_iter().find(|(_, c)| *c > 2).map(|(e, _)| e)
 }
 
 /// The first `k` LB eigenpairs of `shape` with its Laplacian (cached

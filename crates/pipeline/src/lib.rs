@@ -46,6 +46,7 @@
 mod cloud_orientation;
 mod error;
 mod evaluate;
+mod input_check;
 mod laplacian_choice;
 mod option_names;
 mod options;
@@ -55,6 +56,9 @@ mod run;
 pub use cloud_orientation::{cloud_orientation_warning, CLOUD_CONFLICT_WARNING};
 pub use error::PipelineError;
 pub use evaluate::{eval_params, evaluate, ShapeKind};
+pub use input_check::{
+    check_cloud, check_input, InputDecision, InputProblem, LaplacianOption, NonManifold, Notice,
+};
 pub use laplacian_choice::{auto_laplacian, AutoLaplacian, NON_MANIFOLD_TOLERANCE};
 pub use option_names::{OptionValue, UnknownValue, ValueName};
 pub use options::{

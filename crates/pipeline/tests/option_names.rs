@@ -2,7 +2,9 @@
 //! exactly one name, names and aliases parse back to their value, and the
 //! reports (`Serialize`) write the same name.
 
-use adjmap_pipeline::{LandmarkRestart, Method, OptionValue, PointRecovery, Refine};
+use adjmap_pipeline::{
+    LandmarkRestart, LaplacianOption, Method, OptionValue, PointRecovery, Refine,
+};
 
 fn check<T: OptionValue + std::fmt::Debug + serde::Serialize + std::fmt::Display>(all: &[T]) {
     assert_eq!(
@@ -55,6 +57,11 @@ fn every_option_value_has_one_name_that_parses_back_and_serialises_the_same() {
         LandmarkRestart::Auto,
         LandmarkRestart::Always,
         LandmarkRestart::Never,
+    ]);
+    check(&[
+        LaplacianOption::Auto,
+        LaplacianOption::Cotan,
+        LaplacianOption::Robust,
     ]);
     assert_eq!(Method::from_name("pipeline"), Ok(Method::Standard));
     assert_eq!(Method::PaperAdjoint.name(), "paper-adjoint");

@@ -8,8 +8,9 @@ use fmap_core::eval::{EvalInput, GroundTruth};
 use serde_json::json;
 use std::process::ExitCode;
 
-use crate::args::{Cli, CloudSmoothingArg, EvalArgs, LaplacianArg};
+use crate::args::{Cli, CloudSmoothingArg, EvalArgs};
 use crate::{common, output};
+use adjmap_pipeline::LaplacianOption;
 use adjmap_pipeline::{eval_params, evaluate};
 
 /// Runs `adjmap eval`.
@@ -25,7 +26,7 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
     }
     // point clouds as given (as by default in `adjmap match`, so that both
     // evaluate a map with the same graph geodesics)
-    let load = |p| common::load_shape(p, LaplacianArg::Auto, CloudSmoothingArg::None, cli.quiet);
+    let load = |p| common::load_shape(p, LaplacianOption::Auto, CloudSmoothingArg::None, cli.quiet);
     let src_shape = load(&a.src)?;
     let tgt_shape = load(&a.tgt)?;
     let (src, tgt) = (&src_shape.mesh, &tgt_shape.mesh);
