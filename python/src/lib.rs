@@ -12,7 +12,9 @@
 //! `T : SRC → TGT` (`p2p[i]` = TGT vertex of SRC vertex `i`) and
 //! `C_xy = C_{X,Y} : L²(TGT) → L²(SRC)` with `X = TGT`, `Y = SRC`.
 
-use adjmap_pipeline::{check_input, InputProblem, MatchOptions, Notice, OptionValue, ShapeKind};
+use adjmap_pipeline::{
+    check_input, CloudSmoothing, InputProblem, MatchOptions, Notice, OptionValue, ShapeKind,
+};
 use faer::{Mat, Par};
 use fmap_core::eval::{EvalInput, GroundTruth};
 use fmap_core::{FunctionalMap, PointMap};
@@ -158,6 +160,32 @@ impl Mesh {
         Ok(Self {
             inner: mesh_from_arrays(vertices, faces)?,
             name: name.unwrap_or_else(|| "<array>".into()),
+        })
+    }
+
+    /// The point cloud denoised as `adjmap match --cloud-smoothing`
+    /// (`adjmap_pipeline::CloudSmoothing`), the points in the same order.
+    #[pyo3(signature = (method = "mls"))]
+    fn smooth_cloud(&self, py: Python<'_>, method: &str) -> PyResult<Self> {
+        if self.inner.n_faces() > 0 {
+            return Err(bad(format!(
+                "{}: has {} faces; cloud smoothing is for point clouds (meshes without faces)",
+                self.name,
+                self.inner.n_faces()
+            )));
+        }
+        let how: CloudSmoothing = name(method)?;
+        let pts = &self.inner.positions;
+        let smooth = py.detach(|| how.apply(pts)).map_err(|e| {
+            bad(format!(
+                "{}: point cloud smoothing: {}",
+                self.name,
+                chain(&e)
+            ))
+        })?;
+        Ok(Self {
+            inner: TriMesh::new(smooth, Vec::new()),
+            name: self.name.clone(),
         })
     }
 

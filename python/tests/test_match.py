@@ -203,3 +203,46 @@ def test_landmark_restart_is_reported_and_holds_the_landmarks(pair):
     for r in (auto, always):
         assert all(r.p2p[s] == t for s, t in lm) and all(r.p2p_reverse[t] == s for s, t in lm)
     assert adjmap.match(src, tgt, k_init=10, k_final=50, threads=1).landmark_restart is None
+
+
+def test_smoothed_cloud_matches_as_the_cli_with_cloud_smoothing(pair, adjmap_bin, tmp_path):
+    """`Mesh.smooth_cloud()` is `adjmap match --cloud-smoothing mls`: the
+    noise normal to the surface roughly halves (on 5.7k points; the tiny
+    fixture's 1.4k points are too coarse for 30-neighbour quadrics), the
+    points keep their order, and `match` gives the CLI's map bytes."""
+    full = FAUST.parent.parent / "full" / "faust"
+    m = adjmap.read_mesh(full / "tr_reg_000.off")
+    v, f = m.vertices, m.faces
+    fn = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
+    vn = np.zeros_like(v)
+    for j in range(3):
+        np.add.at(vn, f[:, j], fn)
+    vn /= np.linalg.norm(vn, axis=1)[:, None]
+    edge = np.linalg.norm(v[f[:, 0]] - v[f[:, 1]], axis=1).mean()
+    noisy = v + np.random.default_rng(3).normal(scale=0.2 * edge, size=v.shape)
+    none = np.zeros((0, 3), dtype=np.int64)
+    smooth = adjmap.Mesh(noisy, none).smooth_cloud().vertices
+    normal_noise = lambda p: np.abs(((p - v) * vn).sum(axis=1)).mean()
+    assert normal_noise(smooth) < 0.6 * normal_noise(noisy), (normal_noise(smooth), normal_noise(noisy))
+
+    src, tgt = pair
+    xyz = tmp_path / "noisy.xyz"
+    np.savetxt(xyz, src.vertices + np.random.default_rng(4).normal(scale=0.004, size=(src.n_vertices, 3)))
+    cloud = adjmap.read_mesh(xyz)
+    smooth = cloud.smooth_cloud()
+    assert (smooth.n_vertices, smooth.n_faces) == (cloud.n_vertices, 0)
+    assert np.array_equal(cloud.smooth_cloud("none").vertices, cloud.vertices)
+    with pytest.raises(adjmap.AdjmapError, match="cloud smoothing is for point clouds"):
+        src.smooth_cloud()
+    with pytest.raises(adjmap.AdjmapError, match="cloud_smoothing"):
+        cloud.smooth_cloud("gauss")
+    out = tmp_path / "m"
+    subprocess.run(
+        [adjmap_bin, "--quiet", "--threads", "1", "--no-cache", "match", str(xyz),
+         str(FAUST / "tr_reg_017.off"), "-o", str(out), "--no-pictures",
+         "--cloud-smoothing", "mls", "--k-final", "50"],
+        check=True,
+    )
+    cli = np.loadtxt(out / "map.txt", dtype=np.int64, comments="#")
+    ours = adjmap.match(smooth, tgt, k_final=50, threads=1).p2p
+    assert np.array_equal(cli, ours)

@@ -4,7 +4,7 @@
 //! rather than as an unexpected argument.
 
 use adjmap_pipeline::{
-    LandmarkRestart, LaplacianOption, Method, OptionValue, PointRecovery, Refine,
+    CloudSmoothing, LandmarkRestart, LaplacianOption, Method, OptionValue, PointRecovery, Refine,
 };
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -122,15 +122,6 @@ The manifest is JSON: {\"shapes\": [\"a.off\", ...], \"correspondence\": \"ident
     Validate(ValidateArgs),
 }
 
-/// Denoising of point clouds.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum CloudSmoothingArg {
-    /// One moving-least-squares projection onto local quadrics.
-    Mls,
-    /// The points as given.
-    None,
-}
-
 /// Ground truth options shared by `match` and `eval`.
 #[derive(Args, Debug, Clone)]
 pub struct GtArgs {
@@ -192,8 +183,8 @@ pub struct MatchOpts {
     /// point onto the least-squares quadric of its 30 nearest neighbours
     /// (the map still indexes the points as given); `none` (default) uses
     /// them as is. See docs/CLI.md for what it does and does not fix.
-    #[arg(long, value_enum, default_value = "none")]
-    pub cloud_smoothing: CloudSmoothingArg,
+    #[arg(long, value_parser = named::<CloudSmoothing>(), default_value = "none")]
+    pub cloud_smoothing: CloudSmoothing,
     /// Landmark pairs: text file with lines `src_vertex tgt_vertex` (0-based).
     #[arg(long)]
     pub landmarks: Option<PathBuf>,
@@ -377,8 +368,8 @@ pub struct BasisArgs {
     #[arg(long, value_parser = named::<LaplacianOption>(), default_value = "auto")]
     pub laplacian: LaplacianOption,
     /// Denoising of a point cloud (as `adjmap match --cloud-smoothing`).
-    #[arg(long, value_enum, default_value = "none")]
-    pub cloud_smoothing: CloudSmoothingArg,
+    #[arg(long, value_parser = named::<CloudSmoothing>(), default_value = "none")]
+    pub cloud_smoothing: CloudSmoothing,
 }
 
 /// `adjmap validate`.

@@ -12,8 +12,10 @@ use spectral_basis::{BasisCache, BasisOptions, ConvergenceReport, Laplacian, LbB
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use crate::args::{Cli, CloudSmoothingArg, GtArgs};
-use adjmap_pipeline::{check_cloud, check_input, InputProblem, LaplacianOption, Notice};
+use crate::args::{Cli, GtArgs};
+use adjmap_pipeline::{
+    check_cloud, check_input, CloudSmoothing, InputProblem, LaplacianOption, Notice,
+};
 
 /// Error of a failed write to stdout (see `outln!`).
 #[derive(Debug)]
@@ -123,7 +125,7 @@ impl LoadedShape {
 /// (`eval` on meshes, `transfer`): [`load_shape`] with `--laplacian cotan`
 /// rules, a point cloud refused.
 pub fn load_mesh(path: &Path) -> Result<TriMesh> {
-    Ok(load_shape(path, LaplacianOption::Cotan, CloudSmoothingArg::None, false)?.mesh)
+    Ok(load_shape(path, LaplacianOption::Cotan, CloudSmoothing::None, false)?.mesh)
 }
 
 /// Reads a mesh or a point cloud (a file without faces) and rejects what
@@ -139,7 +141,7 @@ pub fn load_mesh(path: &Path) -> Result<TriMesh> {
 pub fn load_shape(
     path: &Path,
     laplacian: LaplacianOption,
-    smoothing: CloudSmoothingArg,
+    smoothing: CloudSmoothing,
     quiet: bool,
 ) -> Result<LoadedShape> {
     let shape = mesh_io::read_shape(path).context("cannot read mesh")?;
@@ -179,10 +181,6 @@ fn input_problem(path: &Path, e: InputProblem) -> anyhow::Error {
     anyhow::anyhow!("{p}: {e}; {fix}")
 }
 
-/// Neighbours of the point-cloud denoising (as of the point-cloud
-/// Laplacian's local triangulations).
-pub const CLOUD_NEIGHBORS: usize = 30;
-
 use adjmap_pipeline::cloud_orientation_warning;
 
 /// The point-cloud branch of [`load_shape`].
@@ -190,15 +188,16 @@ fn load_cloud(
     path: &Path,
     points: Vec<[f64; 3]>,
     laplacian: LaplacianOption,
-    smoothing: CloudSmoothingArg,
+    smoothing: CloudSmoothing,
     quiet: bool,
 ) -> Result<LoadedShape> {
     let n = points.len();
     check_cloud(&points, laplacian).map_err(|e| input_problem(path, e))?;
     let points = match smoothing {
-        CloudSmoothingArg::Mls => dec_operators::mls_project(&points, CLOUD_NEIGHBORS)
+        CloudSmoothing::None => points,
+        s => s
+            .apply(&points)
             .with_context(|| format!("{}: point cloud smoothing", path.display()))?,
-        CloudSmoothingArg::None => points,
     };
     let (mesh, rep) =
         dec_operators::point_cloud_surface(&points, &PointCloudLaplacianOptions::default())

@@ -44,6 +44,7 @@
 //! ```
 
 mod cloud_orientation;
+mod cloud_smoothing;
 mod error;
 mod evaluate;
 mod input_check;
@@ -54,6 +55,7 @@ mod report;
 mod run;
 
 pub use cloud_orientation::{cloud_orientation_warning, CLOUD_CONFLICT_WARNING};
+pub use cloud_smoothing::{CloudSmoothing, CLOUD_SMOOTHING_NEIGHBORS};
 pub use error::PipelineError;
 pub use evaluate::{eval_params, evaluate, ShapeKind};
 pub use input_check::{

@@ -3,7 +3,7 @@
 //! reports (`Serialize`) write the same name.
 
 use adjmap_pipeline::{
-    LandmarkRestart, LaplacianOption, Method, OptionValue, PointRecovery, Refine,
+    CloudSmoothing, LandmarkRestart, LaplacianOption, Method, OptionValue, PointRecovery, Refine,
 };
 
 fn check<T: OptionValue + std::fmt::Debug + serde::Serialize + std::fmt::Display>(all: &[T]) {
@@ -63,6 +63,7 @@ fn every_option_value_has_one_name_that_parses_back_and_serialises_the_same() {
         LaplacianOption::Cotan,
         LaplacianOption::Robust,
     ]);
+    check(&[CloudSmoothing::Mls, CloudSmoothing::None]);
     assert_eq!(Method::from_name("pipeline"), Ok(Method::Standard));
     assert_eq!(Method::PaperAdjoint.name(), "paper-adjoint");
     assert_eq!(PointRecovery::BasisChange.name(), "basis-change");

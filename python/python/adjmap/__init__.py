@@ -134,6 +134,14 @@ class Mesh:
         (components, boundary loops, non-manifold edges, degenerate faces, ...)."""
         return json.loads(self._m._validate_json())
 
+    def smooth_cloud(self, method: str = "mls") -> "Mesh":
+        """A point cloud (a mesh without faces) denoised before its
+        Laplacian, as ``adjmap match --cloud-smoothing``: ``"mls"`` moves
+        each point onto the least-squares quadric of its 30 nearest
+        neighbours; ``"none"`` copies. The points stay in the same order, so
+        a map of the result indexes this cloud's points."""
+        return Mesh._wrap(self._m.smooth_cloud(method))
+
     def laplacian(self, laplacian: str = "auto"):
         """``(W, A)``: the stiffness matrix ``W`` (``n x n``, positive
         semi-definite, the cotangent weights or the robust Laplacian's) and

@@ -8,10 +8,10 @@ use fmap_core::eval::{EvalInput, GroundTruth};
 use serde_json::json;
 use std::process::ExitCode;
 
-use crate::args::{Cli, CloudSmoothingArg, EvalArgs};
+use crate::args::{Cli, EvalArgs};
 use crate::{common, output};
-use adjmap_pipeline::LaplacianOption;
 use adjmap_pipeline::{eval_params, evaluate};
+use adjmap_pipeline::{CloudSmoothing, LaplacianOption};
 
 /// Runs `adjmap eval`.
 pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
@@ -26,7 +26,7 @@ pub fn run(cli: &Cli, a: &EvalArgs) -> Result<ExitCode> {
     }
     // point clouds as given (as by default in `adjmap match`, so that both
     // evaluate a map with the same graph geodesics)
-    let load = |p| common::load_shape(p, LaplacianOption::Auto, CloudSmoothingArg::None, cli.quiet);
+    let load = |p| common::load_shape(p, LaplacianOption::Auto, CloudSmoothing::None, cli.quiet);
     let src_shape = load(&a.src)?;
     let tgt_shape = load(&a.tgt)?;
     let (src, tgt) = (&src_shape.mesh, &tgt_shape.mesh);

@@ -162,7 +162,7 @@ pub fn match_pair(cli: &Cli, a: &MatchArgs) -> Result<serde_json::Value> {
             "zoomout_samples": a.opts.zoomout_samples, "landmarks": inp.landmarks.len(),
             "landmark_restart": a.opts.landmark_restart.name(),
             "laplacian": { "src": inp.src.laplacian_name(), "tgt": inp.tgt.laplacian_name() },
-            "cloud_smoothing": value_name(a.opts.cloud_smoothing),
+            "cloud_smoothing": a.opts.cloud_smoothing.name(),
             "threads": cli.threads,
         },
         "basis": { "tgt": common::basis_json(&rep_x), "src": common::basis_json(&rep_y) },
@@ -366,13 +366,6 @@ fn evaluate_map(
     )?;
     output::write_curve(set, &a.out.join("accuracy.svg"), &e.curve, "adjmap")?;
     Ok(serde_json::to_value(&e)?)
-}
-
-/// The command-line spelling of a value (`paper-adjoint`, `basis-change`).
-fn value_name(v: impl clap::ValueEnum) -> String {
-    v.to_possible_value()
-        .map(|p| p.get_name().to_string())
-        .unwrap_or_default()
 }
 
 /// The k options as given, for messages.
