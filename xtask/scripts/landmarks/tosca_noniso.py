@@ -5,7 +5,9 @@ the default `adjmap match` pipeline, via the Python package (issue #17 item 5).
 For each listed pair of `test_pairs_in_this_split.txt` (source = gorilla),
 matches without landmarks and with L landmark pairs taken from the ground
 truth (farthest-point samples of the source's ground-truth points, the
-first at the highest point: head, hands, feet): the default (with the
+first at the highest point along y: head, hands, feet; so the choice
+depends on the shapes' orientation, not only on their geometry): the
+default (with the
 automatic landmark restart, `landmark_restart="auto"`), without the
 restart (`"never"`, at k_final 100 and 60) and always restarting, and
 scores every map by exact geodesics on all ground-truth points (900 per
