@@ -610,7 +610,7 @@ fn _basis_size(method: &str, refine: &str, k_init: usize, k_final: usize) -> PyR
 /// `adjmap_pipeline::match_shapes`. Returns a dict of arrays and JSON
 /// strings; `adjmap.match` wraps it.
 #[pyfunction]
-#[pyo3(signature = (src, tgt, basis_src, basis_tgt, method, refine, recovery, k_init, k_final, zoomout_samples, landmarks, threads, landmark_restart=None))]
+#[pyo3(signature = (src, tgt, basis_src, basis_tgt, method, refine, recovery, k_init, k_final, zoomout_samples, landmarks, threads, landmark_restart))]
 #[allow(clippy::too_many_arguments)]
 fn _match<'py>(
     py: Python<'py>,
@@ -626,11 +626,11 @@ fn _match<'py>(
     zoomout_samples: Option<usize>,
     landmarks: Option<PyReadonlyArray2<'py, i64>>,
     threads: Option<usize>,
-    landmark_restart: Option<String>,
+    landmark_restart: &str,
 ) -> PyResult<Bound<'py, PyDict>> {
     let mut o = match_options(method, refine, recovery, k_init, k_final)?;
     o.zoomout_samples = zoomout_samples;
-    o.landmark_restart = name(landmark_restart.as_deref().unwrap_or("auto"))?;
+    o.landmark_restart = name(landmark_restart)?;
     if let Some(l) = landmarks {
         let l = l.as_array();
         if l.ncols() != 2 {

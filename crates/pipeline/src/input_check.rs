@@ -185,21 +185,19 @@ pub fn check_input(mesh: &TriMesh, option: LaplacianOption) -> Result<InputDecis
     }
     check_finite(&mesh.positions)?;
     let r = mesh_io::validate(mesh);
-    let defects = (r.non_manifold_edges > 0 || r.non_manifold_vertices > 0).then(|| NonManifold {
+    let non_manifold = || NonManifold {
         edges: r.non_manifold_edges,
         vertices: r.non_manifold_vertices,
         first_edge: first_non_manifold_edge(mesh),
-    });
+    };
+    let defects = (r.non_manifold_edges > 0 || r.non_manifold_vertices > 0).then(non_manifold);
     let many = auto_laplacian(mesh, &r) == AutoLaplacian::Robust;
     let laplacian = match (option, many) {
         (LaplacianOption::Cotan, true) => {
+            // `many` implies defects were found: the search above is reused
             return Err(InputProblem::TooNonManifoldForCotan {
-                defects: NonManifold {
-                    edges: r.non_manifold_edges,
-                    vertices: r.non_manifold_vertices,
-                    first_edge: first_non_manifold_edge(mesh),
-                },
-            })
+                defects: defects.unwrap_or_else(non_manifold),
+            });
         }
         (LaplacianOption::Auto, true) | (LaplacianOption::Robust, _) => Laplacian::Robust,
         _ => Laplacian::Cotan,
