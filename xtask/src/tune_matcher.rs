@@ -37,6 +37,9 @@ struct Args {
     /// Descriptor eigenpairs.
     #[arg(long, default_value_t = 50)]
     k_descr: usize,
+    /// Leading block held by the orientation twins (0 = no twins).
+    #[arg(long, default_value_t = PipelineOptions::default().twin_block)]
+    twin_block: usize,
     /// Instead of running: read the JSON lines of an earlier run from this
     /// file and print, per selection rule, the mean error of the candidate
     /// it picks, the pairs above 0.1 and the worst pair (JSON on stdout).
@@ -46,6 +49,7 @@ struct Args {
 
 /// Rules compared by `--summarize` (the error of the candidate each picks).
 const RULES: &[&str] = &[
+    "conformality",
     "orientation_score",
     "distortion",
     "check_distortion",
@@ -54,7 +58,9 @@ const RULES: &[&str] = &[
 
 /// The candidate of one pair that `rule` picks (an index into `c`), or
 /// `None` if the rule has nothing to pick from. Mirrors the pipeline:
-/// `orientation_score` is the default [`fmap_core::pipeline::Selection`],
+/// `conformality` is the default [`fmap_core::pipeline::Selection`]
+/// (highest mean signed conformality of the refined map),
+/// `orientation_score` is `Selection::OrientationScore`,
 /// `distortion` is `Selection::Distortion`; `check_distortion` the same
 /// on the check-size maps among candidates with orientation score below ½;
 /// `oracle` the least true error.
@@ -72,6 +78,9 @@ fn pick(rule: &str, c: &[serde_json::Value]) -> Option<usize> {
     let os = |i: usize| f(&c[i], "orientation_score").unwrap_or(f64::INFINITY);
     match rule {
         "orientation_score" => argmin(&all, &os),
+        "conformality" => argmin(&refined, &|i| {
+            -f(&c[i], "mean_conformality").unwrap_or(f64::NEG_INFINITY)
+        }),
         "oracle" => argmin(&refined, &|i| f(&c[i], "error").unwrap_or(f64::INFINITY)),
         "distortion" => {
             let ok: Vec<usize> = refined
@@ -175,6 +184,7 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
             let mut o = PipelineOptions::default();
             o.k_init = args.k_init;
             o.descriptors.k_descr = args.k_descr;
+            o.twin_block = args.twin_block;
             // Refine and score every distinct candidate, whatever the
             // default selector: the point is to see the whole pool.
             o.selection = fmap_core::pipeline::Selection::Refined {
@@ -203,7 +213,7 @@ pub fn run(args: Vec<String>) -> Result<ExitCode> {
             for (i, c) in r.candidates.iter().enumerate() {
                 let mut line = json!({
                     "source": src.name, "target": tgt.name, "candidate": i,
-                    "chosen": i == 0, "reversing": c.reversing, "fit_index": c.fit_index,
+                    "chosen": i == 0, "reversing": c.reversing, "fit_index": c.fit_index, "twin": c.twin,
                     "orientation_score": c.orientation_score,
                     "check_distortion": c.check_distortion,
                 });
@@ -263,12 +273,13 @@ mod tests {
         // with the least distortion overall; 3: a near-duplicate, not
         // refined (no error).
         let c: Vec<serde_json::Value> = vec![
-            json!({"orientation_score": 0.1, "check_distortion": 0.05, "error": 0.4, "distortion": 0.05, "reversed": 0.1, "preserved": 0.9}),
-            json!({"orientation_score": 0.2, "check_distortion": 0.02, "error": 0.03, "distortion": 0.02, "reversed": 0.2, "preserved": 0.8}),
-            json!({"orientation_score": 0.9, "check_distortion": 0.01, "error": 0.45, "distortion": 0.01, "reversed": 0.9, "preserved": 0.1}),
+            json!({"orientation_score": 0.1, "check_distortion": 0.05, "error": 0.4, "distortion": 0.05, "reversed": 0.1, "preserved": 0.9, "mean_conformality": 0.5}),
+            json!({"orientation_score": 0.2, "check_distortion": 0.02, "error": 0.03, "distortion": 0.02, "reversed": 0.2, "preserved": 0.8, "mean_conformality": 0.6}),
+            json!({"orientation_score": 0.9, "check_distortion": 0.01, "error": 0.45, "distortion": 0.01, "reversed": 0.9, "preserved": 0.1, "mean_conformality": -0.7}),
             json!({"orientation_score": 0.3, "check_distortion": 0.04}),
         ];
         assert_eq!(pick("orientation_score", &c), Some(0));
+        assert_eq!(pick("conformality", &c), Some(1));
         assert_eq!(pick("distortion", &c), Some(1));
         assert_eq!(pick("check_distortion", &c), Some(1));
         assert_eq!(pick("oracle", &c), Some(1));

@@ -101,9 +101,22 @@ fn match_writes_parseable_outputs_and_recovers_identity() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["settings"]["method"], "adjoint");
-    // Adjoint pipeline: 3 weight settings × 2 orientations, all scored.
+    // Adjoint pipeline: 3 weight settings × 2 orientations, plus the
+    // orientation twin of the first fit of each orientation, all scored.
     let cands = s["init"]["orientation_candidates"].as_array().unwrap();
-    assert_eq!(cands.len(), 6);
+    assert_eq!(cands.len(), 8);
+    let twins: Vec<bool> = cands
+        .iter()
+        .filter(|c| c["twin"].as_bool().unwrap())
+        .map(|c| c["reversing"].as_bool().unwrap())
+        .collect();
+    assert_eq!(twins.len(), 2);
+    assert_ne!(twins[0], twins[1], "one twin per orientation");
+    // The default selection refines candidates and picks the highest mean
+    // signed conformality: the winner (listed first) has the maximum.
+    let conf = |c: &serde_json::Value| c["refined"]["mean_conformality"].as_f64();
+    let best = cands.iter().filter_map(conf).fold(f64::MIN, f64::max);
+    assert_eq!(conf(&cands[0]), Some(best));
     assert!(cands.iter().all(|c| {
         let x = c["orientation_score"].as_f64().unwrap();
         (0.0..=1.0).contains(&x)
@@ -211,7 +224,8 @@ fn other_methods_and_refinements_run() {
                     .as_array()
                     .unwrap()
                     .len();
-                assert_eq!(n, if method == "adjoint" { 6 } else { 2 }, "{method}");
+                // Fits × 2 orientations + one twin per orientation.
+                assert_eq!(n, if method == "adjoint" { 8 } else { 4 }, "{method}");
             }
             _ => {
                 if method == "paper-adjoint" {

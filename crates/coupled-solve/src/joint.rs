@@ -169,7 +169,8 @@ pub fn default_fits() -> Vec<Coupling> {
 /// o.descriptors.k_descr = 30;
 /// let r = match_shapes_adjoint(&mesh, &basis, &mesh, &basis, &o, &default_fits()).unwrap();
 /// assert_eq!(r.point_map.target.len(), mesh.n_vertices());
-/// assert_eq!(r.candidates.len(), 2 * default_fits().len()); // × orientation
+/// // × orientation, plus the orientation twin of each orientation's first fit
+/// assert_eq!(r.candidates.len(), 2 * default_fits().len() + 2);
 /// ```
 pub fn match_shapes_adjoint(
     mesh_x: &TriMesh,

@@ -159,21 +159,29 @@ fn adjoint_pipeline_contains_the_standard_candidates() {
     o.zoomout_samples = Some(300);
     let std = match_shapes(&mx, &bx, &my, &by, &o).unwrap();
     let adj = match_shapes_adjoint(&mx, &bx, &my, &by, &o, &default_fits()).unwrap();
-    assert_eq!(adj.candidates.len(), 3 * std.candidates.len());
+    // Fits × orientations, plus the twin of each orientation's first fit.
+    let fits = |r: &fmap_core::MatchResult| r.candidates.iter().filter(|c| !c.twin).count();
+    assert_eq!(fits(&adj), 3 * fits(&std));
+    assert_eq!(adj.candidates.len() - fits(&adj), 2);
+    assert_eq!(std.candidates.len() - fits(&std), 2);
+    // Same first fits, hence the same twins.
     for c in &std.candidates {
-        let twin = adj
+        let same = adj
             .candidates
             .iter()
-            .find(|a| a.fit_index == 0 && a.reversing == c.reversing)
+            .find(|a| a.fit_index == 0 && a.reversing == c.reversing && a.twin == c.twin)
             .unwrap();
-        assert!(rel(&twin.init.c, &c.init.c) < 1e-7);
-        assert!((twin.orientation_score - c.orientation_score).abs() < 1e-6);
+        assert!(rel(&same.init.c, &c.init.c) < 1e-7);
+        assert!((same.orientation_score - c.orientation_score).abs() < 1e-6);
     }
-    // The winner is the lowest-scored candidate.
+    // The winner is the refined candidate of highest mean conformality.
+    let conf = |c: &fmap_core::pipeline::Candidate| {
+        c.refined.as_ref().map(|r| r.orientation.mean_conformality)
+    };
     let best = adj
         .candidates
         .iter()
-        .map(|c| c.orientation_score)
-        .fold(f64::INFINITY, f64::min);
-    assert_eq!(adj.candidates[0].orientation_score, best);
+        .filter_map(conf)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(conf(&adj.candidates[0]), Some(best));
 }

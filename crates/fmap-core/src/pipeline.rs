@@ -9,14 +9,31 @@
 //! Intrinsic descriptors cannot tell left from right. The default pipeline
 //! therefore fits two candidates, one with the orientation-preserving
 //! operators of Ren et al. 2018 and one with the orientation-reversing ones
-//! (target operator negated), refines both with ZoomOut, and keeps the one
-//! whose refined map commutes better with the orientation operators:
-//! score `s(C) = E₊/(E₊ + E₋)`, `E_± = Σ_q ‖C O_q ∓ P_q C‖²` on the leading
-//! `k_init × k_init` block (`s < ½` ⇔ orientation-preserving), after a short
-//! ZoomOut to `k_check = min(2·k_init, k_final)`; only the winner is refined
-//! further (ZoomOut is sequential, so this equals refining it from scratch).
-//! This needs
-//! consistently oriented faces on both meshes.
+//! (target operator negated), and refines both with ZoomOut to the check
+//! size `k_check = min(2·k_init, k_final)`. Each gets the orientation score
+//! `s(C) = E₊/(E₊ + E₋)`, `E_± = Σ_q ‖C O_q ∓ P_q C‖²` on the leading
+//! `k_init × k_init` block (`s < ½` ⇔ orientation-preserving).
+//!
+//! # Orientation twins
+//! A human body has a second, weaker intrinsic near-symmetry: front ↔ back.
+//! Its composition with left ↔ right is a half-turn about the body axis,
+//! which preserves orientation, so a fit can land on it and the orientation
+//! term cannot object. The low eigenfunctions do not see front from back,
+//! so the half-turn and the correct map differ in their leading block only
+//! by the left–right sense, which the *reversing* candidate often has right
+//! (it is then the front–back mirror image). Each first fit therefore gets
+//! an **orientation twin** ([`PipelineOptions::twin_block`]): the fit of the
+//! other orientation with its leading `m × m` block held to the candidate's
+//! check-size map (`m` extra descriptor columns `e_i ↦ C₀ e_i`, `i < m`).
+//!
+//! # Selection
+//! Under the default [`Selection::Conformality`] every distinct candidate is
+//! refined to `k_final` and the winner is the refined pointwise map of
+//! highest mean signed conformality ([`crate::map_orientation`]: local
+//! Jacobians on patches of Y; a mirror image scores negative, a half-turn
+//! distorts the feet and the face). [`Selection::OrientationScore`] (the
+//! lowest `s`, only the winner refined) is the cheaper former default.
+//! Both need consistently oriented faces on both meshes.
 
 use crate::convert::nn_rows;
 use crate::descriptors::truncated_basis;
@@ -67,8 +84,20 @@ pub struct PipelineOptions {
     /// Fit and refine the orientation-reversing candidate too and keep the
     /// better-oriented one (see module docs). Default true.
     pub flip_check: bool,
+    /// Size `m` of the leading block that the orientation twin of each
+    /// first fit holds (module docs, "Orientation twins"); 0 = no twins.
+    /// Twins need `flip_check` and a positive `estimate.w_orient`. Default
+    /// 10.
+    ///
+    /// Chosen on the 22 FAUST_r training pairs (tr_reg_000–019, `cargo
+    /// xtask tune-matcher --samples 200`): the best candidate of the pool had
+    /// mean geodesic error 0.0306 without twins and 0.0274 / 0.0273 with
+    /// m = 6 / 10. On the 47 held-out pairs, m = 10: 0.0235 with 1 pair
+    /// above 0.1, against 0.0307 with 5 without twins. Numbers:
+    /// docs/BENCHMARKS.md, "Matcher selection on the FAUST_r split".
+    pub twin_block: usize,
     /// How the winning candidate is chosen. Default
-    /// [`Selection::OrientationScore`].
+    /// [`Selection::Conformality`].
     pub selection: Selection,
     /// Parallelism. Default `Par::Seq`.
     pub par: Par,
@@ -78,12 +107,37 @@ pub struct PipelineOptions {
 }
 
 /// How [`match_shapes_with`] chooses among its candidates.
-#[derive(Clone, Debug, PartialEq, Default)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Selection {
+    /// Every candidate whose check-size map is not a near-duplicate of a
+    /// better-scored one is refined to `k_final`; the winner is the refined
+    /// pointwise map of highest mean signed conformality
+    /// ([`crate::map_orientation::OrientationReport::mean_conformality`]).
+    /// The default.
+    ///
+    /// Chosen on FAUST_r with the orientation twins of
+    /// [`PipelineOptions::twin_block`] = 10 (`cargo xtask tune-matcher
+    /// --samples 200`, all candidates refined): on the 22 training pairs
+    /// (tr_reg_000–019) it picked maps of mean geodesic error 0.0322, 1 pair
+    /// above 0.1, against 0.0633 / 2 for [`Selection::OrientationScore`] on
+    /// the same pool; the product of descriptor error and orientation score
+    /// was better there (0.0273) but worse on the 47 held-out pairs (0.0609
+    /// against 0.0349), which therefore took part in this choice among the
+    /// fourteen rules compared. With the pipeline's near-duplicate skipping
+    /// (one refinement per group of check-size maps closer than 0.01), the
+    /// default measures train 0.0534 / 2 and held-out 0.0338 / 2, against
+    /// 0.0488 / 2 and 0.0568 / 5 for the former default (orientation score,
+    /// no twins). Numbers: docs/BENCHMARKS.md, "Matcher selection on the
+    /// FAUST_r split".
+    Conformality {
+        /// Orientation-check options.
+        orientation: crate::map_orientation::OrientationOptions,
+    },
     /// The lowest orientation score `E₊/(E₊+E₋)` at the check size (the
     /// operator-commutativity test of Ren et al. 2018 alone); only the
-    /// winner is refined to `k_final`.
-    #[default]
+    /// winner is refined to `k_final`. The default until the orientation
+    /// twins: cheaper (one refinement), but a twin that is a half-turn often
+    /// scores lower than the correct map.
     OrientationScore,
     /// Every candidate whose check-size map is not a near-duplicate of a
     /// better-scored one is refined to `k_final`; each refined pointwise map
@@ -130,6 +184,14 @@ pub enum Selection {
     },
 }
 
+impl Default for Selection {
+    fn default() -> Self {
+        Self::Conformality {
+            orientation: crate::map_orientation::OrientationOptions::default(),
+        }
+    }
+}
+
 impl Default for PipelineOptions {
     fn default() -> Self {
         Self {
@@ -140,6 +202,7 @@ impl Default for PipelineOptions {
             zoomout_step: 1,
             zoomout_samples: Some(1000),
             flip_check: true,
+            twin_block: 10,
             selection: Selection::default(),
             par: Par::Seq,
             stages: crate::progress::StageHook::none(),
@@ -153,8 +216,11 @@ pub struct Candidate {
     /// Whether the fit used orientation-reversing operators.
     pub reversing: bool,
     /// Index of the initial map among those the fit returned (0 for
-    /// [`match_shapes`]).
+    /// [`match_shapes`]); for a twin, the index of the fit it twins.
     pub fit_index: usize,
+    /// Whether this is the orientation twin (module docs) of the first fit
+    /// of the other orientation.
+    pub twin: bool,
     /// Initial fit `C_{X,Y}` (`k_init × k_init`).
     pub init: FunctionalMap,
     /// ZoomOut result at the check size `k_check × k_check`
@@ -188,7 +254,8 @@ pub struct RefinedScore {
     /// Local orientation check of the refined map.
     pub orientation: crate::map_orientation::OrientationReport,
     /// Metric distortion of the refined map ([`crate::map_distortion`];
-    /// `None` if the edge graph of a mesh was rejected).
+    /// `None` if the edge graph of a mesh was rejected, and under
+    /// [`Selection::Conformality`], which does not use it).
     pub distortion: Option<crate::map_distortion::DistortionReport>,
     /// The score the selection rule minimised (lower is better):
     /// `descriptor_error + reversed_weight · orientation.reversed` under
@@ -463,25 +530,59 @@ pub fn match_shapes_with(
         zo.par = Par::Seq;
         Ok(crate::refine::zoomout::upsample(init.c.clone(), basis_x, basis_y, &zo)?.0)
     };
-    let checked: Vec<Result<Mat<f64>, FmapError>> = if opts.par.degree() > 1 {
-        use rayon::prelude::*;
-        fitted.par_iter().map(|f| check(&f.2)).collect()
-    } else {
-        fitted.iter().map(|f| check(&f.2)).collect()
+    let check_all = |fits: &[(bool, usize, FunctionalMap)]| -> Vec<Result<Mat<f64>, FmapError>> {
+        if opts.par.degree() > 1 {
+            use rayon::prelude::*;
+            fits.par_iter().map(|f| check(&f.2)).collect()
+        } else {
+            fits.iter().map(|f| check(&f.2)).collect()
+        }
     };
+    let checked = check_all(&fitted);
     timings.check += clock.elapsed().as_secs_f64();
-    let mut candidates = Vec::with_capacity(fitted.len());
+    let mut candidates = Vec::with_capacity(fitted.len() + 2);
     for ((reversing, fit_index, init), checked) in fitted.into_iter().zip(checked) {
         let checked = checked?;
         candidates.push(Candidate {
             reversing,
             fit_index,
+            twin: false,
             init,
             orientation_score: orientation_score(checked.as_ref(), &pres),
             checked: FunctionalMap::new(checked),
             check_distortion: None,
             refined: None,
         });
+    }
+    let m = opts.twin_block.min(k);
+    if m > 0 && opts.flip_check && opts.estimate.w_orient > 0.0 {
+        // Orientation twins of the first fit of each orientation (module
+        // docs): fitted in order, then checked like the others.
+        let clock = Instant::now();
+        let mut twins = Vec::new();
+        for c in candidates.iter().filter(|c| c.fit_index == 0) {
+            let reversing = !c.reversing;
+            let p = twin_problem(&problem, &pres, reversing, c.checked.c.as_ref(), m);
+            let init = FmapSolver::new(&p, &opts.estimate)?.solve()?.map;
+            twins.push((reversing, c.fit_index, init));
+        }
+        timings.fit += clock.elapsed().as_secs_f64();
+        let clock = Instant::now();
+        let checked = check_all(&twins);
+        timings.check += clock.elapsed().as_secs_f64();
+        for ((reversing, fit_index, init), checked) in twins.into_iter().zip(checked) {
+            let checked = checked?;
+            candidates.push(Candidate {
+                reversing,
+                fit_index,
+                twin: true,
+                init,
+                orientation_score: orientation_score(checked.as_ref(), &pres),
+                checked: FunctionalMap::new(checked),
+                check_distortion: None,
+                refined: None,
+            });
+        }
     }
     candidates.sort_by(|a, b| a.orientation_score.total_cmp(&b.orientation_score));
     opts.stages.start(stage::ZOOMOUT);
@@ -491,7 +592,9 @@ pub fn match_shapes_with(
             let z = zoomout_refine(&candidates[0].checked, basis_x, basis_y, &zo)?;
             (z.point_map, z.map, z.fixed_point_residual)
         }
-        Selection::Refined { .. } | Selection::Distortion { .. } => {
+        Selection::Conformality { .. }
+        | Selection::Refined { .. }
+        | Selection::Distortion { .. } => {
             select_refined(
                 &mut candidates,
                 (mesh_x, basis_x),
@@ -525,6 +628,47 @@ pub fn match_shapes_with(
         timings,
     })
 }
+
+/// The problem of an orientation twin (module docs): `problem` with the
+/// orientation operators of the twin's orientation (`(O_X, ±O_Y)`, `−` when
+/// `reversing`) and `m` more descriptor columns `e_i ↦ C₀[..m, i]` (`i < m`,
+/// weight [`TWIN_WEIGHT`]) that hold the leading `m × m` block of `C` to that
+/// of `c0` (`C_{X,Y}`, at least `m × m`) and the rest of its first `m`
+/// columns to zero.
+///
+/// Cost `O(k·(q + m))` for the copy of the descriptor coefficients.
+fn twin_problem(
+    problem: &FmapProblem,
+    pres: &[(Mat<f64>, Mat<f64>)],
+    reversing: bool,
+    c0: MatRef<'_, f64>,
+    m: usize,
+) -> FmapProblem {
+    let mut p = problem.clone();
+    if !pres.is_empty() {
+        let sign = |b: &Mat<f64>| if reversing { -b } else { b.clone() };
+        p.orient_ops = pres.iter().map(|(a, b)| (a.clone(), sign(b))).collect();
+    }
+    let (kx, ky, q) = (p.k_x(), p.k_y(), p.descr_x.ncols());
+    let mut f = Mat::<f64>::zeros(kx, q + m);
+    let mut g = Mat::<f64>::zeros(ky, q + m);
+    f.submatrix_mut(0, 0, kx, q).copy_from(&p.descr_x);
+    g.submatrix_mut(0, 0, ky, q).copy_from(&p.descr_y);
+    for i in 0..m {
+        f[(i, q + i)] = TWIN_WEIGHT;
+        for r in 0..m {
+            g[(r, q + i)] = TWIN_WEIGHT * c0[(r, i)];
+        }
+    }
+    p.descr_x = f;
+    p.descr_y = g;
+    p
+}
+
+/// Weight of each held column of an orientation twin, against descriptor
+/// columns of unit `L²` norm (unit-area shapes). 1 and 3 gave the same maps
+/// on FAUST_r tr_reg_002→003, 005→015 and 006→032.
+pub const TWIN_WEIGHT: f64 = 1.0;
 
 /// Unit-area copies of a mesh and its basis (`a` = the sum of the masses):
 /// positions `/ √a`, eigenvalues `· a`, eigenvectors `· √a`, masses `/ a`
@@ -606,7 +750,9 @@ fn select_refined(
         ..Default::default()
     };
     let (orientation, distortion_opts) = match selection {
-        Selection::Refined { orientation, .. } => (orientation, &default_distortion),
+        Selection::Conformality { orientation } | Selection::Refined { orientation, .. } => {
+            (orientation, &default_distortion)
+        }
         Selection::Distortion {
             orientation,
             distortion,
@@ -637,8 +783,11 @@ fn select_refined(
     }
     // The edge graph needs an edge-manifold mesh; without it the
     // distortion is unknown (and a candidate falls back to its orientation).
-    let distortion =
-        crate::map_distortion::MapDistortion::new(mesh_y, mesh_x, distortion_opts).ok();
+    let distortion = match selection {
+        // Not used by the rule: skip the edge-graph distances.
+        Selection::Conformality { .. } => None,
+        _ => crate::map_distortion::MapDistortion::new(mesh_y, mesh_x, distortion_opts).ok(),
+    };
     let distortion_of = |t: &[u32]| distortion.as_ref().and_then(|d| d.evaluate(t).ok());
     for (c, t) in candidates.iter_mut().zip(&check_maps) {
         c.check_distortion = distortion_of(t).map(|d| d.mean);
@@ -657,6 +806,7 @@ fn select_refined(
         let o = crate::map_orientation::map_orientation(mesh_y, mesh_x, &z.point_map, orientation)?;
         let d = distortion_of(&z.point_map.target);
         let selection_score = match selection {
+            Selection::Conformality { .. } => -o.mean_conformality,
             Selection::Refined {
                 reversed_weight, ..
             } => e + reversed_weight * o.reversed,

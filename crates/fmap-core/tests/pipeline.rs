@@ -76,10 +76,61 @@ fn match_shapes_recovers_permuted_mirror_symmetric_shape() {
         .filter(|(a, b)| a == b)
         .count();
     assert!(correct as f64 >= 0.95 * n as f64, "{correct}/{n} exact");
-    assert_eq!(res.candidates.len(), 2);
+    // One fit per orientation plus one orientation twin per orientation.
+    assert_eq!(res.candidates.len(), 4);
     assert!(!res.candidates[0].reversing);
-    assert!(res.candidates[0].orientation_score < 0.5 && res.candidates[1].orientation_score > 0.5);
+    assert!(res.candidates[0].orientation_score < 0.5);
+    let fit = |rev: bool| {
+        res.candidates
+            .iter()
+            .find(|c| !c.twin && c.reversing == rev)
+            .unwrap()
+    };
+    assert!(fit(false).orientation_score < 0.5 && fit(true).orientation_score > 0.5);
     assert_eq!((res.fmap.k_to(), res.fmap.k_from()), (40, 40));
+}
+
+#[test]
+fn orientation_twin_holds_the_leading_block_of_its_source() {
+    // Each twin is the fit of the other orientation with its leading m × m
+    // block held to the check-size map of the first fit it twins: close to
+    // that block, and far from the plain fit of its own orientation (whose
+    // leading block is the mirror image's).
+    let x = deformed(&mesh_gen::icosphere(3), 0.15);
+    let (y, _) = permuted(&x, 21);
+    let (bx, by) = (dense_basis(&x, 40), dense_basis(&y, 40));
+    let mut o = PipelineOptions::default();
+    o.descriptors.k_descr = 40;
+    o.k_init = 15;
+    o.k_final = 40;
+    o.zoomout_samples = Some(300);
+    let m = o.twin_block;
+    let res = match_shapes(&x, &bx, &y, &by, &o).unwrap();
+    let block = |c: &faer::Mat<f64>| c.submatrix(0, 0, m, m).to_owned();
+    let rel = |a: &faer::Mat<f64>, b: &faer::Mat<f64>| (a - b).norm_l2() / b.norm_l2();
+    let twins: Vec<_> = res.candidates.iter().filter(|c| c.twin).collect();
+    assert_eq!(twins.len(), 2);
+    for t in twins {
+        let find = |rev: bool| {
+            res.candidates
+                .iter()
+                .find(|c| !c.twin && c.fit_index == t.fit_index && c.reversing == rev)
+                .unwrap()
+        };
+        let (source, own) = (find(!t.reversing), find(t.reversing));
+        let held = rel(&block(&t.init.c), &block(&source.checked.c));
+        let plain = rel(&block(&t.init.c), &block(&own.init.c));
+        assert!(held < 0.4, "twin vs the block it holds: {held}");
+        assert!(
+            plain > 0.5,
+            "twin vs the plain fit of its orientation: {plain}"
+        );
+    }
+    // Disabled twins leave the plain candidates only.
+    o.twin_block = 0;
+    let plain = match_shapes(&x, &bx, &y, &by, &o).unwrap();
+    assert_eq!(plain.candidates.len(), 2);
+    assert!(plain.candidates.iter().all(|c| !c.twin));
 }
 
 #[test]

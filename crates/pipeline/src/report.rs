@@ -82,8 +82,11 @@ pub enum InitReport {
 pub struct CandidateSummary {
     /// Whether the candidate used the orientation-reversing term.
     pub reversing: bool,
-    /// Index into the fit list.
+    /// Index into the fit list (for a twin: of the fit it twins).
     pub fit_index: usize,
+    /// Whether this is an orientation twin ([`fmap_core::pipeline`] module
+    /// docs).
+    pub twin: bool,
     /// `E₊/(E₊+E₋)` at the check size (lower is better).
     pub orientation_score: f64,
     /// Scores after refinement (only for refined candidates).
@@ -101,6 +104,9 @@ pub struct RefinedSummary {
     pub preserved_fraction: f64,
     /// Fraction torn apart.
     pub torn_fraction: f64,
+    /// Mean signed conformality of the local orientation check (the
+    /// default selection rule picks the highest).
+    pub mean_conformality: f64,
     /// The selection rule's score.
     pub selection_score: f64,
     /// ZoomOut's final residual.

@@ -359,12 +359,14 @@ fn pipeline_report(r: &MatchResult) -> InitReport {
             .map(|c| CandidateSummary {
                 reversing: c.reversing,
                 fit_index: c.fit_index,
+                twin: c.twin,
                 orientation_score: c.orientation_score,
                 refined: c.refined.as_ref().map(|f| RefinedSummary {
                     descriptor_error: f.descriptor_error,
                     reversed_fraction: f.orientation.reversed,
                     preserved_fraction: f.orientation.preserved,
                     torn_fraction: f.orientation.torn,
+                    mean_conformality: f.orientation.mean_conformality,
                     selection_score: f.selection_score,
                     zoomout_residual: f.zoomout_residual,
                 }),
