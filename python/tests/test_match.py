@@ -28,7 +28,9 @@ def test_match_shapes_dtypes_and_directions(pair, result):
     assert r.C_xy.shape == (100, 100) and r.C_yx.shape == (100, 100)
     assert set(r.stage_seconds) >= {"pipeline", "pointwise", "diagnostics"}
     assert 0.0 <= r.diagnostics["orientation"]["reversed_fraction"] <= 1.0
-    assert len(r.init["orientation_candidates"]) == 6
+    # 3 weight settings x 2 orientations + one orientation twin per orientation
+    cands = r.init["orientation_candidates"]
+    assert len(cands) == 8 and sum(c["twin"] for c in cands) == 2
 
 
 def test_match_is_good_on_the_fixture_pair_and_random_is_not(pair, result):

@@ -113,7 +113,10 @@ pub enum Selection {
     /// better-scored one is refined to `k_final`; the winner is the refined
     /// pointwise map of highest mean signed conformality
     /// ([`crate::map_orientation::OrientationReport::mean_conformality`]).
-    /// The default.
+    /// Only candidates with orientation score below ½ are refined, when
+    /// there are any (on the FAUST_r runs below the picks were the same as
+    /// refining all, with 2.2 instead of 4.7 refinements per pair). The
+    /// default.
     ///
     /// Chosen on FAUST_r with the orientation twins of
     /// [`PipelineOptions::twin_block`] = 10 (`cargo xtask tune-matcher
@@ -767,9 +770,19 @@ fn select_refined(
         None => (0..ny).collect(),
     };
     let sqrt_area_x = basis_x.mass.iter().sum::<f64>().sqrt();
+    // Under `Conformality` only the candidates the operator test calls
+    // orientation-preserving (score below ½) are refined, if there are any.
+    let preserving = |c: &Candidate| c.orientation_score < 0.5;
+    let gate =
+        matches!(selection, Selection::Conformality { .. }) && candidates.iter().any(preserving);
+    let eligible: Vec<bool> = candidates.iter().map(|c| !gate || preserving(c)).collect();
     // Check-size pointwise maps, to skip near-duplicate candidates.
     let mut check_maps: Vec<Vec<u32>> = Vec::with_capacity(candidates.len());
-    for c in candidates.iter() {
+    for (c, &ok) in candidates.iter().zip(&eligible) {
+        if !ok {
+            check_maps.push(Vec::new());
+            continue;
+        }
         let k = c.checked.k_from();
         let t = nn_rows(
             basis_x.truncated(k),
@@ -790,10 +803,15 @@ fn select_refined(
     };
     let distortion_of = |t: &[u32]| distortion.as_ref().and_then(|d| d.evaluate(t).ok());
     for (c, t) in candidates.iter_mut().zip(&check_maps) {
-        c.check_distortion = distortion_of(t).map(|d| d.mean);
+        if !t.is_empty() {
+            c.check_distortion = distortion_of(t).map(|d| d.mean);
+        }
     }
     let mut kept: Vec<usize> = Vec::new();
     for i in 0..candidates.len() {
+        if !eligible[i] {
+            continue;
+        }
         let dup = kept
             .iter()
             .any(|&j| map_gap(mesh_x, &check_maps[i], &check_maps[j], &probe, sqrt_area_x) < 0.01);
