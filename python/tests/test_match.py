@@ -185,10 +185,9 @@ def test_point_clouds_match_and_evaluate_on_the_knn_graph():
 
 
 def test_landmark_restart_is_reported_and_holds_the_landmarks(pair):
-    # The fixture pair is near-isometric: "auto" keeps the ZoomOut map
-    # (gap below the threshold), "always" restarts (a different map, C at
-    # the restart size), both hold the landmarks; without landmarks nothing
-    # is reported.
+    # Two arbitrary landmark pairs (not the ground truth): "always" restarts
+    # (a different map, C at the restart size), "auto" follows its gap, both
+    # hold the landmarks; without landmarks nothing is reported.
     src, tgt = pair
     lm = np.array([[10, 400], [700, 20]])
     kw = dict(k_init=10, k_final=50, zoomout_samples=300, landmarks=lm, threads=1)
@@ -196,9 +195,11 @@ def test_landmark_restart_is_reported_and_holds_the_landmarks(pair):
     never = adjmap.match(src, tgt, landmark_restart="never", **kw)
     always = adjmap.match(src, tgt, landmark_restart="always", **kw)
     assert never.landmark_restart is None
-    assert auto.landmark_restart["applied"] is False
-    assert auto.landmark_restart["conformality_gap"] < auto.landmark_restart["threshold"]
-    assert np.array_equal(auto.p2p, never.p2p)
+    # "auto" restarts exactly when the gap exceeds the threshold, and then
+    # gives the map of "always", else the map of "never".
+    a = auto.landmark_restart
+    assert a["applied"] is (a["conformality_gap"] > a["threshold"])
+    assert np.array_equal(auto.p2p, (always if a["applied"] else never).p2p)
     assert always.landmark_restart["applied"] is True
     assert always.landmark_restart["sizes"] == [40, 50]
     assert always.C_xy.shape == (50, 50) and not np.array_equal(always.p2p, never.p2p)

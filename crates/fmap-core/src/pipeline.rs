@@ -723,20 +723,18 @@ fn descriptor_error(f: MatRef<'_, f64>, g: MatRef<'_, f64>, mass_y: &[f64], t: &
     }
 }
 
-/// Mean distance between the images of two maps `Y → X` at the ZoomOut
-/// samples of Y, per `√area(X)`.
-fn map_gap(mesh_x: &TriMesh, a: &[u32], b: &[u32], samples: &[usize], sqrt_area_x: f64) -> f64 {
-    let d: f64 = samples
+/// Mean distance between the images of the same probe vertices of Y under
+/// two maps `Y → X` (`a[i]`, `b[i]`: images of probe `i`), per `√area(X)`.
+fn probe_gap(mesh_x: &TriMesh, a: &[u32], b: &[u32], sqrt_area_x: f64) -> f64 {
+    let d: f64 = a
         .iter()
-        .map(|&y| {
-            let (p, q) = (
-                mesh_x.positions[a[y] as usize],
-                mesh_x.positions[b[y] as usize],
-            );
+        .zip(b)
+        .map(|(&p, &q)| {
+            let (p, q) = (mesh_x.positions[p as usize], mesh_x.positions[q as usize]);
             ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt()
         })
         .sum();
-    d / samples.len().max(1) as f64 / sqrt_area_x
+    d / a.len().max(1) as f64 / sqrt_area_x
 }
 
 /// [`Selection::Refined`]: refines the distinct candidates, scores them and
@@ -776,24 +774,6 @@ fn select_refined(
     let gate =
         matches!(selection, Selection::Conformality { .. }) && candidates.iter().any(preserving);
     let eligible: Vec<bool> = candidates.iter().map(|c| !gate || preserving(c)).collect();
-    // Check-size pointwise maps, to skip near-duplicate candidates.
-    let mut check_maps: Vec<Vec<u32>> = Vec::with_capacity(candidates.len());
-    for (c, &ok) in candidates.iter().zip(&eligible) {
-        if !ok {
-            check_maps.push(Vec::new());
-            continue;
-        }
-        let k = c.checked.k_from();
-        let t = nn_rows(
-            basis_x.truncated(k),
-            basis_y.truncated(c.checked.k_to()),
-            c.checked.c.as_ref(),
-            None,
-            None,
-            zo.par,
-        );
-        check_maps.push(t);
-    }
     // The edge graph needs an edge-manifold mesh; without it the
     // distortion is unknown (and a candidate falls back to its orientation).
     let distortion = match selection {
@@ -802,23 +782,49 @@ fn select_refined(
         _ => crate::map_distortion::MapDistortion::new(mesh_y, mesh_x, distortion_opts).ok(),
     };
     let distortion_of = |t: &[u32]| distortion.as_ref().and_then(|d| d.evaluate(t).ok());
-    for (c, t) in candidates.iter_mut().zip(&check_maps) {
-        if !t.is_empty() {
-            c.check_distortion = distortion_of(t).map(|d| d.mean);
+    // Check-size images of the probe vertices, to skip near-duplicate
+    // candidates (whole check-size maps only for the check distortion).
+    let probe_rows = |k: usize| {
+        let b = basis_y.truncated(k);
+        Mat::from_fn(probe.len(), k, |i, j| b[(probe[i], j)])
+    };
+    let mut probe_maps: Vec<Vec<u32>> = Vec::with_capacity(candidates.len());
+    for (c, &ok) in candidates.iter_mut().zip(&eligible) {
+        if !ok {
+            probe_maps.push(Vec::new());
+            continue;
+        }
+        let phi_x = basis_x.truncated(c.checked.k_from());
+        let cc = c.checked.c.as_ref();
+        if distortion.is_some() {
+            let t = nn_rows(
+                phi_x,
+                basis_y.truncated(c.checked.k_to()),
+                cc,
+                None,
+                None,
+                zo.par,
+            );
+            c.check_distortion = distortion_of(&t).map(|d| d.mean);
+            probe_maps.push(probe.iter().map(|&y| t[y]).collect());
+        } else {
+            let q = probe_rows(c.checked.k_to());
+            probe_maps.push(nn_rows(phi_x, q.as_ref(), cc, None, None, zo.par));
         }
     }
     let mut kept: Vec<usize> = Vec::new();
     for i in 0..candidates.len() {
-        if !eligible[i] {
-            continue;
-        }
         let dup = kept
             .iter()
-            .any(|&j| map_gap(mesh_x, &check_maps[i], &check_maps[j], &probe, sqrt_area_x) < 0.01);
-        if dup {
-            continue;
+            .any(|&j| probe_gap(mesh_x, &probe_maps[i], &probe_maps[j], sqrt_area_x) < 0.01);
+        if eligible[i] && !dup {
+            kept.push(i);
         }
-        kept.push(i);
+    }
+    // The kept candidates are refined independently: in parallel when
+    // `zo.par` allows, each sequential inside (the same maps at every thread
+    // count).
+    let refine = |i: usize, zo: &ZoomOutOptions| -> Result<RefinedScore, FmapError> {
         let z = zoomout_refine(&candidates[i].checked, basis_x, basis_y, zo)?;
         let e = descriptor_error(f.as_ref(), g.as_ref(), &basis_y.mass, &z.point_map);
         let o = crate::map_orientation::map_orientation(mesh_y, mesh_x, &z.point_map, orientation)?;
@@ -833,7 +839,7 @@ fn select_refined(
                 _ => 1.0 + o.reversed,
             },
         };
-        candidates[i].refined = Some(RefinedScore {
+        Ok(RefinedScore {
             selection_score,
             distortion: d,
             point_map: z.point_map,
@@ -841,7 +847,18 @@ fn select_refined(
             zoomout_residual: z.fixed_point_residual,
             descriptor_error: e,
             orientation: o,
-        });
+        })
+    };
+    let scores: Vec<Result<RefinedScore, FmapError>> = if zo.par.degree() > 1 && kept.len() > 1 {
+        use rayon::prelude::*;
+        let mut seq = zo.clone();
+        seq.par = Par::Seq;
+        kept.par_iter().map(|&i| refine(i, &seq)).collect()
+    } else {
+        kept.iter().map(|&i| refine(i, zo)).collect()
+    };
+    for (&i, r) in kept.iter().zip(scores) {
+        candidates[i].refined = Some(r?);
     }
     let best = kept
         .iter()
