@@ -533,30 +533,34 @@ pub fn match_shapes_with(
         zo.par = Par::Seq;
         Ok(crate::refine::zoomout::upsample(init.c.clone(), basis_x, basis_y, &zo)?.0)
     };
-    let check_all = |fits: &[(bool, usize, FunctionalMap)]| -> Vec<Result<Mat<f64>, FmapError>> {
-        if opts.par.degree() > 1 {
+    // Checks `(reversing, fit_index, init)` fits into candidates, in order.
+    let check_all = |fits: Vec<(bool, usize, FunctionalMap)>,
+                     twin: bool|
+     -> Result<Vec<Candidate>, FmapError> {
+        let checked: Vec<Result<Mat<f64>, FmapError>> = if opts.par.degree() > 1 {
             use rayon::prelude::*;
             fits.par_iter().map(|f| check(&f.2)).collect()
         } else {
             fits.iter().map(|f| check(&f.2)).collect()
+        };
+        let mut out = Vec::with_capacity(fits.len());
+        for ((reversing, fit_index, init), checked) in fits.into_iter().zip(checked) {
+            let checked = checked?;
+            out.push(Candidate {
+                reversing,
+                fit_index,
+                twin,
+                init,
+                orientation_score: orientation_score(checked.as_ref(), &pres),
+                checked: FunctionalMap::new(checked),
+                check_distortion: None,
+                refined: None,
+            });
         }
+        Ok(out)
     };
-    let checked = check_all(&fitted);
+    let mut candidates = check_all(fitted, false)?;
     timings.check += clock.elapsed().as_secs_f64();
-    let mut candidates = Vec::with_capacity(fitted.len() + 2);
-    for ((reversing, fit_index, init), checked) in fitted.into_iter().zip(checked) {
-        let checked = checked?;
-        candidates.push(Candidate {
-            reversing,
-            fit_index,
-            twin: false,
-            init,
-            orientation_score: orientation_score(checked.as_ref(), &pres),
-            checked: FunctionalMap::new(checked),
-            check_distortion: None,
-            refined: None,
-        });
-    }
     let m = opts.twin_block.min(k);
     if m > 0 && opts.flip_check && opts.estimate.w_orient > 0.0 {
         // Orientation twins of the first fit of each orientation (module
@@ -571,21 +575,8 @@ pub fn match_shapes_with(
         }
         timings.fit += clock.elapsed().as_secs_f64();
         let clock = Instant::now();
-        let checked = check_all(&twins);
+        candidates.extend(check_all(twins, true)?);
         timings.check += clock.elapsed().as_secs_f64();
-        for ((reversing, fit_index, init), checked) in twins.into_iter().zip(checked) {
-            let checked = checked?;
-            candidates.push(Candidate {
-                reversing,
-                fit_index,
-                twin: true,
-                init,
-                orientation_score: orientation_score(checked.as_ref(), &pres),
-                checked: FunctionalMap::new(checked),
-                check_distortion: None,
-                refined: None,
-            });
-        }
     }
     candidates.sort_by(|a, b| a.orientation_score.total_cmp(&b.orientation_score));
     opts.stages.start(stage::ZOOMOUT);

@@ -54,12 +54,19 @@ fn descriptor_subsampling_normalisation_and_landmarks() {
     ));
 }
 
-#[test]
-fn match_shapes_recovers_permuted_mirror_symmetric_shape() {
-    // `deformed` is mirror-symmetric (y ↦ −y): intrinsic descriptors cannot
-    // tell the two halves apart, the orientation check must.
+/// A mirror-symmetric deformed sphere `x`, a vertex permutation `y` of it
+/// (`perm[y] = x`), their bases (k = 40) and small pipeline options.
+struct MirrorPair {
+    x: mesh_io::TriMesh,
+    y: mesh_io::TriMesh,
+    perm: Vec<u32>,
+    bx: spectral_basis::LbBasis,
+    by: spectral_basis::LbBasis,
+    o: PipelineOptions,
+}
+
+fn mirror_pair() -> MirrorPair {
     let x = deformed(&mesh_gen::icosphere(3), 0.15);
-    let n = x.n_vertices();
     let (y, perm) = permuted(&x, 21);
     let (bx, by) = (dense_basis(&x, 40), dense_basis(&y, 40));
     let mut o = PipelineOptions::default();
@@ -67,6 +74,29 @@ fn match_shapes_recovers_permuted_mirror_symmetric_shape() {
     o.k_init = 15;
     o.k_final = 40;
     o.zoomout_samples = Some(300);
+    MirrorPair {
+        x,
+        y,
+        perm,
+        bx,
+        by,
+        o,
+    }
+}
+
+#[test]
+fn match_shapes_recovers_permuted_mirror_symmetric_shape() {
+    // `deformed` is mirror-symmetric (y ↦ −y): intrinsic descriptors cannot
+    // tell the two halves apart, the orientation check must.
+    let MirrorPair {
+        x,
+        y,
+        perm,
+        bx,
+        by,
+        o,
+    } = mirror_pair();
+    let n = x.n_vertices();
     let res = match_shapes(&x, &bx, &y, &by, &o).unwrap();
     let correct = res
         .point_map
@@ -96,14 +126,14 @@ fn orientation_twin_holds_the_leading_block_of_its_source() {
     // block held to the check-size map of the first fit it twins: close to
     // that block, and far from the plain fit of its own orientation (whose
     // leading block is the mirror image's).
-    let x = deformed(&mesh_gen::icosphere(3), 0.15);
-    let (y, _) = permuted(&x, 21);
-    let (bx, by) = (dense_basis(&x, 40), dense_basis(&y, 40));
-    let mut o = PipelineOptions::default();
-    o.descriptors.k_descr = 40;
-    o.k_init = 15;
-    o.k_final = 40;
-    o.zoomout_samples = Some(300);
+    let MirrorPair {
+        x,
+        y,
+        bx,
+        by,
+        mut o,
+        ..
+    } = mirror_pair();
     let m = o.twin_block;
     let res = match_shapes(&x, &bx, &y, &by, &o).unwrap();
     let block = |c: &faer::Mat<f64>| c.submatrix(0, 0, m, m).to_owned();
