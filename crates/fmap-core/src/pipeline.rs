@@ -498,9 +498,9 @@ pub fn match_shapes_with(
         let mut p = problem.clone();
         let mut r = reverse.clone();
         if opts.estimate.w_orient > 0.0 {
-            let sign = |m: &Mat<f64>| if reversing { -m } else { m.clone() };
-            p.orient_ops = pres.iter().map(|(a, b)| (a.clone(), sign(b))).collect();
-            r.orient_ops = pres.iter().map(|(a, b)| (b.clone(), sign(a))).collect();
+            p.orient_ops = oriented_ops(&pres, reversing);
+            let swapped: Vec<_> = pres.iter().map(|(a, b)| (b.clone(), a.clone())).collect();
+            r.orient_ops = oriented_ops(&swapped, reversing);
         }
         let clock = Instant::now();
         let inits = fit(&FitRequest {
@@ -623,6 +623,13 @@ pub fn match_shapes_with(
     })
 }
 
+/// Orientation pairs `(O, ±P)` of a fit (`−` for the orientation-reversing
+/// candidate) from the preserving pairs `(O, P)`.
+fn oriented_ops(pres: &[(Mat<f64>, Mat<f64>)], reversing: bool) -> Vec<(Mat<f64>, Mat<f64>)> {
+    let sign = |b: &Mat<f64>| if reversing { -b } else { b.clone() };
+    pres.iter().map(|(a, b)| (a.clone(), sign(b))).collect()
+}
+
 /// The problem of an orientation twin (module docs): `problem` with the
 /// orientation operators of the twin's orientation (`(O_X, ±O_Y)`, `−` when
 /// `reversing`) and `m` more descriptor columns `e_i ↦ C₀[..m, i]` (`i < m`,
@@ -639,10 +646,7 @@ fn twin_problem(
     m: usize,
 ) -> FmapProblem {
     let mut p = problem.clone();
-    if !pres.is_empty() {
-        let sign = |b: &Mat<f64>| if reversing { -b } else { b.clone() };
-        p.orient_ops = pres.iter().map(|(a, b)| (a.clone(), sign(b))).collect();
-    }
+    p.orient_ops = oriented_ops(pres, reversing);
     let (kx, ky, q) = (p.k_x(), p.k_y(), p.descr_x.ncols());
     let mut f = Mat::<f64>::zeros(kx, q + m);
     let mut g = Mat::<f64>::zeros(ky, q + m);
@@ -804,11 +808,11 @@ fn select_refined(
         }
     }
     let mut kept: Vec<usize> = Vec::new();
-    for i in 0..candidates.len() {
+    for i in (0..candidates.len()).filter(|&i| eligible[i]) {
         let dup = kept
             .iter()
             .any(|&j| probe_gap(mesh_x, &probe_maps[i], &probe_maps[j], sqrt_area_x) < 0.01);
-        if eligible[i] && !dup {
+        if !dup {
             kept.push(i);
         }
     }
