@@ -3,10 +3,13 @@
 //!
 //! For `T : Y → X` (`target[y] = x`, the crate's direction) and a set of
 //! patch centres `v` on Y (farthest-point samples), each patch is the edge
-//! ball `B(v, r)` of Y. Its vertices are written in the tangent frame of Y at
-//! `v` (`p_i`, 2-D) and their images in the tangent frame of X at `T(v)`
-//! (`q_i`, 2-D); the least-squares Jacobian `J` (`q − q̄ ≈ J (p − p̄)`) is
-//! split into its conformal and anti-conformal parts,
+//! ball `B(v, r)` of Y. Its vertices are written in the tangent plane of the
+//! patch (`p_i`, 2-D; normal: the mean vertex normal over the ball) and their
+//! images in the tangent plane of the image (`q_i`, 2-D; the mean normal of
+//! the image vertices). Mean normals keep the check reliable under noise of
+//! the order of an edge length (scans, point clouds), which tilts single
+//! vertex normals by tens of degrees. The least-squares Jacobian `J`
+//! (`q − q̄ ≈ J (p − p̄)`) is split into its conformal and anti-conformal parts,
 //! `J = σ₊ R₊ + σ₋ R₋` (`R₊` a rotation, `R₋` a reflection), and the patch
 //! gets the **signed conformality** `s = (σ₊ − σ₋)/(σ₊ + σ₋) ∈ [−1, 1]`:
 //! `+1` an orientation-preserving similarity, `−1` a mirror image, near `0`
@@ -129,6 +132,14 @@ fn frame(n: [f64; 3]) -> Option<([f64; 3], [f64; 3])> {
     Some((e1, e2))
 }
 
+/// `Σ_i normals[i]` over the vertices `idx` (repeats count).
+fn normal_sum(normals: &[[f64; 3]], idx: impl Iterator<Item = usize>) -> [f64; 3] {
+    idx.fold([0.0; 3], |a, i| {
+        let n = normals[i];
+        [a[0] + n[0], a[1] + n[1], a[2] + n[2]]
+    })
+}
+
 fn total_area(mesh: &TriMesh) -> f64 {
     mesh.faces
         .iter()
@@ -177,8 +188,13 @@ pub fn map_orientation(
         let ball: Vec<usize> = (0..ny).filter(|&i| dist[i] <= radius).collect();
         let tv = map.target[v as usize] as usize;
         let fit = (|| {
-            let (a1, a2) = frame(normals_y[v as usize])?;
-            let (b1, b2) = frame(normals_x[tv])?;
+            // The frames of the patch and of its image: their mean normals
+            // (a centre vertex's own normal is tilted by noise).
+            let (a1, a2) = frame(normal_sum(&normals_y, ball.iter().copied()))?;
+            let (b1, b2) = frame(normal_sum(
+                &normals_x,
+                ball.iter().map(|&i| map.target[i] as usize),
+            ))?;
             if ball.len() < 4 {
                 return None;
             }
@@ -285,7 +301,32 @@ fn fit_patch(p: &[[f64; 2]], q: &[[f64; 2]], sy: f64, sx: f64, tear: f64) -> Opt
 
 #[cfg(test)]
 mod tests {
-    use super::fit_patch;
+    use super::{fit_patch, map_orientation, OrientationOptions};
+    use crate::types::PointMap;
+
+    /// Two noisy copies of a sphere (normal noise of one mean edge, which
+    /// tilts the vertex normals by tens of degrees) under the identity: the
+    /// map must not look sheared. The patch frames come from the mean normal
+    /// of the patch and of its image (0.91 here); with the centre vertices'
+    /// own normals the same identity scored a mean conformality of 0.735.
+    #[test]
+    fn noisy_surface_identity_preserves_orientation() {
+        let sphere = mesh_gen::icosphere(4);
+        let (y, x) = (
+            mesh_gen::remesh::normal_noise(&sphere, 1.0, 7),
+            mesh_gen::remesh::normal_noise(&sphere, 1.0, 8),
+        );
+        let n = y.n_vertices();
+        let r = map_orientation(
+            &y,
+            &x,
+            &PointMap::identity(n),
+            &OrientationOptions::default(),
+        )
+        .unwrap();
+        assert!(r.mean_conformality > 0.85, "{}", r.mean_conformality);
+        assert!(r.reversed < 0.02, "{}", r.reversed);
+    }
 
     fn patch() -> Vec<[f64; 2]> {
         (0..12)
