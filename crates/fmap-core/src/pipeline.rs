@@ -128,10 +128,12 @@ pub enum Selection {
     /// against 0.0349), which therefore took part in this choice among the
     /// fourteen rules compared. With the pipeline's near-duplicate skipping
     /// (one refinement per group of check-size maps closer than 0.01), the
-    /// default measures train 0.0534 / 2 and held-out 0.0338 / 2, against
+    /// default measured train 0.0534 / 2 and held-out 0.0338 / 2, against
     /// 0.0488 / 2 and 0.0568 / 5 for the former default (orientation score,
-    /// no twins). Numbers: docs/BENCHMARKS.md, "Matcher selection on the
-    /// FAUST_r split".
+    /// no twins). Since the orientation check takes its patch frames from
+    /// mean normals (b99b59a; a fix for noisy point clouds, then measured on
+    /// the same split): train 0.0306 / 1, held-out 0.0350 / 3. Numbers:
+    /// docs/BENCHMARKS.md, "Matcher selection on the FAUST_r split".
     Conformality {
         /// Orientation-check options.
         orientation: crate::map_orientation::OrientationOptions,
