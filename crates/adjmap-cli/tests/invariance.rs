@@ -266,7 +266,7 @@ fn target_remeshed_to_another_resolution() {
 }
 
 #[test]
-#[ignore = "pending #17: measured 0.06171 vs 0.02060 for the transported original map (change +0.04111; raw +0.04510) since the conformality selection (0c27c86; +0.00438 before it with the orientation score): the winner's mean signed conformality 0.695 beats the orientation-score pick's 0.690 (error 0.024) by less than the rule's noise"]
+#[ignore = "pending #17: measured 0.06171 vs 0.02060 for the transported original map (change +0.04111; raw +0.04510) since the conformality selection (0c27c86; +0.00438 before it with the orientation score), the same on b99b59a: the winner beats the orientation-score pick (error 0.024) on mean signed conformality by less than the rule's noise"]
 fn anisotropic_source_with_a_non_manifold_edge() {
     let v = variant(SRC, "aniso-nm", |m| {
         let a =
