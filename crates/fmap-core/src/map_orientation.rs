@@ -188,6 +188,9 @@ pub fn map_orientation(
         let ball: Vec<usize> = (0..ny).filter(|&i| dist[i] <= radius).collect();
         let tv = map.target[v as usize] as usize;
         let fit = (|| {
+            if ball.len() < 4 {
+                return None;
+            }
             // The frames of the patch and of its image: their mean normals
             // (a centre vertex's own normal is tilted by noise).
             let (a1, a2) = frame(normal_sum(&normals_y, ball.iter().copied()))?;
@@ -195,9 +198,6 @@ pub fn map_orientation(
                 &normals_x,
                 ball.iter().map(|&i| map.target[i] as usize),
             ))?;
-            if ball.len() < 4 {
-                return None;
-            }
             let py: Vec<[f64; 2]> = ball
                 .iter()
                 .map(|&i| {
